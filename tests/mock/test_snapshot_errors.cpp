@@ -123,7 +123,7 @@ TEST_CASE("Gadget-2: truncated files, marker mismatches, wrong block sizes, miss
     s3.num_files = 2;
     twmock_test::write_gadget2(p, dir / "multi", s3);
     fs::remove(dir / "multi.1");
-    CHECK_THROWS_WITH(read_snapshot(dir / "multi"), Contains("multi.1") && Contains("no such file"));
+    CHECK_THROWS_WITH(read_snapshot(dir / "multi"), Contains("multi.1") && Contains("missing file 1 of the 2"));
   }
 }
 

@@ -3,6 +3,8 @@
 // reader and writer (hid_t never appears in a public header).
 #include <hdf5.h>
 
+#include <cmath>
+#include <cstdint>
 #include <optional>
 #include <string>
 #include <utility>
@@ -82,40 +84,75 @@ inline bool link_exists(hid_t loc, const std::string& name) {
 }
 inline bool attribute_exists(hid_t obj, const std::string& name) { return H5Aexists(obj, name.c_str()) > 0; }
 
-// All elements of an attribute converted to double (HDF5 converts integer
-// and floating types); nullopt when absent or not numeric.
-inline std::optional<std::vector<double>> attribute_doubles(hid_t obj, const std::string& name) {
+// The extents of a dataspace. The rank is checked before any extent is
+// written, into a buffer of that rank: HDF5 writes as many extents as the
+// file claims (up to H5S_MAX_RANK = 32) into whatever it is given.
+inline std::vector<hsize_t> extents(hid_t space, const std::string& what) {
+  const int rank = H5Sget_simple_extent_ndims(space);
+  if (rank < 0 || rank > H5S_MAX_RANK) throw twcore::InputError(what + ": cannot read the dataspace");
+  std::vector<hsize_t> dims(static_cast<std::size_t>(rank));
+  if (rank > 0 && H5Sget_simple_extent_dims(space, dims.data(), nullptr) != rank)
+    throw twcore::InputError(what + ": cannot read the dataspace");
+  return dims;
+}
+inline std::string shape_text(const std::vector<hsize_t>& dims) {
+  std::string s = "(";
+  for (std::size_t k = 0; k < dims.size(); ++k) s += (k ? ", " : "") + std::to_string(dims[k]);
+  return s + ")";
+}
+
+// Header and unit attributes hold a few numbers (counts per type, a mass
+// table, one unit): more than this is a damaged or hostile file, refused
+// before anything is allocated for it.
+inline constexpr hssize_t max_attribute_elements = 4096;
+
+// All elements of a numeric attribute of obj, converted to double by HDF5;
+// nullopt when absent. `what` names it in messages ("snap.hdf5: Header/Time"):
+// an attribute that is present but not a number, empty or too large is an
+// InputError, never silently taken as absent.
+inline std::optional<std::vector<double>> attribute_doubles(hid_t obj, const std::string& name,
+                                                            const std::string& what) {
   if (!attribute_exists(obj, name)) return std::nullopt;
   Handle attr(H5Aopen(obj, name.c_str(), H5P_DEFAULT), H5Aclose);
-  if (!attr.valid()) return std::nullopt;
+  check_id(attr.get(), what + ": cannot open the attribute");
   Handle type(H5Aget_type(attr.get()), H5Tclose);
+  check_id(type.get(), what + ": cannot read the attribute's type");
   const H5T_class_t cls = H5Tget_class(type.get());
-  if (cls != H5T_INTEGER && cls != H5T_FLOAT) return std::nullopt;
+  if (cls != H5T_INTEGER && cls != H5T_FLOAT)
+    throw twcore::InputError(what + ": not a numeric attribute: expected an integer or floating value");
   Handle space(H5Aget_space(attr.get()), H5Sclose);
+  check_id(space.get(), what + ": cannot read the attribute's dataspace");
   const hssize_t n = H5Sget_simple_extent_npoints(space.get());
-  if (n <= 0) return std::nullopt;
+  if (n <= 0) throw twcore::InputError(what + ": empty attribute: expected a value");
+  if (n > max_attribute_elements)
+    throw twcore::InputError(
+        cat(what, ": attribute of ", n, " values: expected at most ", max_attribute_elements));
   std::vector<double> v(static_cast<std::size_t>(n));
-  if (H5Aread(attr.get(), H5T_NATIVE_DOUBLE, v.data()) < 0) return std::nullopt;
+  check_status(H5Aread(attr.get(), H5T_NATIVE_DOUBLE, v.data()), what + ": cannot read the attribute");
   return v;
 }
-inline std::optional<double> attribute_double(hid_t obj, const std::string& name) {
-  auto v = attribute_doubles(obj, name);
+// The first element of a numeric attribute, which must be finite.
+inline std::optional<double> attribute_double(hid_t obj, const std::string& name, const std::string& what) {
+  auto v = attribute_doubles(obj, name, what);
   if (!v) return std::nullopt;
+  if (!std::isfinite(v->front()))
+    throw twcore::InputError(cat(what, " = ", v->front(), ": expected a finite number"));
   return v->front();
 }
-// Integer attribute values read as unsigned 64-bit (particle counts).
-inline std::optional<std::vector<unsigned long long>> attribute_counts(hid_t obj, const std::string& name) {
-  if (!attribute_exists(obj, name)) return std::nullopt;
-  Handle attr(H5Aopen(obj, name.c_str(), H5P_DEFAULT), H5Aclose);
-  if (!attr.valid()) return std::nullopt;
-  Handle type(H5Aget_type(attr.get()), H5Tclose);
-  if (H5Tget_class(type.get()) != H5T_INTEGER) return std::nullopt;
-  Handle space(H5Aget_space(attr.get()), H5Sclose);
-  const hssize_t n = H5Sget_simple_extent_npoints(space.get());
-  if (n <= 0) return std::nullopt;
-  std::vector<unsigned long long> v(static_cast<std::size_t>(n));
-  if (H5Aread(attr.get(), H5T_NATIVE_ULLONG, v.data()) < 0) return std::nullopt;
-  return v;
+// Particle counts: every element a whole number in [0, 2^53] (a double
+// holds them exactly; 2^53 particles is beyond any simulation).
+inline std::optional<std::vector<std::uint64_t>> attribute_counts(hid_t obj, const std::string& name,
+                                                                  const std::string& what) {
+  auto v = attribute_doubles(obj, name, what);
+  if (!v) return std::nullopt;
+  std::vector<std::uint64_t> out;
+  for (std::size_t k = 0; k < v->size(); ++k) {
+    const double d = (*v)[k];
+    if (!(d >= 0.0 && d <= 9007199254740992.0 && d == std::floor(d)))
+      throw twcore::InputError(cat(what, "[", k, "] = ", d, ": expected a particle count (a whole number >= 0)"));
+    out.push_back(static_cast<std::uint64_t>(d));
+  }
+  return out;
 }
 
 }  // namespace mock::detail::h5

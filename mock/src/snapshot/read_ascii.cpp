@@ -39,9 +39,34 @@ std::vector<std::string_view> split_fields(std::string_view line) {
   return out;
 }
 
-bool parse_double(std::string_view s, double& v) {
+// Longest line accepted: eight numbers at full precision with comments fit
+// in a few hundred characters; a longer "line" (a binary file, a file with
+// no newlines) is refused before it is held in memory.
+constexpr std::size_t max_line_chars = 4096;
+
+// One line without its '\n' into `line`; false at the end of the input.
+// Stops reading at max_line_chars + 1 characters (`too_long`).
+bool read_line(std::streambuf& in, std::string& line, bool& too_long) {
+  line.clear();
+  too_long = false;
+  for (;;) {
+    const int c = in.sbumpc();
+    if (c == std::char_traits<char>::eof()) return !line.empty();
+    if (c == '\n') return true;
+    if (line.size() == max_line_chars) {
+      too_long = true;
+      return true;
+    }
+    line.push_back(static_cast<char>(c));
+  }
+}
+
+// A whole field as a double; `out_of_range` when it is a number beyond a
+// double (1e400), which from_chars reports apart from text that is no number.
+bool parse_double(std::string_view s, double& v, bool* out_of_range = nullptr) {
   if (!s.empty() && s.front() == '+') s.remove_prefix(1);
   const auto r = std::from_chars(s.data(), s.data() + s.size(), v);
+  if (out_of_range) *out_of_range = r.ec == std::errc::result_out_of_range && r.ptr == s.data() + s.size();
   return r.ec == std::errc() && r.ptr == s.data() + s.size();
 }
 
@@ -64,7 +89,7 @@ SnapshotInfo read_ascii(const fs::path& path, const SnapshotReadOptions& options
   info.path = path;
   info.format = SnapshotFormat::ascii;
   info.flavour = "ASCII columns";
-  std::ifstream in(path);
+  std::ifstream in(path, std::ios::binary);
   if (!in) throw twcore::InputError(cat(path.string(), ": cannot open for reading"));
 
   const double fl = options.units.length_kpc.value_or(1.0);
@@ -93,8 +118,13 @@ SnapshotInfo read_ascii(const fs::path& path, const SnapshotReadOptions& options
   ParticleSet chunk;
   chunk.reserve(std::min<std::size_t>(options.chunk_particles, 1 << 16));
   const std::string file = path.string();
-  while (std::getline(in, line)) {
+  bool too_long = false;
+  while (read_line(*in.rdbuf(), line, too_long)) {
     ++line_no;
+    if (too_long)
+      throw twcore::InputError(cat(file, ": line ", line_no, ": longer than ", max_line_chars,
+                                   " characters: expected columns x y z vx vy vz m [type]"));
+    if (!line.empty() && line.back() == '\r') line.pop_back();
     if (const auto hash = line.find('#'); hash != std::string::npos) line.resize(hash);
     const std::vector<std::string_view> fields = split_fields(line);
     if (fields.empty()) continue;
@@ -129,9 +159,11 @@ SnapshotInfo read_ascii(const fs::path& path, const SnapshotReadOptions& options
     for (std::size_t k = 0; k < fields.size(); ++k) {
       const int c = map[k];
       double value = 0.0;
-      if (!parse_double(fields[k], value))
+      bool out_of_range = false;
+      if (!parse_double(fields[k], value, &out_of_range))
         throw twcore::InputError(cat(file, ": line ", line_no, ": column ", column_names[c], ": '", fields[k],
-                                     "' is not a number"));
+                                     out_of_range ? "' is outside the range of a double (magnitudes 2.2e-308 to 1.8e308, or 0)"
+                                                  : "' is not a number"));
       if (!std::isfinite(value))
         throw twcore::InputError(cat(file, ": line ", line_no, ": column ", column_names[c],
                                      ": non-finite value ", fields[k], " (particle ", index,

@@ -23,6 +23,9 @@ namespace {
 
 constexpr int n_types = 6;
 constexpr std::uint64_t header_bytes = 256;
+// Largest NumFiles accepted: codes write at most a few thousand files per
+// snapshot; a larger claim is a damaged header.
+constexpr int max_files = 100000;
 
 std::uint32_t bswap32(std::uint32_t v) {
   return (v >> 24) | ((v >> 8) & 0xff00u) | ((v << 8) & 0xff0000u) | (v << 24);
@@ -101,6 +104,7 @@ T get(const unsigned char* p, bool swap) {
 
 struct Layout {
   bool format2 = false;
+  bool swap = false;  // the file's byte order is not the machine's
   std::vector<Block> blocks;
   Header header;
 
@@ -198,6 +202,15 @@ Layout scan(BinaryFile& file) {
       h.box = get<double>(raw.data() + 128, file.swap);
       h.hubble = get<double>(raw.data() + 152, file.swap);
       if (h.num_files < 1) h.num_files = 1;  // some IC writers leave it 0: one file
+      if (h.num_files > max_files)
+        throw twcore::InputError(cat(file.path().string(), ": block HEAD: NumFiles = ", h.num_files,
+                                     ": expected at most ", max_files));
+      for (const auto& [name_k, value] : {std::pair<const char*, double>{"Time", h.time},
+                                          {"Redshift", h.redshift},
+                                          {"HubbleParam", h.hubble}})
+        if (!std::isfinite(value))
+          throw twcore::InputError(
+              cat(file.path().string(), ": block HEAD: ", name_k, " = ", value, ": expected a finite number"));
       for (int t = 0; t < n_types; ++t)
         if (!std::isfinite(h.mass[t]) || h.mass[t] < 0.0)
           throw twcore::InputError(cat(file.path().string(), ": block HEAD: MassTable[", t, "] = ", h.mass[t],
@@ -206,6 +219,7 @@ Layout scan(BinaryFile& file) {
     pos += 8 + static_cast<std::uint64_t>(m);
     ++index;
   }
+  lay.swap = file.swap;
   return lay;
 }
 
@@ -245,12 +259,14 @@ SnapshotInfo read_gadget2(const fs::path& path, const SnapshotReadOptions& optio
   const Layout first = scan(first_file);
   const Header& h0 = first.header;
 
+  // The other files of a set, each checked as it is named: the list never
+  // outgrows the files there are. Only the layouts are kept; files are
+  // reopened one at a time to be read (a set may hold thousands).
   std::vector<fs::path> files{path};
   if (h0.num_files > 1) {
     const NumberedName nn = split_numbered_name(path);
     if (nn.index >= 0) {
       files.clear();
-      for (int k = 0; k < h0.num_files; ++k) files.push_back(nn.base.string() + "." + std::to_string(k));
     } else {
       bool complete = true;
       for (int t = 0; t < n_types; ++t)
@@ -260,17 +276,26 @@ SnapshotInfo read_gadget2(const fs::path& path, const SnapshotReadOptions& optio
             cat(path.string(), ": block HEAD: NumFiles = ", h0.num_files,
                 " but the name does not end in .<k>, so the other files cannot be found"));
     }
+    for (int k = 0; nn.index >= 0 && k < h0.num_files; ++k) {
+      files.push_back(nn.base.string() + "." + std::to_string(k));
+      std::error_code ec;
+      if (!fs::is_regular_file(files.back(), ec))
+        throw twcore::InputError(cat(files.back().string(), ": missing file ", k, " of the ", h0.num_files,
+                                     " of the snapshot (block HEAD NumFiles of ", path.string(), ")"));
+    }
   }
 
-  std::vector<std::unique_ptr<BinaryFile>> handles;
   std::vector<Layout> layouts;
   std::vector<std::uint64_t> sum(n_types, 0);
   for (const fs::path& file : files) {
-    auto bf = std::make_unique<BinaryFile>(file);
-    Layout lay = file == path ? first : scan(*bf);
-    if (file == path) bf->swap = first_file.swap;
+    Layout lay;
+    if (file == path) {
+      lay = first;
+    } else {
+      BinaryFile bf(file);
+      lay = scan(bf);
+    }
     for (int t = 0; t < n_types; ++t) sum[t] += static_cast<std::uint64_t>(lay.header.npart[t]);
-    handles.push_back(std::move(bf));
     layouts.push_back(std::move(lay));
   }
   const bool totals_given =
@@ -287,9 +312,9 @@ SnapshotInfo read_gadget2(const fs::path& path, const SnapshotReadOptions& optio
   const Scaling pos_s{options.units.length_kpc.value_or(gadget_length_kpc), -1.0, 1.0};
   const Scaling vel_s{options.units.velocity_kms.value_or(gadget_velocity_kms), 0.0, 0.5};
   const Scaling mass_s{options.units.mass_msun.value_or(gadget_mass_msun), -1.0, 0.0};
-  const double fp = scaling_factor(pos_s, options, h, a);
-  const double fv = scaling_factor(vel_s, options, h, a);
-  const double fm = scaling_factor(mass_s, options, h, a);
+  const double fp = scaling_factor(pos_s, options, h, a, path.string() + ": positions");
+  const double fv = scaling_factor(vel_s, options, h, a, path.string() + ": velocities");
+  const double fm = scaling_factor(mass_s, options, h, a, path.string() + ": masses");
 
   {
     // Precision of the first file's position block, for the flavour line.
@@ -327,7 +352,7 @@ SnapshotInfo read_gadget2(const fs::path& path, const SnapshotReadOptions& optio
   std::vector<FilePlan> plans;
   for (std::size_t k = 0; k < files.size(); ++k) {
     const Layout& lay = layouts[k];
-    const BinaryFile& bf = *handles[k];
+    const BinaryFile bf(files[k]);
     std::uint64_t n = 0, n_var = 0;
     for (int t = 0; t < n_types; ++t) {
       n += static_cast<std::uint64_t>(lay.header.npart[t]);
@@ -349,7 +374,8 @@ SnapshotInfo read_gadget2(const fs::path& path, const SnapshotReadOptions& optio
   ParticleSet chunk;
   for (std::size_t k = 0; k < files.size(); ++k) {
     const Header& hk = layouts[k].header;
-    const BinaryFile& bf = *handles[k];
+    BinaryFile bf(files[k]);
+    bf.swap = layouts[k].swap;
     const FilePlan& p = plans[k];
     const std::string fname = files[k].string();
     for (const int t : info.types) {
@@ -374,7 +400,7 @@ SnapshotInfo read_gadget2(const fs::path& path, const SnapshotReadOptions& optio
           read_values(bf, *p.mass, p.mass_b, mindex, m, raw, buf.data());
           store_masses(chunk, buf.data(), m, fm, fname, "block MASS", mindex);
         } else {
-          fill_masses(chunk, hk.mass[t] * fm, m, fname, cat("block HEAD MassTable[", t, "]"));
+          fill_masses(chunk, hk.mass[t], fm, m, fname, cat("block HEAD MassTable[", t, "]"));
         }
         std::fill(chunk.type.begin(), chunk.type.end(), static_cast<std::uint8_t>(t));
         (*sink)(chunk);

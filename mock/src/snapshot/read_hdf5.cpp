@@ -43,20 +43,33 @@ Handle open_file(const fs::path& path) {
   return f;
 }
 
-Handle open_group(hid_t file, const std::string& name) {
+// The group `name`, or an invalid handle when there is none; a link of that
+// name that is not a group (a dataset called Header) is an error.
+Handle open_group(hid_t file, const fs::path& path, const std::string& name) {
   if (!h5::link_exists(file, name)) return {};
-  return Handle(H5Gopen2(file, name.c_str(), H5P_DEFAULT), H5Gclose);
+  Handle g(H5Gopen2(file, name.c_str(), H5P_DEFAULT), H5Gclose);
+  h5::check_id(g.get(), cat(path.string(), ": ", name, ": not a group"));
+  return g;
 }
 
-FileUnits read_file_units(hid_t file) {
+// A unit attribute: absent, or a finite number > 0 (a code unit in cgs).
+std::optional<double> unit_attribute(hid_t g, const std::string& name, const std::string& where) {
+  const auto v = h5::attribute_double(g, name, where + "/" + name);
+  if (v && !(*v > 0.0))
+    throw twcore::InputError(cat(where, "/", name, " = ", *v, ": expected a unit in cgs > 0"));
+  return v;
+}
+
+FileUnits read_file_units(hid_t file, const fs::path& path) {
   FileUnits u;
   // Gadget-2/3, GIZMO and AREPO put the units in Header; Gadget-4 in Parameters.
   for (const char* group : {"Header", "Parameters", "Units"}) {
-    Handle g = open_group(file, group);
+    Handle g = open_group(file, path, group);
     if (!g.valid()) continue;
-    const auto l = h5::attribute_double(g.get(), "UnitLength_in_cm");
-    const auto m = h5::attribute_double(g.get(), "UnitMass_in_g");
-    const auto v = h5::attribute_double(g.get(), "UnitVelocity_in_cm_per_s");
+    const std::string where = cat(path.string(), ": ", group);
+    const auto l = unit_attribute(g.get(), "UnitLength_in_cm", where);
+    const auto m = unit_attribute(g.get(), "UnitMass_in_g", where);
+    const auto v = unit_attribute(g.get(), "UnitVelocity_in_cm_per_s", where);
     if (l || m || v) {
       u.length_cgs = l;
       u.mass_cgs = m;
@@ -66,15 +79,16 @@ FileUnits read_file_units(hid_t file) {
     }
   }
   // SWIFT: Units group, velocity = length / time.
-  Handle g = open_group(file, "Units");
+  Handle g = open_group(file, path, "Units");
   if (g.valid()) {
-    const auto l = h5::attribute_double(g.get(), "Unit length in cgs (U_L)");
-    const auto m = h5::attribute_double(g.get(), "Unit mass in cgs (U_M)");
-    const auto t = h5::attribute_double(g.get(), "Unit time in cgs (U_t)");
+    const std::string where = path.string() + ": Units";
+    const auto l = unit_attribute(g.get(), "Unit length in cgs (U_L)", where);
+    const auto m = unit_attribute(g.get(), "Unit mass in cgs (U_M)", where);
+    const auto t = unit_attribute(g.get(), "Unit time in cgs (U_t)", where);
     if (l || m || t) {
       u.length_cgs = l;
       u.mass_cgs = m;
-      if (l && t && *t > 0.0) u.velocity_cgs = *l / *t;
+      if (l && t) u.velocity_cgs = *l / *t;
       u.swift = true;
       u.where = "SWIFT Units group";
     }
@@ -84,31 +98,53 @@ FileUnits read_file_units(hid_t file) {
 
 std::string part_group(int t) { return "PartType" + std::to_string(t); }
 
+// Largest NumFilesPerSnapshot accepted: codes write at most a few thousand
+// files per snapshot; a larger claim is a damaged header.
+constexpr double max_files = 100000.0;
+
 Header read_header(hid_t file, const fs::path& path) {
   Header h;
-  Handle g = open_group(file, "Header");
+  const std::string where = path.string() + ": Header/";
+  Handle g = open_group(file, path, "Header");
   if (g.valid()) {
-    if (auto n = h5::attribute_counts(g.get(), "NumPart_ThisFile")) h.npart_this.assign(n->begin(), n->end());
-    if (auto n = h5::attribute_counts(g.get(), "NumPart_Total")) {
+    const hid_t gh = g.get();
+    if (auto n = h5::attribute_counts(gh, "NumPart_ThisFile", where + "NumPart_ThisFile"))
+      h.npart_this.assign(n->begin(), n->end());
+    if (auto n = h5::attribute_counts(gh, "NumPart_Total", where + "NumPart_Total")) {
       h.npart_total.assign(n->begin(), n->end());
-      if (auto hw = h5::attribute_counts(g.get(), "NumPart_Total_HighWord"))
-        for (std::size_t t = 0; t < std::min(hw->size(), h.npart_total.size()); ++t)
-          h.npart_total[t] += static_cast<std::uint64_t>((*hw)[t]) << 32;
+      if (auto hw = h5::attribute_counts(gh, "NumPart_Total_HighWord", where + "NumPart_Total_HighWord"))
+        for (std::size_t t = 0; t < std::min(hw->size(), h.npart_total.size()); ++t) {
+          if ((*hw)[t] >= (std::uint64_t{1} << 21))  // 2^53 particles in all
+            throw twcore::InputError(cat(where, "NumPart_Total_HighWord[", t, "] = ", (*hw)[t],
+                                         ": expected < 2^21 (more than 2^53 particles)"));
+          h.npart_total[t] += (*hw)[t] << 32;
+        }
     }
-    if (auto m = h5::attribute_doubles(g.get(), "MassTable")) h.mass_table = *m;
-    if (auto n = h5::attribute_double(g.get(), "NumFilesPerSnapshot")) h.num_files = static_cast<int>(*n);
-    if (auto v = h5::attribute_double(g.get(), "Time")) h.time = *v;
-    if (auto v = h5::attribute_double(g.get(), "Redshift")) h.redshift = *v;
-    if (auto v = h5::attribute_double(g.get(), "Scale-factor")) h.scale_factor = *v;
-    if (auto v = h5::attribute_double(g.get(), "HubbleParam")) h.hubble = *v;
+    if (auto m = h5::attribute_doubles(gh, "MassTable", where + "MassTable")) {
+      for (std::size_t t = 0; t < m->size(); ++t)
+        if (!std::isfinite((*m)[t]) || (*m)[t] < 0.0)
+          throw twcore::InputError(
+              cat(where, "MassTable[", t, "] = ", (*m)[t], ": expected a finite mass >= 0"));
+      h.mass_table = *m;
+    }
+    if (auto n = h5::attribute_double(gh, "NumFilesPerSnapshot", where + "NumFilesPerSnapshot")) {
+      if (!(*n >= 1.0 && *n <= max_files && *n == std::floor(*n)))
+        throw twcore::InputError(cat(where, "NumFilesPerSnapshot = ", *n, ": expected a whole number in [1, ",
+                                     max_files, "]"));
+      h.num_files = static_cast<int>(*n);
+    }
+    if (auto v = h5::attribute_double(gh, "Time", where + "Time")) h.time = *v;
+    if (auto v = h5::attribute_double(gh, "Redshift", where + "Redshift")) h.redshift = *v;
+    if (auto v = h5::attribute_double(gh, "Scale-factor", where + "Scale-factor")) h.scale_factor = *v;
+    if (auto v = h5::attribute_double(gh, "HubbleParam", where + "HubbleParam")) h.hubble = *v;
   }
   if (!h.hubble) {  // Gadget-4 keeps it with the run parameters
-    Handle p = open_group(file, "Parameters");
-    if (p.valid()) h.hubble = h5::attribute_double(p.get(), "HubbleParam");
+    Handle p = open_group(file, path, "Parameters");
+    if (p.valid()) h.hubble = h5::attribute_double(p.get(), "HubbleParam", path.string() + ": Parameters/HubbleParam");
   }
   if (!h.hubble) {  // SWIFT
-    Handle c = open_group(file, "Cosmology");
-    if (c.valid()) h.hubble = h5::attribute_double(c.get(), "h");
+    Handle c = open_group(file, path, "Cosmology");
+    if (c.valid()) h.hubble = h5::attribute_double(c.get(), "h", path.string() + ": Cosmology/h");
   }
   if (h.npart_this.empty()) {
     // No header counts: take them from the Coordinates datasets present.
@@ -116,13 +152,15 @@ Header read_header(hid_t file, const fs::path& path) {
       std::uint64_t n = 0;
       const std::string name = part_group(t) + "/Coordinates";
       if (h5::link_exists(file, part_group(t)) && h5::link_exists(file, name)) {
+        const std::string what = cat(path.string(), ": ", name);
         Handle d(H5Dopen2(file, name.c_str(), H5P_DEFAULT), H5Dclose);
-        Handle s(H5Dget_space(d.get()), H5Sclose);
-        hsize_t dims[2] = {0, 0};
-        if (d.valid() && s.valid() && H5Sget_simple_extent_ndims(s.get()) >= 1) {
-          H5Sget_simple_extent_dims(s.get(), dims, nullptr);
-          n = dims[0];
-        }
+        h5::check_id(d.get(), what + ": cannot open the dataset");
+        Handle sp(H5Dget_space(d.get()), H5Sclose);
+        h5::check_id(sp.get(), what + ": cannot read the dataspace");
+        const std::vector<hsize_t> dims = h5::extents(sp.get(), what);
+        if (dims.size() != 2 || dims[1] != 3)
+          throw twcore::InputError(cat(what, ": shape ", h5::shape_text(dims), ": expected (N, 3)"));
+        n = dims[0];
       }
       h.npart_this.push_back(n);
     }
@@ -134,10 +172,7 @@ Header read_header(hid_t file, const fs::path& path) {
     throw twcore::InputError(cat(path.string(), ": Header: NumPart_Total has ", h.npart_total.size(),
                                  " entries but NumPart_ThisFile has ", h.npart_this.size()));
   h.mass_table.resize(h.npart_this.size(), 0.0);
-  if (h.num_files < 1)
-    throw twcore::InputError(
-        cat(path.string(), ": Header/NumFilesPerSnapshot = ", h.num_files, ": expected >= 1"));
-  h.units = read_file_units(file);
+  h.units = read_file_units(file, path);
   if (h.units.swift)
     h.flavour = "HDF5 (SWIFT)";
   else if (h5::link_exists(file, "Config") || h5::link_exists(file, "Parameters"))
@@ -163,8 +198,12 @@ double internal_cgs(Quantity q) {
 // attributes (Gadget-4/AREPO "to_cgs", SWIFT "Conversion factor to CGS ..."),
 // then the file's units, then Gadget's defaults. dset < 0: no dataset
 // (masses from the mass table).
-Scaling resolve_scaling(hid_t dset, Quantity q, const FileUnits& fu, const SnapshotReadOptions& o,
-                        std::string* source) {
+// Exponents of h and a beyond this are not units but a damaged attribute
+// (SWIFT and Gadget-4 write small integers and halves: -3 ... 3).
+constexpr double max_scale_exponent = 10.0;
+
+Scaling resolve_scaling(hid_t dset, const std::string& what, Quantity q, const FileUnits& fu,
+                        const SnapshotReadOptions& o, std::string* source) {
   Scaling s;
   // Gadget convention: lengths kpc/h (comoving), masses 1e10 Msun/h,
   // velocities km/s times sqrt(a).
@@ -181,15 +220,21 @@ Scaling resolve_scaling(hid_t dset, Quantity q, const FileUnits& fu, const Snaps
       q == Quantity::length ? fu.length_cgs : (q == Quantity::velocity ? fu.velocity_cgs : fu.mass_cgs);
   std::optional<double> dset_cgs;
   if (dset >= 0) {
-    if (auto v = h5::attribute_double(dset, "to_cgs"); v && *v > 0.0) dset_cgs = v;
-    if (auto v =
-            h5::attribute_double(dset, "Conversion factor to CGS (not including cosmological corrections)");
-        v && *v > 0.0)
+    if (auto v = unit_attribute(dset, "to_cgs", what)) dset_cgs = v;
+    if (auto v = unit_attribute(dset, "Conversion factor to CGS (not including cosmological corrections)", what))
       dset_cgs = v;
-    if (auto v = h5::attribute_double(dset, "h_scaling")) s.h_exp = *v;
-    if (auto v = h5::attribute_double(dset, "h-scale exponent")) s.h_exp = *v;
-    if (auto v = h5::attribute_double(dset, "a_scaling")) s.a_exp = *v;
-    if (auto v = h5::attribute_double(dset, "a-scale exponent")) s.a_exp = *v;
+    const auto exponent = [&](const char* name, double& out) {
+      const auto v = h5::attribute_double(dset, name, what + "/" + name);
+      if (!v) return;
+      if (std::fabs(*v) > max_scale_exponent)
+        throw twcore::InputError(cat(what, "/", name, " = ", *v, ": expected an exponent in [-",
+                                     max_scale_exponent, ", ", max_scale_exponent, "]"));
+      out = *v;
+    };
+    exponent("h_scaling", s.h_exp);
+    exponent("h-scale exponent", s.h_exp);
+    exponent("a_scaling", s.a_exp);
+    exponent("a-scale exponent", s.a_exp);
   }
   const double gadget = q == Quantity::mass ? gadget_mass_msun : 1.0;
   if (override_value) {
@@ -198,7 +243,7 @@ Scaling resolve_scaling(hid_t dset, Quantity q, const FileUnits& fu, const Snaps
   } else if (dset_cgs) {
     s.to_internal = *dset_cgs / internal_cgs(q);
     if (source) *source = "dataset unit attributes";
-  } else if (file_cgs && *file_cgs > 0.0) {
+  } else if (file_cgs) {
     s.to_internal = *file_cgs / internal_cgs(q);
     if (source) *source = fu.where;
   } else {
@@ -215,27 +260,47 @@ struct TypeData {
   std::string units_source;
 };
 
+// Deflate, the filter HDF5 snapshots use, cannot compress by more than about
+// 1032:1 (RFC 1951: a match of 258 bytes costs at least 2 bits); a dataset
+// claiming more rows than that of its stored bytes is damaged or hostile.
+constexpr double max_compression_ratio = 1100.0;
+
 Handle open_dataset(hid_t file, const fs::path& path, const std::string& name, std::uint64_t n, int cols) {
   if (!h5::link_exists(file, name.substr(0, name.find('/'))) || !h5::link_exists(file, name))
     throw twcore::InputError(
         cat(path.string(), ": missing dataset ", name, " (the header lists ", n, " particles of that type)"));
+  const std::string what = cat(path.string(), ": ", name);
   Handle d(H5Dopen2(file, name.c_str(), H5P_DEFAULT), H5Dclose);
-  h5::check_id(d.get(), cat(path.string(), ": ", name, ": cannot open the dataset"));
+  h5::check_id(d.get(), what + ": cannot open the dataset");
   Handle space(H5Dget_space(d.get()), H5Sclose);
-  h5::check_id(space.get(), cat(path.string(), ": ", name, ": cannot read the dataspace"));
-  const int rank = H5Sget_simple_extent_ndims(space.get());
-  hsize_t dims[2] = {0, 0};
-  const bool shape_ok = (cols == 1 ? (rank == 1 || rank == 2) : rank == 2) &&
-                        H5Sget_simple_extent_dims(space.get(), dims, nullptr) >= 0 &&
-                        (rank == 1 || dims[1] == static_cast<hsize_t>(cols));
-  if (!shape_ok || dims[0] != n)
-    throw twcore::InputError(cat(path.string(), ": ", name, ": shape (", dims[0],
-                                 rank == 2 ? cat(", ", dims[1]) : "", ") : expected (", n,
+  h5::check_id(space.get(), what + ": cannot read the dataspace");
+  const std::vector<hsize_t> dims = h5::extents(space.get(), what);
+  const bool shape_ok = !dims.empty() && dims[0] == n &&
+                        (dims.size() == 1 ? cols == 1
+                                          : dims.size() == 2 && dims[1] == static_cast<hsize_t>(cols));
+  if (!shape_ok)
+    throw twcore::InputError(cat(what, ": shape ", h5::shape_text(dims), ": expected (", n,
                                  cols == 1 ? "" : cat(", ", cols), ") from the header"));
   Handle type(H5Dget_type(d.get()), H5Tclose);
+  h5::check_id(type.get(), what + ": cannot read the datatype");
   const H5T_class_t cls = H5Tget_class(type.get());
   if (cls != H5T_FLOAT && cls != H5T_INTEGER)
-    throw twcore::InputError(cat(path.string(), ": ", name, ": not a numeric dataset"));
+    throw twcore::InputError(cat(what, ": not a numeric dataset"));
+  // The rows the header claims must be in this file: no storage elsewhere,
+  // and (uncompressed) every byte allocated, so nothing is read as a fill
+  // value or allocated for data the file does not hold.
+  Handle dcpl(H5Dget_create_plist(d.get()), H5Pclose);
+  h5::check_id(dcpl.get(), what + ": cannot read the storage properties");
+  if (H5Pget_layout(dcpl.get()) == H5D_VIRTUAL || H5Pget_external_count(dcpl.get()) != 0)
+    throw twcore::InputError(
+        cat(what, ": data stored in other files (external or virtual dataset): expected the data in this file"));
+  const double claimed = static_cast<double>(n) * cols * static_cast<double>(H5Tget_size(type.get()));
+  const double stored = static_cast<double>(H5Dget_storage_size(d.get()));
+  const bool filtered = H5Pget_nfilters(dcpl.get()) > 0;
+  if (filtered ? claimed > max_compression_ratio * stored : claimed > stored)
+    throw twcore::InputError(cat(what, ": ", n, " rows need ", claimed, " bytes but the file stores ", stored,
+                                 filtered ? cat(" (compressed; more than ", max_compression_ratio, ":1)") : "",
+                                 ": truncated or damaged dataset"));
   return d;
 }
 
@@ -245,19 +310,32 @@ TypeData open_type(hid_t file, const fs::path& path, const Header& h, int t, con
   const std::string g = part_group(t);
   td.pos = open_dataset(file, path, g + "/Coordinates", n, 3);
   td.vel = open_dataset(file, path, g + "/Velocities", n, 3);
-  td.pos_s = resolve_scaling(td.pos.get(), Quantity::length, h.units, o, &td.units_source);
-  td.vel_s = resolve_scaling(td.vel.get(), Quantity::velocity, h.units, o, nullptr);
+  const std::string where = path.string() + ": " + g;
+  td.pos_s = resolve_scaling(td.pos.get(), where + "/Coordinates", Quantity::length, h.units, o, &td.units_source);
+  td.vel_s = resolve_scaling(td.vel.get(), where + "/Velocities", Quantity::velocity, h.units, o, nullptr);
   if (h5::link_exists(file, g + "/Masses")) {
     td.mass = open_dataset(file, path, g + "/Masses", n, 1);
-    td.mass_s = resolve_scaling(td.mass.get(), Quantity::mass, h.units, o, nullptr);
+    td.mass_s = resolve_scaling(td.mass.get(), where + "/Masses", Quantity::mass, h.units, o, nullptr);
   } else {
     if (!(h.mass_table[static_cast<std::size_t>(t)] > 0.0))
       throw twcore::InputError(cat(path.string(), ": missing dataset ", g, "/Masses and Header/MassTable[", t,
                                    "] = ", h.mass_table[static_cast<std::size_t>(t)],
                                    ": expected individual masses or a positive table mass"));
-    td.mass_s = resolve_scaling(-1, Quantity::mass, h.units, o, nullptr);
+    td.mass_s = resolve_scaling(-1, where, Quantity::mass, h.units, o, nullptr);
   }
   return td;
+}
+
+// The checked unit factors of one type's datasets.
+struct Factors {
+  double pos = 1.0, vel = 1.0, mass = 1.0;
+};
+Factors factors(const TypeData& td, const SnapshotReadOptions& o, double h, double a, const fs::path& file,
+                int t) {
+  const std::string g = cat(file.string(), ": ", part_group(t));
+  return {scaling_factor(td.pos_s, o, h, a, g + "/Coordinates"),
+          scaling_factor(td.vel_s, o, h, a, g + "/Velocities"),
+          scaling_factor(td.mass_s, o, h, a, td.mass.valid() ? g + "/Masses" : cat(g, " masses (Header/MassTable)"))};
 }
 
 void read_rows(hid_t dset, const fs::path& path, const std::string& name, hsize_t offset, hsize_t count,
@@ -282,8 +360,15 @@ std::vector<fs::path> file_list(const fs::path& path, const Header& h) {
   for (const char* ext : {".hdf5", ".h5"}) {
     const NumberedName nn = split_numbered_name(path, ext);
     if (nn.index < 0) continue;
+    // One at a time, each checked: the list never outgrows the files there are.
     std::vector<fs::path> files;
-    for (int k = 0; k < h.num_files; ++k) files.push_back(nn.base.string() + "." + std::to_string(k) + ext);
+    for (int k = 0; k < h.num_files; ++k) {
+      files.push_back(nn.base.string() + "." + std::to_string(k) + ext);
+      std::error_code ec;
+      if (!fs::is_regular_file(files.back(), ec))
+        throw twcore::InputError(cat(files.back().string(), ": missing file ", k, " of the ", h.num_files,
+                                     " of the snapshot (Header/NumFilesPerSnapshot of ", path.string(), ")"));
+    }
     return files;
   }
   if (h.npart_this == h.npart_total) return {path};
@@ -336,20 +421,27 @@ SnapshotInfo read_hdf5(const fs::path& path, const SnapshotReadOptions& options,
   info.npart = sum;
   info.types = select_types(path, sum, options.types);
 
-  // Mass table and reported factors from the first file holding the first type.
-  const Scaling table_s = resolve_scaling(-1, Quantity::mass, first.units, options, nullptr);
-  const double table_factor = scaling_factor(table_s, options, h, a);
+  // Mass table and reported factors from the first file holding the first
+  // type; every selected type's datasets in every file checked (shapes
+  // against the headers, bytes against the file) before anything is read.
+  const Scaling table_s = resolve_scaling(-1, path.string() + ": Header/MassTable", Quantity::mass,
+                                          first.units, options, nullptr);
+  const double table_factor = scaling_factor(table_s, options, h, a, path.string() + ": Header/MassTable");
   for (const double m : first.mass_table) info.mass_table_msun.push_back(m * table_factor);
+  bool reported = false;
   for (std::size_t k = 0; k < files.size(); ++k) {
-    const int t0 = info.types.front();
-    if (headers[k].npart_this[static_cast<std::size_t>(t0)] == 0) continue;
     Handle f = open_file(files[k]);
-    const TypeData td = open_type(f.get(), files[k], headers[k], t0, options);
-    info.length_to_kpc = scaling_factor(td.pos_s, options, h, a);
-    info.velocity_to_kms = scaling_factor(td.vel_s, options, h, a);
-    info.mass_to_msun = scaling_factor(td.mass_s, options, h, a);
-    info.units_source = td.units_source;
-    break;
+    for (const int t : info.types) {
+      if (headers[k].npart_this[static_cast<std::size_t>(t)] == 0) continue;
+      const TypeData td = open_type(f.get(), files[k], headers[k], t, options);
+      const Factors fac = factors(td, options, h, a, files[k], t);
+      if (reported) continue;
+      info.length_to_kpc = fac.pos;
+      info.velocity_to_kms = fac.vel;
+      info.mass_to_msun = fac.mass;
+      info.units_source = td.units_source;
+      reported = true;
+    }
   }
   if (sink == nullptr) return info;
 
@@ -364,26 +456,24 @@ SnapshotInfo read_hdf5(const fs::path& path, const SnapshotReadOptions& options,
       const std::uint64_t n = hk.npart_this[static_cast<std::size_t>(t)];
       if (n == 0) continue;
       const TypeData td = open_type(f.get(), file, hk, t, options);
-      const double fp = scaling_factor(td.pos_s, options, h, a);
-      const double fv = scaling_factor(td.vel_s, options, h, a);
-      const double fm = scaling_factor(td.mass_s, options, h, a);
       const std::string g = part_group(t);
+      const Factors fac = factors(td, options, h, a, file, t);
       for (std::uint64_t off = 0; off < n; off += chunk_n) {
         const std::size_t m = static_cast<std::size_t>(std::min<std::uint64_t>(chunk_n, n - off));
         buf3.resize(3 * m);
         chunk.resize(m);
         read_rows(td.pos.get(), file, g + "/Coordinates", off, m, 3, buf3.data());
-        store_vectors(chunk, Vector3Field::position, buf3.data(), m, fp, file.string(), g + "/Coordinates",
+        store_vectors(chunk, Vector3Field::position, buf3.data(), m, fac.pos, file.string(), g + "/Coordinates",
                       off);
         read_rows(td.vel.get(), file, g + "/Velocities", off, m, 3, buf3.data());
-        store_vectors(chunk, Vector3Field::velocity, buf3.data(), m, fv, file.string(), g + "/Velocities",
+        store_vectors(chunk, Vector3Field::velocity, buf3.data(), m, fac.vel, file.string(), g + "/Velocities",
                       off);
         if (td.mass.valid()) {
           buf1.resize(m);
           read_rows(td.mass.get(), file, g + "/Masses", off, m, 1, buf1.data());
-          store_masses(chunk, buf1.data(), m, fm, file.string(), g + "/Masses", off);
+          store_masses(chunk, buf1.data(), m, fac.mass, file.string(), g + "/Masses", off);
         } else {
-          fill_masses(chunk, hk.mass_table[static_cast<std::size_t>(t)] * fm, m, file.string(),
+          fill_masses(chunk, hk.mass_table[static_cast<std::size_t>(t)], fac.mass, m, file.string(),
                       cat("Header/MassTable[", t, "]"));
         }
         std::fill(chunk.type.begin(), chunk.type.end(), static_cast<std::uint8_t>(t));

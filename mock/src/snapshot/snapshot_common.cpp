@@ -11,10 +11,18 @@
 
 namespace mock::detail {
 
-double scaling_factor(const Scaling& s, const SnapshotReadOptions& options, double h, double a) {
+double scaling_factor(const Scaling& s, const SnapshotReadOptions& options, double h, double a,
+                      const std::string& what) {
   double f = s.to_internal;
   if (options.divide_by_h && s.h_exp != 0.0) f *= std::pow(h, s.h_exp);
   if (options.comoving_to_physical && s.a_exp != 0.0) f *= std::pow(a, s.a_exp);
+  // A factor of 0, a denormal or an overflow would turn every value into 0,
+  // inf or NaN: refused here rather than met as a NaN later.
+  if (!(std::isfinite(f) && f >= std::numeric_limits<double>::min()))
+    throw twcore::InputError(cat(what, ": unit factor ", f, " (code unit ", s.to_internal, " x h^", s.h_exp,
+                                 options.comoving_to_physical ? cat(" x a^", s.a_exp) : std::string(),
+                                 " with h = ", h, options.comoving_to_physical ? cat(", a = ", a) : std::string(),
+                                 "): expected a finite factor > 0"));
   return f;
 }
 
@@ -51,11 +59,19 @@ std::vector<int> select_types(const std::filesystem::path& file, const std::vect
 }
 
 namespace {
-float to_float_checked(double v, const std::string& file, const std::string& what, std::uint64_t index) {
-  // Values beyond float range would become infinities in float storage.
-  if (std::fabs(v) > static_cast<double>(std::numeric_limits<float>::max()))
-    throw twcore::InputError(cat(file, ": ", what, ": value ", v, " at index ", index,
-                                 " is out of float range after unit conversion"));
+// value (code units) * factor as a float. Values beyond float range would
+// become infinities; a non-zero value that the factor pushes below float's
+// smallest normal number would become 0 (every particle at the origin).
+float to_float_checked(double value, double factor, const std::string& file, const std::string& what,
+                       std::uint64_t index) {
+  const double v = value * factor;
+  if (!(std::fabs(v) <= static_cast<double>(std::numeric_limits<float>::max())))
+    throw twcore::InputError(cat(file, ": ", what, ": value ", value, " at index ", index, " times unit factor ",
+                                 factor, " is out of float range"));
+  if (value != 0.0 && std::fabs(v) < static_cast<double>(std::numeric_limits<float>::min()) &&
+      std::fabs(value) >= static_cast<double>(std::numeric_limits<float>::min()))
+    throw twcore::InputError(cat(file, ": ", what, ": value ", value, " at index ", index, " times unit factor ",
+                                 factor, " underflows float: check the unit attributes"));
   return static_cast<float>(v);
 }
 }  // namespace
@@ -73,9 +89,9 @@ void store_vectors(ParticleSet& chunk, Vector3Field field, const double* values,
         throw twcore::InputError(cat(file, ": ", what, ": non-finite value ", row[k], " at index ",
                                      first_index + i, " (component ", k, "): expected finite numbers"));
     }
-    a[offset + i] = to_float_checked(row[0] * factor, file, what, first_index + i);
-    b[offset + i] = to_float_checked(row[1] * factor, file, what, first_index + i);
-    c[offset + i] = to_float_checked(row[2] * factor, file, what, first_index + i);
+    a[offset + i] = to_float_checked(row[0], factor, file, what, first_index + i);
+    b[offset + i] = to_float_checked(row[1], factor, file, what, first_index + i);
+    c[offset + i] = to_float_checked(row[2], factor, file, what, first_index + i);
   }
 }
 
@@ -90,15 +106,15 @@ void store_masses(ParticleSet& chunk, const double* values, std::size_t n, doubl
     if (m < 0.0)
       throw twcore::InputError(cat(file, ": ", what, ": negative mass ", m, " at index ", first_index + i,
                                    ": masses must be >= 0"));
-    chunk.mass[offset + i] = to_float_checked(m * factor, file, what, first_index + i);
+    chunk.mass[offset + i] = to_float_checked(m, factor, file, what, first_index + i);
   }
 }
 
-void fill_masses(ParticleSet& chunk, double mass_msun, std::size_t n, const std::string& file,
+void fill_masses(ParticleSet& chunk, double table_mass, double factor, std::size_t n, const std::string& file,
                  const std::string& what) {
-  if (!std::isfinite(mass_msun) || mass_msun < 0.0)
-    throw twcore::InputError(cat(file, ": ", what, ": mass ", mass_msun, ": expected a finite mass >= 0"));
-  const float m = to_float_checked(mass_msun, file, what, 0);
+  if (!std::isfinite(table_mass) || table_mass < 0.0)
+    throw twcore::InputError(cat(file, ": ", what, ": mass ", table_mass, ": expected a finite mass >= 0"));
+  const float m = to_float_checked(table_mass, factor, file, what, 0);
   std::fill(chunk.mass.end() - static_cast<std::ptrdiff_t>(n), chunk.mass.end(), m);
 }
 

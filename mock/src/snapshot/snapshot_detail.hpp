@@ -36,7 +36,9 @@ struct Scaling {
   double h_exp = 0.0;
   double a_exp = 0.0;
 };
-double scaling_factor(const Scaling& s, const SnapshotReadOptions& options, double h, double a);
+// The factor, which must be finite and > 0 (InputError naming `what`).
+double scaling_factor(const Scaling& s, const SnapshotReadOptions& options, double h, double a,
+                      const std::string& what);
 
 // The selected types given per-type totals; InputError naming the file when
 // the selection is empty or an asked-for type has no particles.
@@ -52,8 +54,8 @@ void store_vectors(ParticleSet& chunk, Vector3Field field, const double* values,
 // Same for masses: non-finite or negative values are errors.
 void store_masses(ParticleSet& chunk, const double* values, std::size_t n, double factor,
                   const std::string& file, const std::string& what, std::uint64_t first_index);
-// A constant mass (from a mass table) for n particles.
-void fill_masses(ParticleSet& chunk, double mass_msun, std::size_t n, const std::string& file,
+// A constant mass (a mass table's, in code units, times factor) for n particles.
+void fill_masses(ParticleSet& chunk, double table_mass, double factor, std::size_t n, const std::string& file,
                  const std::string& what);
 
 // The reader entry points. With sink == nullptr only the header is read.

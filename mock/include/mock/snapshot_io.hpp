@@ -83,6 +83,12 @@ struct SnapshotInfo {
 // not exist, is not a regular file, or matches no format.
 SnapshotFormat detect_snapshot_format(const std::filesystem::path& path);
 
+// The files a snapshot path names (for identifying a run's inputs): the file
+// the readers open (after the suffixes they try), or, for a numbered name of
+// a multi-file set (base.<k>, base.<k>.hdf5, base.<k>.h5), every
+// base.0, base.1, ... that exists. InputError when the path names no file.
+std::vector<std::filesystem::path> snapshot_files(const std::filesystem::path& path);
+
 // Header only: counts, mass table, units and the selection, no particle data.
 SnapshotInfo read_snapshot_info(const std::filesystem::path& path, const SnapshotReadOptions& options = {});
 

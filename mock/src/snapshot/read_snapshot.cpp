@@ -164,6 +164,23 @@ SnapshotInfo stream_snapshot(const fs::path& path, const SnapshotReadOptions& op
   return dispatch(path, options, &sink);
 }
 
+std::vector<fs::path> snapshot_files(const fs::path& path) {
+  const fs::path first = resolve_path(path);
+  for (const char* ext : {"", ".hdf5", ".h5"}) {
+    const detail::NumberedName nn = detail::split_numbered_name(first, ext);
+    if (nn.index < 0) continue;
+    std::vector<fs::path> files;
+    std::error_code ec;
+    for (int k = 0; k < 100000; ++k) {  // the readers' limit on files per snapshot
+      const fs::path f = nn.base.string() + "." + std::to_string(k) + ext;
+      if (!fs::is_regular_file(f, ec)) break;
+      files.push_back(f);
+    }
+    if (!files.empty()) return files;
+  }
+  return {first};
+}
+
 ParticleSet read_snapshot(const fs::path& path, const SnapshotReadOptions& options, SnapshotInfo* info) {
   ParticleSet all;
   const ParticleChunkSink sink = [&](const ParticleSet& chunk) {

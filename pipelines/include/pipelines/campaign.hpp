@@ -54,10 +54,19 @@ class TaskExecutor {
   // timing) is the stored one. Returns the state to store with the run and
   // hand to the MPI ranks. The default keeps no state.
   virtual std::string prepare(const CampaignPlan& /*plan*/, const std::string& stored) { return stored; }
+  // Called before the output directory is touched: checks what the plan's
+  // groups will read and build (snapshot headers, grids), so that a bad
+  // input is refused before anything is written. The default checks nothing.
+  virtual void check(const CampaignPlan& /*plan*/) {}
   virtual std::vector<std::string> slit_columns() const = 0;
   virtual std::vector<std::string> profile_columns() const = 0;
 };
 using ExecutorFactory = std::function<std::unique_ptr<TaskExecutor>()>;
+
+// The most threads a run uses: 4 per hardware thread (at least 4, at most
+// 1024). More only divide the same cores, each with its own projection
+// buffers, and 1e5 overflowed libgomp's stack.
+int max_thread_count();
 
 struct RunOptions {
   std::filesystem::path out_dir;

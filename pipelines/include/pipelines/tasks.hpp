@@ -41,8 +41,13 @@ struct CampaignPlan {
 };
 
 // Expands and validates every task (the libraries' validate() with the key
-// paths). Throws ConfigError naming the task's parameters on a bad combination.
+// paths). Throws ConfigError naming the task's parameters on a bad
+// combination, and (check_campaign_memory) when the campaign's output rows
+// would need more memory than the machine has available.
 CampaignPlan plan_campaign(const CampaignConfig& config);
+// ConfigError with the estimate when the plan's rows (held until the outputs
+// are written) would need more than available_bytes.
+void check_campaign_memory(const CampaignPlan& plan, double available_bytes);
 
 // 64-bit FNV-1a, and SplitMix64's finaliser (Steele et al. 2014) to mix it.
 std::uint64_t fnv1a64(const std::string& text, std::uint64_t h = 1469598103934665603ULL);

@@ -17,6 +17,7 @@
 
 #include "pipelines/mpi_session.hpp"
 #include "pipelines/progress.hpp"
+#include "run_directory.hpp"
 #include "runner_detail.hpp"
 #include "twcore/error.hpp"
 
@@ -87,7 +88,7 @@ void worker(const CampaignPlan& plan, const ExecutorFactory& factory, const std:
     mpi_check(MPI_Recv(&group, 1, MPI_LONG_LONG, 0, tag_work, MPI_COMM_WORLD, &status), "MPI_Recv");
     if (group < 0) return;
     try {
-      send_text(serialize_group(run_group_rows(plan, *executor, static_cast<std::size_t>(group))), 0,
+      send_text(serialize_group(run_group_named(plan, *executor, static_cast<std::size_t>(group))), 0,
                 tag_result);
     } catch (const std::exception& e) {
       send_text(e.what(), 0, tag_error);
@@ -116,18 +117,17 @@ RunSummary run_campaign_mpi(const CampaignPlan& plan, const ExecutorFactory& fac
   context.n_threads = 1;
   // Errors on rank 0 must still release the workers, or they wait forever.
   std::string error;
-  std::vector<std::optional<GroupRows>> done(plan.groups.size());
-  std::unique_ptr<Journal> journal;
+  OpenRun run;
+  run.done.resize(plan.groups.size());
+  std::vector<std::optional<GroupRows>>& done = run.done;
   std::deque<std::size_t> pending;
   std::string state;  // FFTW wisdom, for the workers
   try {
-    std::filesystem::create_directories(options.out_dir);
-    journal = std::make_unique<Journal>(options.out_dir, plan.config_hash, options.resume);
-    for (const auto& r : journal->recovered())
-      if (r.group < done.size()) done[r.group] = r;
     const auto probe = factory();
     context.slit_columns = probe->slit_columns();
     context.profile_columns = probe->profile_columns();
+    probe->check(plan);  // a bad input is refused before the output directory is touched
+    run = open_run(plan, options, *probe);
     state = probe->prepare(plan, stored_run_state(options));
     store_run_state(options, state);
   } catch (const std::exception& e) {
@@ -164,7 +164,7 @@ RunSummary run_campaign_mpi(const CampaignPlan& plan, const ExecutorFactory& fac
             group = pending.front();
             pending.pop_front();
           }
-          GroupRows rows = run_group_rows(plan, *executor, group);
+          GroupRows rows = run_group_named(plan, *executor, group);
           const std::lock_guard<std::mutex> lock(mutex);
           local_rows.push_back(std::move(rows));
         }
@@ -179,7 +179,7 @@ RunSummary run_campaign_mpi(const CampaignPlan& plan, const ExecutorFactory& fac
   auto take_result = [&](GroupRows&& rows) {
     if (!error.empty()) return;
     try {
-      journal->append(rows);
+      run.journal->append(rows);
       n_done += plan.groups[rows.group].size();
       done[rows.group] = std::move(rows);
       progress.update(n_done);
@@ -263,13 +263,25 @@ RunSummary run_campaign_mpi(const CampaignPlan& plan, const ExecutorFactory& fac
   }
   if (local.joinable()) local.join();  // done: its queue is empty
   mpi_check(MPI_Barrier(MPI_COMM_WORLD), "MPI_Barrier");
-  if (!error.empty()) throw twcore::Error(error);
+  // As the serial runner: nothing half-made is left, the journal is kept
+  // only when a --resume can use it.
+  const auto abandon = [&] { return run.dir ? run.dir->abandon(tasks_in(plan, done), plan.tasks.size()) : ""; };
+  if (!error.empty()) {
+    const std::string note = abandon();
+    throw twcore::Error(error + (note.empty() ? "" : "; " + note));
+  }
   if (tasks_in(plan, done) < plan.tasks.size()) {
     summary.stopped = true;
     return summary;
   }
   progress.finish();
-  write_outputs(plan, done, options, context, summary);
+  try {
+    run.dir->commit(write_outputs(plan, done, options, context, summary));
+  } catch (...) {
+    const std::string note = abandon();
+    if (note.empty()) throw;
+    rethrow_annotated("", "; " + note);
+  }
   return summary;
 }
 

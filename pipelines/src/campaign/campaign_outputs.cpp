@@ -199,8 +199,9 @@ std::size_t tasks_in(const CampaignPlan& plan, const std::vector<std::optional<G
   return n;
 }
 
-void write_outputs(const CampaignPlan& plan, const std::vector<std::optional<GroupRows>>& done,
-                   const RunOptions& options, const OutputContext& context, RunSummary& summary) {
+std::vector<std::string> write_outputs(const CampaignPlan& plan, const std::vector<std::optional<GroupRows>>& done,
+                                       const RunOptions& options, const OutputContext& context,
+                                       RunSummary& summary) {
   const auto& dir = options.out_dir;
   auto table = [&](std::vector<std::string> columns, auto member) {
     twcore::CsvTable t(std::move(columns));
@@ -272,6 +273,8 @@ void write_outputs(const CampaignPlan& plan, const std::vector<std::optional<Gro
   for (const char c : cfg) j += c == '\n' ? std::string("\n  ") : std::string(1, c);
   j += "\n}\n";
   twcore::write_text_atomically(dir / "manifest.json", j);
+  outputs.push_back("manifest.json");
+  return outputs;
 }
 
 }  // namespace detail

@@ -6,13 +6,20 @@
 #include <algorithm>
 #include <exception>
 #include <mutex>
+#include <thread>
 
 #include "pipelines/mpi_session.hpp"
 #include "pipelines/progress.hpp"
+#include "run_directory.hpp"
 #include "runner_detail.hpp"
 #include "twcore/error.hpp"
 
 namespace pipelines {
+
+int max_thread_count() {
+  const auto hw = static_cast<int>(std::thread::hardware_concurrency());
+  return std::clamp(4 * hw, 4, 1024);
+}
 
 RunSummary run_campaign(const CampaignPlan& plan, const ExecutorFactory& factory, const RunOptions& options) {
 #ifdef TWMOCK_WITH_MPI
@@ -24,18 +31,22 @@ RunSummary run_campaign(const CampaignPlan& plan, const ExecutorFactory& factory
   context.start_time = detail::utc_now_iso8601();
   context.start = std::chrono::steady_clock::now();
 
-  std::filesystem::create_directories(options.out_dir);
-  Journal journal(options.out_dir, plan.config_hash, options.resume);
-  std::vector<std::optional<GroupRows>> done(plan.groups.size());
-  for (const auto& r : journal.recovered())
-    if (r.group < done.size()) done[r.group] = r;
+  std::unique_ptr<TaskExecutor> probe = factory();  // columns, and the executor of the serial path
+  context.slit_columns = probe->slit_columns();
+  context.profile_columns = probe->profile_columns();
+  probe->check(plan);  // a bad input is refused before the output directory is touched
+  detail::OpenRun run = detail::open_run(plan, options, *probe);
+  Journal& journal = *run.journal;
+  std::vector<std::optional<GroupRows>>& done = run.done;
   summary.n_recovered = detail::tasks_in(plan, done);
 
   std::vector<std::size_t> pending;
   for (std::size_t g = 0; g < done.size(); ++g)
     if (!done[g]) pending.push_back(g);
 
-  const int max_threads = options.threads > 0 ? options.threads : omp_get_max_threads();
+  // OMP_NUM_THREADS is bounded as --threads is.
+  const int max_threads =
+      std::min(options.threads > 0 ? options.threads : omp_get_max_threads(), max_thread_count());
   context.n_threads = max_threads;
   // Threads over groups when there are enough of them; otherwise one group
   // at a time, each stage using the threads itself.
@@ -49,13 +60,6 @@ RunSummary run_campaign(const CampaignPlan& plan, const ExecutorFactory& factory
   bool stop = false;
   std::exception_ptr error;
   std::mutex mutex;
-  std::unique_ptr<TaskExecutor> probe = factory();  // columns, and the executor of the serial path
-  context.slit_columns = probe->slit_columns();
-  context.profile_columns = probe->profile_columns();
-  // Plans every FFT before any group runs (and before a thread starts), from
-  // the run's stored wisdom on resume, and stores it for a later --resume.
-  if (!pending.empty())
-    detail::store_run_state(options, probe->prepare(plan, detail::stored_run_state(options)));
 
   auto finish_group = [&](GroupRows&& rows) {
     std::lock_guard<std::mutex> lock(mutex);
@@ -67,49 +71,61 @@ RunSummary run_campaign(const CampaignPlan& plan, const ExecutorFactory& factory
     if (options.stop_after_groups && ++n_journaled >= *options.stop_after_groups) stop = true;
   };
 
-  if (outer == 1) {
-    omp_set_num_threads(max_threads);
-    for (const std::size_t g : pending) {
-      if (stop) break;
-      finish_group(detail::run_group_rows(plan, *probe, g));
-    }
-  } else {
-    const int saved_levels = omp_get_max_active_levels();
-    omp_set_max_active_levels(1);  // stages run serially inside each thread
-#pragma omp parallel num_threads(outer)
-    {
-      std::unique_ptr<TaskExecutor> executor;
-      try {
-        executor = factory();
-      } catch (...) {
-        std::lock_guard<std::mutex> lock(mutex);
-        if (!error) error = std::current_exception();
+  try {
+    // Plans every FFT before any group runs (and before a thread starts),
+    // from the run's stored wisdom on resume, and stores it for a later --resume.
+    if (!pending.empty())
+      detail::store_run_state(options, probe->prepare(plan, detail::stored_run_state(options)));
+    if (outer == 1) {
+      omp_set_num_threads(max_threads);
+      for (const std::size_t g : pending) {
+        if (stop) break;
+        finish_group(detail::run_group_named(plan, *probe, g));
       }
-#pragma omp for schedule(dynamic, 1)
-      for (std::size_t k = 0; k < pending.size(); ++k) {
-        bool skip = false;
-        {
-          std::lock_guard<std::mutex> lock(mutex);
-          skip = error != nullptr || stop || !executor;
-        }
-        if (skip) continue;
+    } else {
+      const int saved_levels = omp_get_max_active_levels();
+      omp_set_max_active_levels(1);  // stages run serially inside each thread
+#pragma omp parallel num_threads(outer)
+      {
+        std::unique_ptr<TaskExecutor> executor;
         try {
-          finish_group(detail::run_group_rows(plan, *executor, pending[k]));
+          executor = factory();
         } catch (...) {
           std::lock_guard<std::mutex> lock(mutex);
           if (!error) error = std::current_exception();
         }
+#pragma omp for schedule(dynamic, 1)
+        for (std::size_t k = 0; k < pending.size(); ++k) {
+          bool skip = false;
+          {
+            std::lock_guard<std::mutex> lock(mutex);
+            skip = error != nullptr || stop || !executor;
+          }
+          if (skip) continue;
+          try {
+            finish_group(detail::run_group_named(plan, *executor, pending[k]));
+          } catch (...) {
+            std::lock_guard<std::mutex> lock(mutex);
+            if (!error) error = std::current_exception();
+          }
+        }
       }
+      omp_set_max_active_levels(saved_levels);
     }
-    omp_set_max_active_levels(saved_levels);
+    if (error) std::rethrow_exception(error);
+    if (stop && detail::tasks_in(plan, done) < plan.tasks.size()) {
+      summary.stopped = true;
+      return summary;
+    }
+    progress.finish();
+    run.dir->commit(detail::write_outputs(plan, done, options, context, summary));
+  } catch (...) {
+    // Nothing half-made is left: the journal is kept only when it holds
+    // groups a --resume can use, and the message says so.
+    const std::string note = run.dir->abandon(detail::tasks_in(plan, done), plan.tasks.size());
+    if (note.empty()) throw;
+    detail::rethrow_annotated("", "; " + note);
   }
-  if (error) std::rethrow_exception(error);
-  if (stop && detail::tasks_in(plan, done) < plan.tasks.size()) {
-    summary.stopped = true;
-    return summary;
-  }
-  progress.finish();
-  detail::write_outputs(plan, done, options, context, summary);
   return summary;
 }
 

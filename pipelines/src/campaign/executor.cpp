@@ -62,6 +62,11 @@ class ParticleCache {
     return entry->particles;
   }
 
+  // A source's header (before anything is written): the reader's checks.
+  static void check(const RunConfig& c) {
+    if (!c.uses_model()) mock::read_snapshot_info(c.snapshot.path, read_options(c));
+  }
+
  private:
   struct Entry {
     std::string key;
@@ -110,8 +115,7 @@ class ParticleCache {
     permute(p.type);
   }
 
-  static mock::ParticleSet load(const RunConfig& c) {
-    if (c.uses_model()) return mock::GalaxyModel(c.model).sample();  // already in the disk frame
+  static mock::SnapshotReadOptions read_options(const RunConfig& c) {
     mock::SnapshotReadOptions read;
     read.format = mock::parse_snapshot_format(c.snapshot.format);
     read.types = c.snapshot.types;
@@ -119,7 +123,22 @@ class ParticleCache {
     read.units.velocity_kms = c.snapshot.units_velocity_kms;
     read.units.mass_msun = c.snapshot.units_mass_msun;
     read.divide_by_h = c.snapshot.divide_by_h;
-    mock::ParticleSet p = mock::read_snapshot(c.snapshot.path, read);
+    return read;
+  }
+
+  static mock::ParticleSet load(const RunConfig& c) {
+    if (c.uses_model()) return mock::GalaxyModel(c.model).sample();  // already in the disk frame
+    mock::ParticleSet p = mock::read_snapshot(c.snapshot.path, read_options(c));
+    try {
+      to_frame(p, c);
+    } catch (const twcore::Error& e) {
+      // The centring and bar steps know no file: name it here.
+      throw twcore::InputError(c.snapshot.path + ": " + e.what());
+    }
+    return p;
+  }
+
+  static void to_frame(mock::ParticleSet& p, const RunConfig& c) {
     if (c.snapshot.centre && c.snapshot.align_bar) {
       mock::to_disk_frame(p);
     } else if (c.snapshot.centre) {
@@ -130,7 +149,6 @@ class ParticleCache {
       const mock::A2Annulus peak = mock::a2_maximum(p, 10.0, 20);
       mock::align_bar(p, peak.n > 0 ? peak.r_outer_kpc : 5.0);
     }
-    return p;
   }
 
   std::mutex mutex_;
@@ -194,6 +212,19 @@ class PipelineExecutor : public TaskExecutor {
   // Plans every map FFT of the campaign now, from `stored` wisdom if given:
   // one zero-flux convolution per distinct fine grid and seeing (the plans
   // depend on shapes only), then FFTW's wisdom for the other processes.
+  // Every snapshot's header and every group's fine grid, before the output
+  // directory is touched.
+  void check(const CampaignPlan& plan) override {
+    std::set<std::string> sources;
+    for (const TaskGroup& g : plan.groups) {
+      const RunConfig& c = plan.tasks[g.first].config;
+      if (sources.insert(c.snapshot.path).second) ParticleCache::check(c);
+      std::vector<mock::PsfOptions> psfs;
+      for (std::size_t k = g.first; k < g.last; ++k) psfs.push_back(plan.tasks[k].config.observation.psf);
+      mock::make_fine_grid(c.observation, psfs);
+    }
+  }
+
   std::string prepare(const CampaignPlan& plan, const std::string& stored) override {
     if (!settings_.measure_fft) return {};  // FFTW_ESTIMATE plans are the same in every process
     if (!stored.empty()) mock::PsfConvolver::import_wisdom(stored);

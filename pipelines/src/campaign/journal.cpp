@@ -1,20 +1,26 @@
 #include "pipelines/journal.hpp"
 
 #include <fcntl.h>
+#include <sys/stat.h>
 #include <unistd.h>
 
 #include <cerrno>
+#include <charconv>
+#include <cmath>
+#include <cstdio>
 #include <cstring>
-#include <fstream>
 #include <sstream>
+#include <string_view>
 
 #include "pipelines/config_value.hpp"
+#include "pipelines/tasks.hpp"
 #include "twcore/error.hpp"
 
 namespace pipelines {
 namespace {
 
-const std::string magic = "twmock-journal 1";
+// Version 2: inputs in the header, a checksum on every end line.
+const std::string magic = "twmock-journal 2";
 
 // Cells are tab-separated; backslash, tab and newline are escaped.
 std::string escape(const std::string& s) {
@@ -74,11 +80,84 @@ void write_all(int fd, const std::string& text, const std::filesystem::path& pat
     throw twcore::InputError(path.string() + ": cannot fsync the journal: " + std::strerror(errno));
 }
 
-std::string header(std::uint64_t hash) {
+// A whole unsigned number, or false (a damaged line, never an exception).
+bool parse_count(std::string_view s, std::uint64_t& v) {
+  const auto r = std::from_chars(s.data(), s.data() + s.size(), v);
+  return !s.empty() && r.ec == std::errc() && r.ptr == s.data() + s.size();
+}
+
+std::string hex64(std::uint64_t v) {
+  char buf[17];
+  std::snprintf(buf, sizeof buf, "%016llx", static_cast<unsigned long long>(v));
+  return buf;
+}
+
+std::string header(std::uint64_t hash, const std::vector<JournalInput>& inputs) {
   std::string h = magic;
   h.append(" ").append(std::to_string(hash)).push_back('\n');
+  h.append("inputs ").append(std::to_string(inputs.size())).push_back('\n');
+  for (const auto& in : inputs) h.append("input\t").append(join_cells({in.name, in.fingerprint})).push_back('\n');
   return h;
 }
+
+// Opens the journal without following a symbolic link, and only if it is a
+// regular file (a planted link or a FIFO would write or read elsewhere).
+int open_journal(const std::filesystem::path& path, int flags) {
+  const int fd = ::open(path.c_str(), flags | O_NOFOLLOW | O_CLOEXEC, 0644);
+  if (fd < 0) {
+    if (errno == ELOOP)
+      throw twcore::InputError(path.string() +
+                               ": is a symbolic link: refusing to follow it (twmock writes only inside --out)");
+    throw twcore::InputError(path.string() + ": cannot open the journal: " + std::strerror(errno));
+  }
+  struct stat st {};
+  if (::fstat(fd, &st) != 0 || !S_ISREG(st.st_mode)) {
+    ::close(fd);
+    throw twcore::InputError(path.string() + ": not a regular file: expected twmock's journal");
+  }
+  return fd;
+}
+
+// Lines of a file descriptor; each at most max_line bytes (a row is a few kB).
+class LineReader {
+ public:
+  explicit LineReader(int fd) : fd_(fd) {}
+  // false at the end; `complete` false for a last line without its newline.
+  bool next(std::string& line, bool& complete) {
+    line.clear();
+    for (;;) {
+      if (pos_ == end_) {
+        const ssize_t n = ::read(fd_, buf_, sizeof buf_);
+        if (n < 0 && errno == EINTR) continue;
+        if (n <= 0) {
+          complete = false;
+          return !line.empty();
+        }
+        pos_ = 0;
+        end_ = static_cast<std::size_t>(n);
+      }
+      const char* nl = static_cast<const char*>(std::memchr(buf_ + pos_, '\n', end_ - pos_));
+      const std::size_t take = nl ? static_cast<std::size_t>(nl - (buf_ + pos_)) : end_ - pos_;
+      if (line.size() + take > max_line) {
+        complete = false;
+        return true;  // a damaged line: the caller stops here
+      }
+      line.append(buf_ + pos_, take);
+      pos_ += take;
+      if (nl) {
+        ++pos_;
+        complete = true;
+        return true;
+      }
+    }
+  }
+
+ private:
+  static constexpr std::size_t max_line = std::size_t{64} << 20;
+  int fd_;
+  char buf_[1 << 16];
+  std::size_t pos_ = 0, end_ = 0;
+};
 
 }  // namespace
 
@@ -93,18 +172,31 @@ std::string serialize_group(const GroupRows& rows) {
   for (const auto& r : rows.profiles) line("P", r);
   for (const auto& r : rows.pa_scan) line("A", r);
   for (const auto& [stage, seconds] : rows.stage_seconds) line("T", {stage, format_number(seconds)});
-  s.append("end ").append(std::to_string(rows.group)).push_back('\n');
+  // The checksum covers the entry's text, so a row removed or edited is seen.
+  const std::uint64_t sum = fnv1a64(s);
+  s.append("end ").append(std::to_string(rows.group)).append(" ").append(hex64(sum)).push_back('\n');
   return s;
 }
 
 bool deserialize_group(const std::string& text, GroupRows& rows) {
-  std::istringstream in(text);
+  const std::size_t end_at = text.rfind("end ", text.size() >= 2 ? text.size() - 2 : 0);
+  if (end_at == std::string::npos || (end_at > 0 && text[end_at - 1] != '\n') || text.back() != '\n')
+    return false;
+  const std::string body = text.substr(0, end_at);
+  const std::string end_line = text.substr(end_at + 4, text.size() - end_at - 5);
+  const std::size_t space = end_line.find(' ');
+  std::uint64_t end_group = 0;
+  if (space == std::string::npos || !parse_count(end_line.substr(0, space), end_group) ||
+      end_line.substr(space + 1) != hex64(fnv1a64(body)))
+    return false;
+  std::istringstream in(body);
   std::string line;
   if (!std::getline(in, line) || line.compare(0, 6, "group ") != 0) return false;
   rows = GroupRows{};
-  rows.group = std::stoull(line.substr(6));
+  std::uint64_t group = 0;
+  if (!parse_count(std::string_view(line).substr(6), group) || group != end_group) return false;
+  rows.group = static_cast<std::size_t>(group);
   while (std::getline(in, line)) {
-    if (line.compare(0, 4, "end ") == 0) return std::stoull(line.substr(4)) == rows.group;
     if (line.size() < 2 || line[1] != '\t') return false;
     std::vector<std::string> cells = split_cells(line.substr(2));
     switch (line[0]) {
@@ -120,55 +212,112 @@ bool deserialize_group(const std::string& text, GroupRows& rows) {
       case 'A':
         rows.pa_scan.push_back(std::move(cells));
         break;
-      case 'T':
+      case 'T': {
         if (cells.size() != 2) return false;
-        rows.stage_seconds[cells[0]] = std::strtod(cells[1].c_str(), nullptr);
+        char* stop = nullptr;
+        const double seconds = std::strtod(cells[1].c_str(), &stop);
+        if (stop == cells[1].c_str() || *stop != '\0' || !std::isfinite(seconds)) return false;
+        rows.stage_seconds[cells[0]] = seconds;
         break;
+      }
       default:
         return false;
     }
   }
-  return false;  // no end line: cut short
+  return true;
 }
 
-Journal::Journal(const std::filesystem::path& dir, std::uint64_t config_hash, bool resume)
+Journal::Journal(const std::filesystem::path& dir, std::uint64_t config_hash, bool resume,
+                 const std::vector<JournalInput>& inputs, const Validator& validate)
     : path_(path_in(dir)) {
-  std::uintmax_t keep = 0;  // bytes of complete entries
-  bool have_header = false;
-  if (resume && std::filesystem::exists(path_)) {
-    std::ifstream in(path_, std::ios::binary);
+  std::uintmax_t keep = 0;  // bytes of the header and the sound entries
+  const std::string expected = header(config_hash, inputs);
+  if (resume) {
+    std::error_code ec;
+    if (!std::filesystem::exists(std::filesystem::symlink_status(path_, ec)))
+      throw twcore::ConfigError(dir.string() + ": --resume: no .twmock-journal here, so this is not an "
+                                               "interrupted twmock run: run without --resume");
+    const int fd = open_journal(path_, O_RDONLY);
+    LineReader reader(fd);
     std::string line;
-    if (std::getline(in, line) && !in.eof()) {
-      const std::string expected = header(config_hash);  // with its newline
-      if (line.size() + 1 != expected.size() || expected.compare(0, line.size(), line) != 0)
-        throw twcore::ConfigError(path_.string() +
-                                  ": --resume: this output directory was written by a run with a different "
-                                  "config (or twmock version); run without --resume to start over");
-      have_header = true;
-      keep = line.size() + 1;
-      std::string entry;
-      std::uintmax_t entry_bytes = 0;
-      while (std::getline(in, line)) {
-        if (in.eof()) break;  // no newline: a partial line
-        entry.append(line).push_back('\n');
-        entry_bytes += line.size() + 1;
-        if (line.compare(0, 4, "end ") == 0) {
-          GroupRows rows;
-          if (!deserialize_group(entry, rows)) break;
-          recovered_.push_back(std::move(rows));
-          keep += entry_bytes;
-          entry.clear();
-          entry_bytes = 0;
-        }
+    bool complete = false;
+    std::string head;
+    // The header: magic and config hash, then the inputs.
+    std::size_t header_lines = 2 + inputs.size();
+    std::vector<std::string> lines;
+    while (lines.size() < 2 && reader.next(line, complete) && complete) lines.push_back(line);
+    if (lines.empty() || lines[0] + "\n" != expected.substr(0, expected.find('\n') + 1)) {
+      ::close(fd);
+      throw twcore::ConfigError(path_.string() +
+                                ": --resume: this output directory was written by a run with a different "
+                                "config (or twmock version); run without --resume to start over");
+    }
+    std::uint64_t n_inputs = 0;
+    if (lines.size() < 2 || lines[1].compare(0, 7, "inputs ") != 0 ||
+        !parse_count(std::string_view(lines[1]).substr(7), n_inputs) || n_inputs > 100000) {
+      ::close(fd);
+      throw twcore::ConfigError(path_.string() + ": --resume: the journal's header is damaged; run without "
+                                                 "--resume to start over");
+    }
+    header_lines = 2 + static_cast<std::size_t>(n_inputs);
+    std::map<std::string, std::string> had;
+    for (std::size_t k = 2; k < header_lines; ++k) {
+      if (!reader.next(line, complete) || !complete || line.compare(0, 6, "input\t") != 0) {
+        ::close(fd);
+        throw twcore::ConfigError(path_.string() + ": --resume: the journal's header is damaged; run without "
+                                                   "--resume to start over");
+      }
+      const std::vector<std::string> cells = split_cells(line.substr(6));
+      if (cells.size() == 2) had[cells[0]] = cells[1];
+      lines.push_back(line);
+    }
+    for (const auto& in : inputs) {
+      const auto it = had.find(in.name);
+      if (it == had.end() || it->second != in.fingerprint) {
+        ::close(fd);
+        throw twcore::ConfigError(
+            "--resume: snapshot " + in.name + " is not the file the interrupted run in " + dir.string() +
+            " read (" + (it == had.end() ? std::string("not read then") : "then " + it->second) + "; now " +
+            in.fingerprint + "): its rows would mix two inputs; run without --resume to start over");
       }
     }
+    for (const auto& l : lines) head.append(l).push_back('\n');
+    if (head != expected) {
+      ::close(fd);
+      throw twcore::ConfigError(path_.string() +
+                                ": --resume: this output directory was written by a run with a different "
+                                "config (or twmock version); run without --resume to start over");
+    }
+    keep = head.size();
+    // Entries: a complete, sound entry is kept; the first that is not ends
+    // the journal (a kill cuts only the last one short).
+    std::string entry;
+    while (reader.next(line, complete)) {
+      if (!complete) break;  // no newline: a partial line
+      entry.append(line).push_back('\n');
+      if (line.compare(0, 4, "end ") != 0) continue;
+      GroupRows rows;
+      std::string why;
+      if (!deserialize_group(entry, rows)) {
+        why = "its checksum or format does not match";
+      } else if (validate) {
+        why = validate(rows);
+      }
+      if (!why.empty()) {
+        damaged_ = path_.string() + ": the entry of group " + std::to_string(rows.group) + " is damaged (" +
+                   why + "): it and any entries after it are run again";
+        break;
+      }
+      keep += entry.size();
+      recovered_.push_back(std::move(rows));
+      entry.clear();
+    }
+    ::close(fd);
   }
-  fd_ = ::open(path_.c_str(), O_WRONLY | O_CREAT, 0644);
-  if (fd_ < 0)
-    throw twcore::InputError(path_.string() + ": cannot open the journal: " + std::strerror(errno));
-  if (::ftruncate(fd_, static_cast<off_t>(have_header ? keep : 0)) != 0 || ::lseek(fd_, 0, SEEK_END) < 0)
+  fd_ = open_journal(path_, O_WRONLY | O_CREAT);
+  if (::ftruncate(fd_, static_cast<off_t>(keep)) != 0 || ::lseek(fd_, 0, SEEK_END) < 0)
     throw twcore::InputError(path_.string() + ": cannot truncate the journal: " + std::strerror(errno));
-  if (!have_header) write_all(fd_, header(config_hash), path_);
+  if (keep == 0) write_all(fd_, expected, path_);
 }
 
 Journal::~Journal() {

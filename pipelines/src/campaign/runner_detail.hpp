@@ -1,6 +1,7 @@
 #pragma once
 // Pieces shared by the OpenMP and MPI runners.
 #include <chrono>
+#include <memory>
 #include <optional>
 #include <string>
 #include <vector>
@@ -23,8 +24,9 @@ struct OutputContext {
 };
 
 // Writes results.csv, slits.csv, profiles.csv (if asked), resolved_config.yaml
-// and manifest.json, each atomically; `done` must hold every group.
-void write_outputs(const CampaignPlan& plan, const std::vector<std::optional<GroupRows>>& done,
+// and manifest.json, each atomically; `done` must hold every group. Returns
+// the names written (for the completion marker).
+std::vector<std::string> write_outputs(const CampaignPlan& plan, const std::vector<std::optional<GroupRows>>& done,
                    const RunOptions& options, const OutputContext& context, RunSummary& summary);
 
 // The per-process state (FFTW wisdom) a run starts from: on resume the one
@@ -35,6 +37,34 @@ std::string stored_run_state(const RunOptions& options);
 // atomically; nothing if it is empty.
 void store_run_state(const RunOptions& options, const std::string& state);
 std::filesystem::path run_state_path(const std::filesystem::path& out_dir);
+
+// The identity of every snapshot the plan reads (for the journal's header).
+std::vector<JournalInput> input_identities(const CampaignPlan& plan);
+
+// Checks a recovered journal entry against the plan (Journal::Validator).
+std::string check_recovered(const CampaignPlan& plan, const GroupRows& rows, std::size_t n_slit_columns,
+                            std::size_t n_profile_columns);
+
+// Inside a catch block: rethrows the twcore::Error being handled as the same
+// kind, its message between `before` and `after`.
+[[noreturn]] void rethrow_annotated(const std::string& before, const std::string& after);
+
+// run_group_rows, with a failure named by the task group's first task.
+GroupRows run_group_named(const CampaignPlan& plan, TaskExecutor& executor, std::size_t group);
+
+// The output directory and journal of a run, open, and the groups the
+// journal gives back (resume), checked against the plan.
+class RunDirectory;
+struct OpenRun {
+  std::unique_ptr<RunDirectory> dir;
+  std::unique_ptr<Journal> journal;
+  std::vector<std::optional<GroupRows>> done;
+  OpenRun();
+  OpenRun(OpenRun&&) noexcept;
+  OpenRun& operator=(OpenRun&&) noexcept;
+  ~OpenRun();
+};
+OpenRun open_run(const CampaignPlan& plan, const RunOptions& options, const TaskExecutor& probe);
 
 std::string utc_now_iso8601();
 std::size_t tasks_in(const CampaignPlan& plan, const std::vector<std::optional<GroupRows>>& done);

@@ -1,6 +1,11 @@
 #include "pipelines/tasks.hpp"
 
+#include <unistd.h>
+
 #include <algorithm>
+#include <cmath>
+#include <fstream>
+#include <numbers>
 
 #include "pipelines/config_schema.hpp"
 #include "twcore/error.hpp"
@@ -36,6 +41,65 @@ std::string projection_key(const RunConfig& config) {
       key += f.path + "=" + f.emit(config).to_text() + ";";
   }
   return key;
+}
+
+namespace {
+
+// Memory the output rows of one task take until the outputs are written
+// (they are all held: docs/OUTPUTS.md). Rows counted from the options that
+// decide them: methods, the slits that fit on the field of view, the
+// convergence profile of each slit, the PA trials. A cell is a std::string
+// (32 bytes, plus a heap block for text longer than 15 characters, as most
+// numbers are) in a vector: ~64 bytes; writing copies one table and its text
+// at a time, so the peak is about twice the rows.
+double task_row_bytes(const Task& t, std::size_t n_param_cells) {
+  const RunConfig& c = t.config;
+  const double kpc_per_arcsec = c.observation.distance_mpc * 1.0e3 * std::numbers::pi / 648000.0;
+  const double fov_arcsec = c.observation.fov_kpc / kpc_per_arcsec;
+  const double n_slits = c.tw.slits == twcore::SlitSelection::list
+                             ? 2.0 * static_cast<double>(c.tw.slit_offsets_arcsec.size())
+                             : std::ceil(fov_arcsec / c.tw.slit_width_arcsec) + 2.0;
+  const double p = static_cast<double>(n_param_cells);
+  double cells = static_cast<double>(c.tw.methods.size()) * (p + 14.0) + n_slits * (p + 26.0);
+  if (c.output.profiles) cells += n_slits * c.tw.convergence.n_lengths * (p + 7.0);
+  if (c.pa_scan.enabled) {
+    const auto& r = c.pa_scan.range;
+    cells += (std::floor((r.dpa_max_deg - r.dpa_min_deg) / r.step_deg) + 1.0) * (p + 16.0);
+  }
+  return 2.0 * 64.0 * cells;
+}
+
+// Memory a new process can count on: MemAvailable (Linux), else all of it.
+double available_memory_bytes() {
+  std::ifstream in("/proc/meminfo");
+  std::string key;
+  double kb = 0.0;
+  std::string unit;
+  while (in >> key >> kb >> unit)
+    if (key == "MemAvailable:") return kb * 1024.0;
+  return static_cast<double>(::sysconf(_SC_PHYS_PAGES)) * static_cast<double>(::sysconf(_SC_PAGE_SIZE));
+}
+
+std::string gigabytes(double bytes) {
+  char buf[32];
+  std::snprintf(buf, sizeof buf, "%.3g GB", bytes / 1.0e9);
+  return buf;
+}
+
+}  // namespace
+
+void check_campaign_memory(const CampaignPlan& plan, double available_bytes) {
+  const std::size_t n_params = 8 + plan.config.axes.size();
+  double rows = 0.0;
+  for (const Task& t : plan.tasks) rows += task_row_bytes(t, n_params);
+  // The plan itself: each task holds a whole RunConfig.
+  const double total = rows + static_cast<double>(plan.tasks.size()) * (sizeof(Task) + 512.0);
+  if (total > available_bytes)
+    throw twcore::ConfigError(plan.config.source + ": the campaign of " + std::to_string(plan.tasks.size()) +
+                              " tasks needs about " + gigabytes(total) +
+                              " of memory for its output rows, more than the " + gigabytes(available_bytes) +
+                              " available: fewer tasks, output.profiles: false or a smaller "
+                              "tw.convergence.n_lengths (the rows are held until the outputs are written)");
 }
 
 CampaignPlan plan_campaign(const CampaignConfig& config) {
@@ -99,6 +163,7 @@ CampaignPlan plan_campaign(const CampaignConfig& config) {
       point[a] = 0;
     }
   }
+  check_campaign_memory(plan, available_memory_bytes());
   return plan;
 }
 

@@ -11,6 +11,7 @@
 #include <vector>
 
 #include "cli/commands.hpp"
+#include "cli/interrupt.hpp"
 #include "pipelines/campaign.hpp"
 #include "pipelines/config_loader.hpp"
 #include "pipelines/executor.hpp"
@@ -101,6 +102,8 @@ void print_summary(const std::filesystem::path& results) {
 }
 
 void run(const RunArgs& args) {
+  // Before any thread exists (MPI's, OpenMP's), so that all inherit the mask.
+  handle_interrupts();
   // MPI only when launched by mpirun; must come before anything else so that
   // every rank sees the same config errors.
   MpiSession mpi;
@@ -121,6 +124,7 @@ void run(const RunArgs& args) {
   options.version = TWMOCK_VERSION;
   options.git_hash = TWMOCK_GIT_HASH;
   options.command_line = args.command_line;
+  if (world.rank == 0) set_interrupt_directory(options.out_dir);
   ExecutorSettings settings;
   settings.out_dir = options.out_dir;
   settings.measure_fft = !args.fft_estimate;
@@ -151,14 +155,31 @@ void add_run_command(CLI::App& app) {
   cmd->add_option("--progress-interval", args->progress_interval_s,
                   "seconds between progress lines when stderr is not a terminal (a log)")
       ->capture_default_str()
-      ->check(CLI::NonNegativeNumber);
+      ->check(CLI::Validator(
+          [](const std::string& text) -> std::string {
+            // NaN passes a range check (every comparison is false): say what is expected.
+            double v = 0.0;
+            if (!CLI::detail::lexical_cast(text, v) || !(v >= 0.0 && v <= 86400.0))
+              return "'" + text + "': expected seconds in [0, 86400]";
+            return {};
+          },
+          "SECONDS"));
   cmd->add_option("--fft-wisdom", args->fft_wisdom,
                   "FFTW wisdom file shared between runs: read if it exists, written after planning; runs "
                   "sharing it give byte-identical outputs (FFTW_MEASURE plans are chosen by timing)");
   cmd->add_flag("--fft-estimate", args->fft_estimate,
                 "FFTW_ESTIMATE plans: the same in every process without wisdom, but 2-3x slower transforms");
-  cmd->add_option("--threads", args->threads, "OpenMP threads (default: OMP_NUM_THREADS or all cores)")
-      ->check(CLI::NonNegativeNumber);
+  cmd->add_option("--threads", args->threads,
+                  "OpenMP threads (default: OMP_NUM_THREADS or all cores; at most 4 per hardware thread)")
+      ->check(CLI::Validator(
+          [](const std::string& text) -> std::string {
+            long long v = -1;
+            if (!CLI::detail::lexical_cast(text, v) || v < 0 || v > max_thread_count())
+              return "'" + text + "': expected 0 (all cores) to " + std::to_string(max_thread_count()) +
+                     " (4 per hardware thread of this machine)";
+            return {};
+          },
+          "N"));
   cmd->callback([args] {
     args->command_line = "twmock run " + args->config;
     for (const auto& s : args->snapshots) args->command_line += " --snapshot " + s;

@@ -1,5 +1,7 @@
 #include <cstdio>
 #include <exception>
+#include <filesystem>
+#include <new>
 #include <string>
 
 #include "cli/commands.hpp"
@@ -23,9 +25,20 @@ int run_cli(int argc, char** argv) {
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {
-    return app.exit(e);
+    // --help and --version (exit code 0) print their text; a usage error is
+    // one line and exit code 2, as for other command-line tools.
+    if (e.get_exit_code() == 0) return app.exit(e);
+    std::fprintf(stderr, "twmock: error: %s (twmock --help lists the commands and options)\n", e.what());
+    return 2;
   } catch (const twcore::Error& e) {
     std::fprintf(stderr, "twmock: error: %s\n", e.what());
+    return 1;
+  } catch (const std::filesystem::filesystem_error& e) {
+    // A directory or file the system refused (permissions, a full disk).
+    std::fprintf(stderr, "twmock: error: %s: %s\n", e.path1().c_str(), e.code().message().c_str());
+    return 1;
+  } catch (const std::bad_alloc&) {
+    std::fprintf(stderr, "twmock: error: out of memory: the input or the campaign needs more than this machine has\n");
     return 1;
   } catch (const std::exception& e) {
     std::fprintf(stderr, "twmock: internal error: %s\n", e.what());

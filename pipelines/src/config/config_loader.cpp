@@ -2,10 +2,13 @@
 // unknown key, wrong type and bad value is reported with its path and line.
 #include "pipelines/config_loader.hpp"
 
+#include <yaml-cpp/depthguard.h>
+
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
 #include <fstream>
+#include <functional>
 #include <map>
 #include <sstream>
 
@@ -20,6 +23,36 @@ using twcore::ConfigError;
 // Largest sweep axis accepted: a typo such as step 1e-6 must not allocate
 // millions of tasks.
 constexpr double max_axis_points = 1.0e6;
+// Largest campaign accepted (the product of the axes): every task's rows are
+// held until the end (docs/OUTPUTS.md), ~60 slit rows each, so 1e5 tasks are
+// already ~10 GB; the planner checks the estimated memory as well.
+constexpr std::size_t max_tasks = 100000;
+// Largest config file read: a config is a few kB; more is not a config.
+constexpr std::uintmax_t max_config_bytes = 4u << 20;
+
+// The line of a node for messages ("" when unknown).
+std::string line_of(const YAML::Node& n) {
+  const YAML::Mark m = n.Mark();
+  return m.line >= 0 ? std::to_string(m.line + 1) : std::string();
+}
+
+// YAML allows a key twice in a mapping and yaml-cpp keeps both, so the later
+// one would silently win (or the earlier, depending on the lookup): refused.
+void check_unique_keys(const YAML::Node& map, const std::string& where_prefix,
+                       const std::function<std::string(const std::string&, const YAML::Node&)>& where) {
+  std::map<std::string, YAML::Node> seen;
+  for (const auto& kv : map) {
+    if (!kv.first.IsScalar()) continue;
+    const std::string key = kv.first.Scalar();
+    const auto [it, fresh] = seen.emplace(key, kv.first);
+    if (!fresh) {
+      const std::string first_line = line_of(it->second);
+      throw ConfigError(where(where_prefix.empty() ? key : where_prefix + "." + key, kv.first) +
+                        ": key given twice in one mapping" +
+                        (first_line.empty() ? std::string() : " (first at line " + first_line + ")"));
+    }
+  }
+}
 
 std::vector<std::string> split_path(const std::string& path) {
   std::vector<std::string> parts;
@@ -52,6 +85,7 @@ class Loader {
                         ": expected a mapping of keys, got " +
                         (node.IsSequence() ? "a list" : "'" + node.Scalar() + "'"));
     const std::vector<std::string> children = section_children(path);
+    check_unique_keys(node, path, [this](const std::string& p, const YAML::Node& n) { return where(p, n); });
     for (const auto& kv : node) {
       if (!kv.first.IsScalar()) throw ConfigError(where(path, kv.first) + ": keys must be plain names");
       const std::string key = kv.first.Scalar();
@@ -100,6 +134,7 @@ class Loader {
   std::vector<YAML::Node> range_values(const Field& f, const YAML::Node& node) {
     const std::string w = where(f.path, node);
     const std::vector<std::string> keys = {"from", "to", "step"};
+    check_unique_keys(node, f.path, [this](const std::string& p, const YAML::Node& n) { return where(p, n); });
     for (const auto& kv : node) {
       const std::string k = kv.first.IsScalar() ? kv.first.Scalar() : "?";
       if (std::find(keys.begin(), keys.end(), k) == keys.end())
@@ -273,8 +308,18 @@ std::vector<double> expand_range(double from, double to, double step, const std:
 }
 
 std::size_t CampaignConfig::task_count() const {
+  // Checked at every step: four axes of 65536 once wrapped to 0 tasks (an
+  // empty results.csv, exit 0).
   std::size_t n = 1;
-  for (const auto& a : axes) n *= a.values.size();
+  std::string product;
+  for (const auto& a : axes) {
+    product += (product.empty() ? "" : " x ") + a.path + ": " + std::to_string(a.values.size());
+    if (a.values.size() > max_tasks || n * a.values.size() > max_tasks)
+      throw ConfigError(source + ": the sweeps make more than " + std::to_string(max_tasks) + " tasks (" +
+                        product + (&a == &axes.back() ? "" : " x ...") +
+                        "): split the campaign into several runs");
+    n *= a.values.size();
+  }
   return n;
 }
 
@@ -298,10 +343,22 @@ CampaignConfig load_campaign_config(const std::optional<std::filesystem::path>& 
   out.source = file ? file->string() : "(defaults)";
   YAML::Node doc(YAML::NodeType::Map);
   if (file) {
+    std::error_code ec;
+    const auto status = std::filesystem::status(*file, ec);
+    if (!std::filesystem::exists(status)) throw ConfigError(out.source + ": no such config file");
+    if (!std::filesystem::is_regular_file(status))
+      throw ConfigError(out.source + ": not a regular file: expected a YAML config");
+    const std::uintmax_t size = std::filesystem::file_size(*file, ec);
+    if (!ec && size > max_config_bytes)
+      throw ConfigError(out.source + ": " + std::to_string(size) + " bytes: expected a YAML config of at most " +
+                        std::to_string(max_config_bytes) + " bytes");
     std::ifstream in(*file);
     if (!in) throw ConfigError(out.source + ": cannot open the config file");
     try {
       doc = YAML::Load(in);
+    } catch (const YAML::DeepRecursion& e) {
+      throw ConfigError(out.source + ":" + std::to_string(e.mark.line + 1) + ": YAML nested more than " +
+                        std::to_string(e.depth()) + " levels deep");
     } catch (const YAML::ParserException& e) {
       throw ConfigError(out.source + ":" + std::to_string(e.mark.line + 1) + ": YAML syntax error: " + e.msg);
     }
@@ -335,6 +392,7 @@ CampaignConfig load_campaign_config(const std::optional<std::filesystem::path>& 
   }
 
   loader.walk_section(doc, "", out);
+  out.task_count();  // refuses a product of sweeps beyond max_tasks here, before any task is built
 
   // Outermost first: snapshot and model, then the view, projection, PSF and
   // analysis keys, so that consecutive tasks share their projection.

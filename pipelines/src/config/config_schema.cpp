@@ -5,7 +5,9 @@
 #include "pipelines/config_schema.hpp"
 
 #include <algorithm>
+#include <cerrno>
 #include <cmath>
+#include <cstdlib>
 #include <limits>
 #include <map>
 #include <set>
@@ -43,8 +45,19 @@ const Bounds any{};
 const Bounds positive{0.0, inf, true, false};
 const Bounds non_negative{0.0, inf, false, false};
 
+// A number beyond a double ("1e400"), which yaml-cpp reports as no number.
+bool out_of_double_range(const YAML::Node& n) {
+  if (!n.IsScalar() || n.Scalar().empty()) return false;
+  errno = 0;
+  char* end = nullptr;
+  std::strtod(n.Scalar().c_str(), &end);
+  return errno == ERANGE && *end == '\0';
+}
+
 double parse_number(const YAML::Node& n, const std::string& where) {
   double d = 0.0;
+  if (out_of_double_range(n))
+    throw ConfigError(where + " = " + n.Scalar() + ": outside the range of a double (about 1.8e308)");
   if (!n.IsScalar() || !YAML::convert<double>::decode(n, d))
     throw ConfigError(where + ": expected a number, got " + describe(n));
   if (!std::isfinite(d)) throw ConfigError(where + " = " + n.Scalar() + ": expected a finite number");
@@ -583,7 +596,9 @@ std::vector<Field> build_schema() {
       Bounds{0.0, 1.0, true, false}, "", "relative band about the value at the longest slit", ana);
   s.integer<int>(
       "tw.convergence.n_lengths", [](auto& c) -> auto& { return c.tw.convergence.n_lengths; },
-      Bounds{2.0, 1.0e5}, "half-lengths sampled for the convergence profile", ana);
+      // A slit spans at most a few hundred spaxels, so more samples repeat
+      // the same half-lengths; 1e5 once made 6 GB of profile rows per task.
+      Bounds{2.0, 1.0e4}, "half-lengths sampled for the convergence profile", ana);
   s.integer<int>(
       "tw.uncertainty.n_bootstrap", [](auto& c) -> auto& { return c.tw.uncertainty.n_bootstrap; },
       Bounds{0.0, 1.0e6}, "bootstrap resamples of the slits; 0 = off", ana);

@@ -1,8 +1,12 @@
 #include "twcore/csv_table.hpp"
 
+#include <fcntl.h>
 #include <unistd.h>
 
+#include <atomic>
+#include <cerrno>
 #include <charconv>
+#include <cstring>
 #include <cmath>
 #include <cstdio>
 #include <fstream>
@@ -78,27 +82,33 @@ std::string CsvTable::to_string() const {
 void CsvTable::write(const std::filesystem::path& path) const { write_text_atomically(path, to_string()); }
 
 void write_text_atomically(const std::filesystem::path& path, const std::string& text) {
+  // A fresh name (O_EXCL, never through a symbolic link: a link planted
+  // under the temporary's name must not redirect the write), written,
+  // flushed to disk, then renamed over the target.
+  static std::atomic<unsigned> counter{0};
   std::filesystem::path tmp = path;
-  tmp += ".tmp-" + std::to_string(::getpid());
-  {
-    std::ofstream out(tmp, std::ios::binary | std::ios::trunc);
-    if (!out) throw InputError(path.string() + ": cannot open " + tmp.string() + " for writing");
-    out << text;
-    out.flush();
-    if (!out) {
-      out.close();
-      std::error_code ec;
-      std::filesystem::remove(tmp, ec);
-      throw InputError(path.string() + ": write failed (disk full or not writable?)");
-    }
+  tmp += ".tmp-" + std::to_string(::getpid()) + "-" + std::to_string(counter++);
+  const int fd = ::open(tmp.c_str(), O_WRONLY | O_CREAT | O_EXCL | O_NOFOLLOW | O_CLOEXEC, 0644);
+  if (fd < 0)
+    throw InputError(path.string() + ": cannot create " + tmp.filename().string() + ": " + std::strerror(errno));
+  std::size_t done = 0;
+  int error = 0;
+  while (done < text.size() && error == 0) {
+    const ssize_t n = ::write(fd, text.data() + done, text.size() - done);
+    if (n < 0 && errno != EINTR) error = errno;
+    if (n > 0) done += static_cast<std::size_t>(n);
   }
-  std::error_code ec;
-  std::filesystem::rename(tmp, path, ec);
-  if (ec) {
-    std::error_code ignored;
-    std::filesystem::remove(tmp, ignored);
-    throw InputError(path.string() +
-                     ": cannot rename the completed temporary file into place: " + ec.message());
+  if (error == 0 && ::fsync(fd) != 0) error = errno;
+  if (::close(fd) != 0 && error == 0) error = errno;
+  if (error != 0) {
+    ::unlink(tmp.c_str());
+    throw InputError(path.string() + ": write failed: " + std::strerror(error));
+  }
+  if (::rename(tmp.c_str(), path.c_str()) != 0) {
+    const int e = errno;
+    ::unlink(tmp.c_str());
+    throw InputError(path.string() + ": cannot rename the completed temporary file into place: " +
+                     std::strerror(e));
   }
 }
 

@@ -48,6 +48,10 @@ CampaignPlan plan_campaign(const CampaignConfig& config);
 // ConfigError with the estimate when the plan's rows (held until the outputs
 // are written) would need more than available_bytes.
 void check_campaign_memory(const CampaignPlan& plan, double available_bytes);
+// Memory a new process can count on: MemAvailable (Linux), else all of it.
+double available_memory_bytes();
+// "12.3 GB", for messages.
+std::string gigabytes(double bytes);
 
 // 64-bit FNV-1a, and SplitMix64's finaliser (Steele et al. 2014) to mix it.
 std::uint64_t fnv1a64(const std::string& text, std::uint64_t h = 1469598103934665603ULL);

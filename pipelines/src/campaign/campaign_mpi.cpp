@@ -126,9 +126,9 @@ RunSummary run_campaign_mpi(const CampaignPlan& plan, const ExecutorFactory& fac
     const auto probe = factory();
     context.slit_columns = probe->slit_columns();
     context.profile_columns = probe->profile_columns();
-    probe->check(plan);  // a bad input is refused before the output directory is touched
+    check_inputs(plan, *probe);  // a bad input is refused before the output directory is touched
     run = open_run(plan, options, *probe);
-    state = probe->prepare(plan, stored_run_state(options));
+    state = prepare_run_state(plan, *probe, options);
     store_run_state(options, state);
   } catch (const std::exception& e) {
     error = e.what();

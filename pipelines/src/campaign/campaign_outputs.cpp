@@ -160,7 +160,14 @@ std::filesystem::path run_state_path(const std::filesystem::path& out_dir) {
 }
 
 namespace {
+// FFTW wisdom is a few kB of text: a FIFO or a device here would hang or
+// fill memory, so only a regular file of at most 64 MB is read.
 std::string read_text(const std::filesystem::path& path) {
+  std::error_code ec;
+  const auto st = std::filesystem::status(path, ec);
+  const auto size = std::filesystem::is_regular_file(st) ? std::filesystem::file_size(path, ec) : 0;
+  if (!std::filesystem::is_regular_file(st) || ec || size > (std::uintmax_t{64} << 20))
+    throw twcore::InputError(path.string() + ": not an FFTW wisdom file (expected a regular text file of at most 64 MB)");
   std::ifstream in(path, std::ios::binary);
   if (!in) throw twcore::InputError(path.string() + ": cannot read the FFTW wisdom file");
   std::stringstream ss;
@@ -169,12 +176,18 @@ std::string read_text(const std::filesystem::path& path) {
 }
 }  // namespace
 
-std::string stored_run_state(const RunOptions& options) {
+std::filesystem::path stored_run_state_file(const RunOptions& options) {
   const std::filesystem::path own = run_state_path(options.out_dir);
-  if (options.resume && std::filesystem::exists(own)) return read_text(own);
-  if (!options.fft_wisdom_file.empty() && std::filesystem::exists(options.fft_wisdom_file))
-    return read_text(options.fft_wisdom_file);
+  std::error_code ec;
+  if (options.resume && std::filesystem::exists(std::filesystem::symlink_status(own, ec))) return own;
+  if (!options.fft_wisdom_file.empty() && std::filesystem::exists(options.fft_wisdom_file, ec))
+    return options.fft_wisdom_file;
   return {};
+}
+
+std::string stored_run_state(const RunOptions& options) {
+  const std::filesystem::path file = stored_run_state_file(options);
+  return file.empty() ? std::string() : read_text(file);
 }
 
 void store_run_state(const RunOptions& options, const std::string& state) {

@@ -34,7 +34,7 @@ RunSummary run_campaign(const CampaignPlan& plan, const ExecutorFactory& factory
   std::unique_ptr<TaskExecutor> probe = factory();  // columns, and the executor of the serial path
   context.slit_columns = probe->slit_columns();
   context.profile_columns = probe->profile_columns();
-  probe->check(plan);  // a bad input is refused before the output directory is touched
+  detail::check_inputs(plan, *probe);  // a bad input is refused before the output directory is touched
   detail::OpenRun run = detail::open_run(plan, options, *probe);
   Journal& journal = *run.journal;
   std::vector<std::optional<GroupRows>>& done = run.done;
@@ -75,7 +75,7 @@ RunSummary run_campaign(const CampaignPlan& plan, const ExecutorFactory& factory
     // Plans every FFT before any group runs (and before a thread starts),
     // from the run's stored wisdom on resume, and stores it for a later --resume.
     if (!pending.empty())
-      detail::store_run_state(options, probe->prepare(plan, detail::stored_run_state(options)));
+      detail::store_run_state(options, detail::prepare_run_state(plan, *probe, options));
     if (outer == 1) {
       omp_set_num_threads(max_threads);
       for (const std::size_t g : pending) {

@@ -4,6 +4,7 @@
 #include "pipelines/executor.hpp"
 
 #include <algorithm>
+#include <map>
 #include <chrono>
 #include <cmath>
 #include <list>
@@ -63,8 +64,13 @@ class ParticleCache {
   }
 
   // A source's header (before anything is written): the reader's checks.
-  static void check(const RunConfig& c) {
-    if (!c.uses_model()) mock::read_snapshot_info(c.snapshot.path, read_options(c));
+  // Returns its number of particles.
+  static double check(const RunConfig& c) {
+    if (c.uses_model()) return static_cast<double>(c.model.n_particles);
+    const mock::SnapshotInfo info = mock::read_snapshot_info(c.snapshot.path, read_options(c));
+    double n = 0.0;
+    for (const int t : info.types) n += static_cast<double>(info.npart[static_cast<std::size_t>(t)]);
+    return n;
   }
 
  private:
@@ -214,15 +220,35 @@ class PipelineExecutor : public TaskExecutor {
   // depend on shapes only), then FFTW's wisdom for the other processes.
   // Every snapshot's header and every group's fine grid, before the output
   // directory is touched.
+  // Also the memory a run needs at least (one executor; each thread holds
+  // its own fine grid): the cache's two largest sources (~64 bytes per
+  // particle: the set, its sort keys and a copy while it is permuted) and
+  // the largest fine grid (~128 bytes per pixel: the maps, the integer
+  // deposits and the padded FFT arrays; measured ~120 at 2000-4500 pixels
+  // per side).
   void check(const CampaignPlan& plan) override {
-    std::set<std::string> sources;
+    std::map<std::string, double> particles;  // per source key
+    double largest_grid = 0.0;
     for (const TaskGroup& g : plan.groups) {
       const RunConfig& c = plan.tasks[g.first].config;
-      if (sources.insert(c.snapshot.path).second) ParticleCache::check(c);
+      const std::string key = c.uses_model() ? "model " + std::to_string(c.model.n_particles) : c.snapshot.path;
+      if (!particles.count(key)) particles[key] = ParticleCache::check(c);
       std::vector<mock::PsfOptions> psfs;
       for (std::size_t k = g.first; k < g.last; ++k) psfs.push_back(plan.tasks[k].config.observation.psf);
-      mock::make_fine_grid(c.observation, psfs);
+      const double n = mock::make_fine_grid(c.observation, psfs).n_fine();
+      largest_grid = std::max(largest_grid, n * n);
     }
+    std::vector<double> counts;
+    for (const auto& [key, n] : particles) counts.push_back(n);
+    std::sort(counts.rbegin(), counts.rend());
+    const double n_particles = counts.empty() ? 0.0 : counts[0] + (counts.size() > 1 ? counts[1] : 0.0);
+    const double need = 64.0 * n_particles + 128.0 * largest_grid;
+    const double available = available_memory_bytes();
+    if (need > available)
+      throw twcore::ConfigError(plan.config.source + ": the run needs at least " + gigabytes(need) + " of memory (" +
+                                twcore::format_number(n_particles) + " particles, a fine grid of " +
+                                twcore::format_number(std::sqrt(largest_grid)) + "^2 pixels), more than the " +
+                                gigabytes(available) + " available");
   }
 
   std::string prepare(const CampaignPlan& plan, const std::string& stored) override {

@@ -103,7 +103,8 @@ std::string header(std::uint64_t hash, const std::vector<JournalInput>& inputs) 
 // Opens the journal without following a symbolic link, and only if it is a
 // regular file (a planted link or a FIFO would write or read elsewhere).
 int open_journal(const std::filesystem::path& path, int flags) {
-  const int fd = ::open(path.c_str(), flags | O_NOFOLLOW | O_CLOEXEC, 0644);
+  // O_NONBLOCK: opening a FIFO must not wait for a writer.
+  const int fd = ::open(path.c_str(), flags | O_NOFOLLOW | O_CLOEXEC | O_NONBLOCK, 0644);
   if (fd < 0) {
     if (errno == ELOOP)
       throw twcore::InputError(path.string() +
@@ -304,8 +305,9 @@ Journal::Journal(const std::filesystem::path& dir, std::uint64_t config_hash, bo
         why = validate(rows);
       }
       if (!why.empty()) {
-        damaged_ = path_.string() + ": the entry of group " + std::to_string(rows.group) + " is damaged (" +
-                   why + "): it and any entries after it are run again";
+        const std::string first = entry.substr(0, entry.find('\n'));
+        damaged_ = path_.string() + ": the entry '" + first.substr(0, 40) + "' is damaged (" + why +
+                   "): it and any entries after it are run again";
         break;
       }
       keep += entry.size();

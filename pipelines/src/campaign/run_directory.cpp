@@ -119,12 +119,16 @@ RunDirectory::RunDirectory(const fs::path& dir, bool resume, bool maps) : dir_(d
   // Temporaries of killed runs, in a directory twmock runs wrote (never a
   // user's files elsewhere); the lock says no other run is writing them.
   if (ours || created_) remove_temporaries(dir, -1);
-  fs::remove(marker_path(dir), ec);
-  if (ec) throw twcore::InputError(marker_path(dir).string() + ": cannot remove: " + ec.message());
   if (maps) {
     fs::create_directory(dir / "maps", ec);
     if (ec) throw twcore::InputError((dir / "maps").string() + ": cannot create: " + ec.message());
   }
+}
+
+void RunDirectory::begin() {
+  std::error_code ec;
+  fs::remove(marker_path(dir_), ec);
+  if (ec) throw twcore::InputError(marker_path(dir_).string() + ": cannot remove: " + ec.message());
 }
 
 RunDirectory::~RunDirectory() {

@@ -21,13 +21,17 @@ class RunDirectory {
   // Makes (or opens) `dir`, locks it, and refuses: a path that is a file, a
   // directory it cannot create or write, a symbolic link among the names it
   // writes, a fresh run over outputs no twmock run wrote. Then removes stale
-  // temporaries and the completion marker, and makes maps/ when `maps`.
+  // temporaries, and makes maps/ when `maps`.
   RunDirectory(const std::filesystem::path& dir, bool resume, bool maps);
   ~RunDirectory();
   RunDirectory(const RunDirectory&) = delete;
   RunDirectory& operator=(const RunDirectory&) = delete;
 
   const std::filesystem::path& path() const { return dir_; }
+
+  // Removes the completion marker: the output set is about to change. Call
+  // once the run is checked and about to write.
+  void begin();
 
   // After the run failed: when nothing was journaled, removes what this run
   // made (journal, wisdom, an empty maps/, the directory if it made it);

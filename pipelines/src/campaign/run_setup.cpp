@@ -59,6 +59,25 @@ void rethrow_annotated(const std::string& before, const std::string& after) {
   }
 }
 
+std::string prepare_run_state(const CampaignPlan& plan, TaskExecutor& probe, const RunOptions& options) {
+  const std::string stored = stored_run_state(options);
+  try {
+    return probe.prepare(plan, stored);
+  } catch (const twcore::Error&) {
+    if (stored.empty()) throw;
+    rethrow_annotated("", " (with the FFTW wisdom of " + stored_run_state_file(options).string() + ")");
+  }
+}
+
+void check_inputs(const CampaignPlan& plan, TaskExecutor& executor) {
+  try {
+    executor.check(plan);
+  } catch (const twcore::Error& e) {
+    if (std::string(e.what()).rfind(plan.config.source, 0) == 0) throw;
+    rethrow_annotated(plan.config.source + ": ", "");
+  }
+}
+
 GroupRows run_group_named(const CampaignPlan& plan, TaskExecutor& executor, std::size_t group) {
   try {
     return run_group_rows(plan, executor, group);
@@ -85,8 +104,10 @@ OpenRun open_run(const CampaignPlan& plan, const RunOptions& options, const Task
   run.journal = std::make_unique<Journal>(
       options.out_dir, plan.config_hash, options.resume, input_identities(plan),
       [&](const GroupRows& rows) { return check_recovered(plan, rows, n_slit, n_profile); });
-  if (!run.journal->damaged().empty() && !options.quiet)
+  // Even with --quiet: rows are being recomputed because stored ones were damaged.
+  if (!run.journal->damaged().empty())
     std::fprintf(stderr, "twmock: warning: %s\n", run.journal->damaged().c_str());
+  run.dir->begin();
   run.done.resize(plan.groups.size());
   for (const auto& r : run.journal->recovered())
     if (!run.done[r.group]) run.done[r.group] = r;

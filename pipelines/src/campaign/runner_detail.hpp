@@ -33,6 +33,11 @@ std::vector<std::string> write_outputs(const CampaignPlan& plan, const std::vect
 // stored in the output directory, else options.fft_wisdom_file if it exists,
 // else none.
 std::string stored_run_state(const RunOptions& options);
+// The file stored_run_state reads (empty when none).
+std::filesystem::path stored_run_state_file(const RunOptions& options);
+// probe.prepare(plan, stored_run_state(options)), a failure naming the
+// wisdom file it was given.
+std::string prepare_run_state(const CampaignPlan& plan, TaskExecutor& probe, const RunOptions& options);
 // Stores `state` in the output directory (and options.fft_wisdom_file),
 // atomically; nothing if it is empty.
 void store_run_state(const RunOptions& options, const std::string& state);
@@ -48,6 +53,9 @@ std::string check_recovered(const CampaignPlan& plan, const GroupRows& rows, std
 // Inside a catch block: rethrows the twcore::Error being handled as the same
 // kind, its message between `before` and `after`.
 [[noreturn]] void rethrow_annotated(const std::string& before, const std::string& after);
+
+// executor.check(plan), its failure named by the config.
+void check_inputs(const CampaignPlan& plan, TaskExecutor& executor);
 
 // run_group_rows, with a failure named by the task group's first task.
 GroupRows run_group_named(const CampaignPlan& plan, TaskExecutor& executor, std::size_t group);

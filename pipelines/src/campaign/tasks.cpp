@@ -69,7 +69,8 @@ double task_row_bytes(const Task& t, std::size_t n_param_cells) {
   return 2.0 * 64.0 * cells;
 }
 
-// Memory a new process can count on: MemAvailable (Linux), else all of it.
+}  // namespace
+
 double available_memory_bytes() {
   std::ifstream in("/proc/meminfo");
   std::string key;
@@ -85,8 +86,6 @@ std::string gigabytes(double bytes) {
   std::snprintf(buf, sizeof buf, "%.3g GB", bytes / 1.0e9);
   return buf;
 }
-
-}  // namespace
 
 void check_campaign_memory(const CampaignPlan& plan, double available_bytes) {
   const std::size_t n_params = 8 + plan.config.axes.size();

@@ -6,5 +6,6 @@ twmock_test(test_hostile
           ${CMAKE_CURRENT_LIST_DIR}/hostile_gadget2_ascii.cpp
           ${CMAKE_CURRENT_LIST_DIR}/hostile_config_cli.cpp
           ${CMAKE_CURRENT_LIST_DIR}/hostile_campaign.cpp
+          ${CMAKE_CURRENT_LIST_DIR}/hostile_fits.cpp
   LIBS hdf5::hdf5)
 add_dependencies(test_hostile twmock)

@@ -11,6 +11,12 @@ namespace twcore::detail {
 // "CFITSIO 107: tried to move past end of file", for error messages.
 std::string cfitsio_text(int status);
 
+// fits_write_chksum without the time stamps CFITSIO writes in the comments
+// ("HDU checksum updated 2024-05-01T..."): the same DATASUM and CHECKSUM
+// values (FITS checksum convention, Seaman et al. 2002), so that identical
+// maps are identical bytes. Same calling convention as fits_write_chksum.
+int write_checksum_cards(fitsfile* f, int* status);
+
 class FitsHandle {
  public:
   // Opens an existing file read-only, without CFITSIO's extended filename

@@ -15,6 +15,7 @@
 #include "fits/fits_cards.hpp"
 #include "fits/fits_handle.hpp"
 #include "fits/fits_probe.hpp"
+#include "fits/fits_sanity.hpp"
 #include "twcore/error.hpp"
 #include "twcore/fits_io.hpp"
 #include "twcore/units.hpp"
@@ -464,6 +465,7 @@ MapSet read_maps(const std::filesystem::path& path, const FitsReadOptions& optio
 
   f.close();
   m.validate(path.string());
+  detail::check_map_values(m, path.string());
   return m;
 }
 

@@ -88,7 +88,7 @@ void write_image(const FitsHandle& f, const MapSet& m, const char* extname, int 
   // CFITSIO takes a non-const pointer but only reads the array.
   fits_write_img(f.get(), datatype, 1, n, const_cast<T*>(data), &status);
   f.check(status, what + ": writing " + std::to_string(n) + " pixels");
-  fits_write_chksum(f.get(), &status);
+  detail::write_checksum_cards(f.get(), &status);
   f.check(status, what + ": writing CHECKSUM/DATASUM");
 }
 
@@ -117,7 +117,7 @@ void write_all(const FitsHandle& f, const MapSet& m) {
   fits_create_img(f.get(), BYTE_IMG, 0, nullptr, &status);
   f.check(status, "creating the primary HDU");
   write_view_cards(f, m);
-  fits_write_chksum(f.get(), &status);
+  detail::write_checksum_cards(f.get(), &status);
   f.check(status, "primary HDU: writing CHECKSUM/DATASUM");
 
   const std::string kms = "km/s";

@@ -15,9 +15,11 @@ void TwOptions::validate(const std::string& path) const {
   if (slits == SlitSelection::list) {
     check_option(!slit_offsets_arcsec.empty(), path, "slit_offsets_arcsec", "[]",
                  "slits = list needs at least one offset");
+    // |offset| <= 1e6 arcsec (278 deg) bounds every pixel index made from it
+    // (1e308 once overflowed a double -> int conversion in the slit layout).
     for (const double o : slit_offsets_arcsec)
-      check_option(std::isfinite(o) && o != 0.0, path, "slit_offsets_arcsec", o,
-                   "offsets must be finite and non-zero (a slit on the major axis has no TW signal)");
+      check_option(std::isfinite(o) && o != 0.0 && std::fabs(o) <= 1.0e6, path, "slit_offsets_arcsec", o,
+                   "offsets must be non-zero and within 1e6 arcsec (a slit on the major axis has no TW signal)");
   }
   check_option(n_slit_pairs >= 0 && n_slit_pairs <= 10000, path, "n_slit_pairs", std::to_string(n_slit_pairs),
                "must be in [0, 10000] (0 = as many as fit)");

@@ -13,6 +13,7 @@ option(TWMOCK_WITH_MPI "Build MPI campaign support (ON when OpenMPI is found)" O
 set(TWMOCK_SANITIZE "" CACHE STRING "Semicolon list of sanitizers, e.g. address;undefined")
 option(TWMOCK_BUILD_TESTS "Build the Catch2 tests" ON)
 option(TWMOCK_BUILD_BENCH "Build the benchmarks under tests/bench" ON)
+option(TWMOCK_FUZZ "Build the libFuzzer targets fuzz_* (clang; scripts/fuzz.sh)" OFF)
 
 # Warnings on, zero in our code; never -ffast-math (it removes NaN checks).
 add_compile_options(-Wall -Wextra -Wshadow)
@@ -22,6 +23,10 @@ if(TWMOCK_SANITIZE)
     add_link_options(-fsanitize=${s})
   endforeach()
   add_compile_options(-fno-sanitize-recover=all)
+endif()
+if(TWMOCK_FUZZ)
+  # Coverage instrumentation for libFuzzer in all of our code.
+  add_compile_options(-fsanitize=fuzzer-no-link)
 endif()
 
 find_package(PkgConfig REQUIRED)

@@ -10,6 +10,7 @@ packages=(
   libopenmpi-dev openmpi-bin
   python3-numpy python3-matplotlib python3-astropy python3-h5py
   tmux  # the terminal progress-line test
+  clang libclang-rt-14-dev libomp-14-dev  # libFuzzer targets (scripts/fuzz.sh)
 )
 
 missing=()

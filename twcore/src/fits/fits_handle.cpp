@@ -1,6 +1,8 @@
 #include "fits/fits_handle.hpp"
 
 #include <algorithm>
+#include <cerrno>
+#include <cstring>
 #include <string>
 #include <utility>
 
@@ -9,6 +11,7 @@
 namespace twcore::detail {
 
 std::string cfitsio_text(int status) {
+  const int saved_errno = errno;  // the system's reason, for a failed write
   char text[FLEN_STATUS] = {};
   fits_get_errstatus(status, text);
   // CFITSIO keeps a stack of detailed messages; the status text suffices for
@@ -16,6 +19,8 @@ std::string cfitsio_text(int status) {
   fits_clear_errmsg();
   std::string out = "CFITSIO " + std::to_string(status) + ": " + text;
   if (status == END_OF_FILE) out += "; the file looks truncated";
+  if ((status == WRITE_ERROR || status == FILE_NOT_CLOSED) && saved_errno != 0)
+    out += std::string(": ") + std::strerror(saved_errno);
   return out;
 }
 

@@ -1,0 +1,104 @@
+#!/usr/bin/python3
+"""Writes the seed corpora of the fuzz targets (tests/fuzz/corpus/<target>/seed-*).
+
+Run from the source root with a built twmock: tests/fuzz/make_seeds.py build/pipelines/twmock
+Gadget-2 files follow the Gadget-2 user guide (Springel 2005, Sect. 6.4): Fortran
+records; a 256-byte header (npart[6], mass[6], time, redshift, flags, npartTotal[6],
+flag_cooling, NumFiles, BoxSize, Omega0, OmegaLambda, HubbleParam, ...); POS, VEL, ID,
+MASS; format 2 puts an 8-byte record with the block name before each block.
+"""
+import math
+import os
+import shutil
+import struct
+import subprocess
+import sys
+import tempfile
+
+root = os.path.dirname(os.path.abspath(__file__))
+twmock = os.path.abspath(sys.argv[1])
+
+
+def corpus(name):
+    d = os.path.join(root, "corpus", name)
+    os.makedirs(d, exist_ok=True)
+    return d
+
+
+def disk(n):
+    out = []
+    for i in range(n):
+        r, phi = 0.3 + 6.0 * i / n, 2.399963 * i
+        out.append(((r * math.cos(phi), r * math.sin(phi), 0.01 * (i % 7 - 3)),
+                    (-180 * math.sin(phi), 180 * math.cos(phi), 0.0), 1.0e-5))
+    return out
+
+
+def record(body, endian):
+    return struct.pack(endian + "I", len(body)) + body + struct.pack(endian + "I", len(body))
+
+
+def gadget2(particles, endian="<", fmt="f", format2=False, mass_table=0.0):
+    n = len(particles)
+    head = struct.pack(endian + "6i", 0, 0, n, 0, 0, 0)
+    head += struct.pack(endian + "6d", 0, 0, mass_table, 0, 0, 0)
+    head += struct.pack(endian + "2d", 0.0, 0.0) + struct.pack(endian + "2i", 0, 0)
+    head += struct.pack(endian + "6I", 0, 0, n, 0, 0, 0) + struct.pack(endian + "2i", 0, 1)
+    head += struct.pack(endian + "4d", 0.0, 0.3, 0.7, 0.7)
+    head += b"\0" * (256 - len(head))
+    pos = b"".join(struct.pack(endian + "3" + fmt, *p[0]) for p in particles)
+    vel = b"".join(struct.pack(endian + "3" + fmt, *p[1]) for p in particles)
+    ids = b"".join(struct.pack(endian + "I", i) for i in range(n))
+    mass = b"".join(struct.pack(endian + fmt, p[2]) for p in particles)
+    blocks = [("HEAD", head), ("POS ", pos), ("VEL ", vel), ("ID  ", ids)]
+    if mass_table == 0.0:
+        blocks.append(("MASS", mass))
+    out = b""
+    for name, body in blocks:
+        if format2:
+            out += record(name.encode() + struct.pack(endian + "I", len(body) + 8), endian)
+        out += record(body, endian)
+    return out
+
+
+d = corpus("gadget2")
+p = disk(40)
+for name, data in [("seed-f1-le-float", gadget2(p)), ("seed-f1-be-double", gadget2(p, ">", "d")),
+                   ("seed-f2-le-float", gadget2(p, format2=True)),
+                   ("seed-f1-masstable", gadget2(p, mass_table=1.0e-5))]:
+    open(os.path.join(d, name), "wb").write(data)
+
+d = corpus("ascii")
+text = "".join("%g %g %g %g %g %g %g\n" % (*q[0], *q[1], q[2] * 1e10) for q in disk(30))
+open(os.path.join(d, "seed-plain.txt"), "w").write(text)
+open(os.path.join(d, "seed-header-types.csv"), "w").write(
+    "# x, y, z, vx, vy, vz, mass, type\nx,y,z,vx,vy,vz,mass,type\n" +
+    "".join("%g,%g,%g,%g,%g,%g,%g,%d\n" % (*q[0], *q[1], q[2] * 1e10, 2 + i % 3)
+            for i, q in enumerate(disk(30))))
+
+d = corpus("config")
+for f in ["configs/quickstart.yaml", "configs/paper/binning.yaml", "configs/paper/pa_diagnostic.yaml",
+          "configs/paper/convergence.yaml"]:
+    shutil.copy(os.path.join(root, "..", "..", f), os.path.join(d, "seed-" + os.path.basename(f)))
+open(os.path.join(d, "seed-sweeps-and-sets.yaml"), "wb").write(
+    b"model: {n_particles: 1000, seed: 3}\nview: {phi_bar: {from: 0, to: 90, step: 30}, incl: [30, 60]}\n"
+    b"observation: {psf: {fwhm_arcsec: [0, 2]}, binning: {target_sn: 20}}\n"
+    b"tw: {methods: [[tw_average], [tw_fit, mk]], footprint: exact}\n"
+    b"\0view.incl=45\ntw.pa_scan.enabled=true\n")
+
+with tempfile.TemporaryDirectory() as tmp:
+    d = corpus("hdf5")
+    snap = os.path.join(tmp, "snap.hdf5")
+    subprocess.run([twmock, "make-galaxy", "--set", "model.n_particles=60", "--out", snap, "--quiet"], check=True)
+    shutil.copy(snap, os.path.join(d, "seed-make-galaxy.hdf5"))
+    cfg = os.path.join(tmp, "c.yaml")
+    open(cfg, "w").write("model: {n_particles: 5000, seed: 1}\nview: {phi_bar: 30, incl: 45}\n"
+                         "observation: {fov_kpc: 6, spaxel_arcsec: 1.0, binning: {target_sn: 10}}\n"
+                         "tw: {methods: [tw_average], slit_width_arcsec: 1.0}\noutput: {maps: true}\n")
+    out = os.path.join(tmp, "out")
+    subprocess.run([twmock, "run", cfg, "--out", out, "--quiet", "--fft-estimate"], check=True)
+    shutil.copy(os.path.join(out, "maps", "task_000000.fits"), os.path.join(corpus("fits"), "seed-mock.fits"))
+
+d = corpus("hdf5_built")
+for k in range(4):
+    open(os.path.join(d, "seed-%d" % k), "wb").write(bytes((37 * k + 11 * i) % 256 for i in range(600)))

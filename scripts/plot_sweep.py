@@ -8,6 +8,7 @@ method (paper Figs. 10, 14, 19, 20).
 """
 import argparse
 import csv
+import os
 import sys
 from collections import defaultdict
 
@@ -15,6 +16,23 @@ import matplotlib
 
 matplotlib.use("Agg")
 import matplotlib.pyplot as plt  # noqa: E402
+
+
+def incomplete_reason(run_dir):
+    """Why run_dir is not a whole output set (docs/OUTPUTS.md, .twmock-complete), or ''."""
+    marker = os.path.join(run_dir, ".twmock-complete")
+    try:
+        lines = open(marker).read().splitlines()
+    except OSError:
+        return "no .twmock-complete: the run did not finish writing its outputs"
+    if not lines or lines[0] != "twmock-complete 1":
+        return "a damaged .twmock-complete"
+    for line in lines[1:]:
+        name, _, size = line.partition("\t")
+        path = os.path.join(run_dir, name)
+        if not os.path.isfile(path) or str(os.path.getsize(path)) != size:
+            return f"{name} is not the file the run wrote"
+    return ""
 
 
 def main():
@@ -27,6 +45,9 @@ def main():
     ap.add_argument("-o", "--output", default="sweep.png", help="image file to write")
     args = ap.parse_args()
 
+    why = incomplete_reason(os.path.dirname(os.path.abspath(args.results)))
+    if why:
+        sys.exit(f"{args.results}: not a complete twmock run: {why}")
     with open(args.results, newline="") as f:
         rows = list(csv.DictReader(f))
     for cond in args.where:

@@ -150,4 +150,9 @@ TEST_CASE("hostile configs and command lines are refused with one line and write
   check_rejected(hostile::run({"run", "c.yaml", "--out", "afile/sub", "--quiet"}, dir.path()),
                  {"afile/sub: cannot create the output directory"});
   CHECK(twmock_test::slurp(dir / "afile") == "x");
+  // Damaged FFTW wisdom (once an error naming no file).
+  hostile::write_file(dir / "w.txt", "(fftw-3.3.10 fftw_wisdom garbage\n");
+  check_rejected(hostile::run({"run", "c.yaml", "--out", "out", "--quiet", "--fft-wisdom", "w.txt"}, dir.path()),
+                 {"FFTW rejected the wisdom text", "w.txt"});
+  CHECK_FALSE(fs::exists(dir / "out"));
 }

@@ -9,6 +9,7 @@
 #include <cmath>
 #include <cstdio>
 #include <cstring>
+#include <map>
 #include <sstream>
 #include <string_view>
 
@@ -160,6 +161,54 @@ class LineReader {
   std::size_t pos_ = 0, end_ = 0;
 };
 
+// Closes a file descriptor when it goes out of scope.
+struct Fd {
+  int fd;
+  ~Fd() {
+    if (fd >= 0) ::close(fd);
+  }
+};
+
+// Reads and checks the header of an existing journal against the one this
+// run would write; returns its length in bytes.
+std::size_t check_header(LineReader& reader, const std::string& expected, const std::vector<JournalInput>& inputs,
+                         const std::filesystem::path& path, const std::filesystem::path& dir) {
+  const std::string different = path.string() +
+                                ": --resume: this output directory was written by a run with a different config "
+                                "(or twmock version); run without --resume to start over";
+  const std::string damaged =
+      path.string() + ": --resume: the journal's header is damaged; run without --resume to start over";
+  std::string line, head;
+  bool complete = false;
+  if (!reader.next(line, complete) || !complete || line + "\n" != expected.substr(0, expected.find('\n') + 1))
+    throw twcore::ConfigError(different);
+  head = line + "\n";
+  std::uint64_t n_inputs = 0;
+  if (!reader.next(line, complete) || !complete || line.compare(0, 7, "inputs ") != 0 ||
+      !parse_count(std::string_view(line).substr(7), n_inputs) || n_inputs > 100000)
+    throw twcore::ConfigError(damaged);
+  head += line + "\n";
+  std::map<std::string, std::string> had;  // input -> fingerprint, as the interrupted run saw them
+  for (std::uint64_t k = 0; k < n_inputs; ++k) {
+    if (!reader.next(line, complete) || !complete || line.compare(0, 6, "input\t") != 0)
+      throw twcore::ConfigError(damaged);
+    const std::vector<std::string> cells = split_cells(line.substr(6));
+    if (cells.size() == 2) had[cells[0]] = cells[1];
+    head += line + "\n";
+  }
+  for (const auto& in : inputs) {
+    const auto it = had.find(in.name);
+    if (it == had.end() || it->second != in.fingerprint)
+      throw twcore::ConfigError("--resume: snapshot " + in.name + " is not the file the interrupted run in " +
+                                dir.string() + " read (" +
+                                (it == had.end() ? std::string("not read then") : "then " + it->second) +
+                                "; now " + in.fingerprint +
+                                "): its rows would mix two inputs; run without --resume to start over");
+  }
+  if (head != expected) throw twcore::ConfigError(different);
+  return head.size();
+}
+
 }  // namespace
 
 std::string serialize_group(const GroupRows& rows) {
@@ -238,61 +287,13 @@ Journal::Journal(const std::filesystem::path& dir, std::uint64_t config_hash, bo
     if (!std::filesystem::exists(std::filesystem::symlink_status(path_, ec)))
       throw twcore::ConfigError(dir.string() + ": --resume: no .twmock-journal here, so this is not an "
                                                "interrupted twmock run: run without --resume");
-    const int fd = open_journal(path_, O_RDONLY);
-    LineReader reader(fd);
-    std::string line;
-    bool complete = false;
-    std::string head;
-    // The header: magic and config hash, then the inputs.
-    std::size_t header_lines = 2 + inputs.size();
-    std::vector<std::string> lines;
-    while (lines.size() < 2 && reader.next(line, complete) && complete) lines.push_back(line);
-    if (lines.empty() || lines[0] + "\n" != expected.substr(0, expected.find('\n') + 1)) {
-      ::close(fd);
-      throw twcore::ConfigError(path_.string() +
-                                ": --resume: this output directory was written by a run with a different "
-                                "config (or twmock version); run without --resume to start over");
-    }
-    std::uint64_t n_inputs = 0;
-    if (lines.size() < 2 || lines[1].compare(0, 7, "inputs ") != 0 ||
-        !parse_count(std::string_view(lines[1]).substr(7), n_inputs) || n_inputs > 100000) {
-      ::close(fd);
-      throw twcore::ConfigError(path_.string() + ": --resume: the journal's header is damaged; run without "
-                                                 "--resume to start over");
-    }
-    header_lines = 2 + static_cast<std::size_t>(n_inputs);
-    std::map<std::string, std::string> had;
-    for (std::size_t k = 2; k < header_lines; ++k) {
-      if (!reader.next(line, complete) || !complete || line.compare(0, 6, "input\t") != 0) {
-        ::close(fd);
-        throw twcore::ConfigError(path_.string() + ": --resume: the journal's header is damaged; run without "
-                                                   "--resume to start over");
-      }
-      const std::vector<std::string> cells = split_cells(line.substr(6));
-      if (cells.size() == 2) had[cells[0]] = cells[1];
-      lines.push_back(line);
-    }
-    for (const auto& in : inputs) {
-      const auto it = had.find(in.name);
-      if (it == had.end() || it->second != in.fingerprint) {
-        ::close(fd);
-        throw twcore::ConfigError(
-            "--resume: snapshot " + in.name + " is not the file the interrupted run in " + dir.string() +
-            " read (" + (it == had.end() ? std::string("not read then") : "then " + it->second) + "; now " +
-            in.fingerprint + "): its rows would mix two inputs; run without --resume to start over");
-      }
-    }
-    for (const auto& l : lines) head.append(l).push_back('\n');
-    if (head != expected) {
-      ::close(fd);
-      throw twcore::ConfigError(path_.string() +
-                                ": --resume: this output directory was written by a run with a different "
-                                "config (or twmock version); run without --resume to start over");
-    }
-    keep = head.size();
+    const Fd fd{open_journal(path_, O_RDONLY)};
+    LineReader reader(fd.fd);
+    keep = check_header(reader, expected, inputs, path_, dir);
     // Entries: a complete, sound entry is kept; the first that is not ends
     // the journal (a kill cuts only the last one short).
-    std::string entry;
+    std::string line, entry;
+    bool complete = false;
     while (reader.next(line, complete)) {
       if (!complete) break;  // no newline: a partial line
       entry.append(line).push_back('\n');
@@ -314,7 +315,6 @@ Journal::Journal(const std::filesystem::path& dir, std::uint64_t config_hash, bo
       recovered_.push_back(std::move(rows));
       entry.clear();
     }
-    ::close(fd);
   }
   fd_ = open_journal(path_, O_WRONLY | O_CREAT);
   if (::ftruncate(fd_, static_cast<off_t>(keep)) != 0 || ::lseek(fd_, 0, SEEK_END) < 0)

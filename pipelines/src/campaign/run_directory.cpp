@@ -61,7 +61,8 @@ const std::vector<std::string>& RunDirectory::output_names() {
 
 fs::path RunDirectory::marker_path(const fs::path& dir) { return dir / ".twmock-complete"; }
 
-RunDirectory::RunDirectory(const fs::path& dir, bool resume, bool maps) : dir_(dir), resume_(resume) {
+RunDirectory::RunDirectory(const fs::path& dir, bool resume, bool maps)
+    : dir_(dir), resume_(resume), maps_(maps) {
   const std::string d = dir.string();
   std::error_code ec;
   const fs::file_status st = fs::status(dir, ec);
@@ -108,10 +109,6 @@ RunDirectory::RunDirectory(const fs::path& dir, bool resume, bool maps) : dir_(d
       if (foreign.empty()) foreign = name;
     }
   }
-  if (resume && !fs::exists(fs::symlink_status(Journal::path_in(dir), ec)))
-    throw twcore::ConfigError(d +
-                              ": --resume: no .twmock-journal here, so this is not an interrupted twmock "
-                              "run: run without --resume");
   if (!resume && theirs && !ours)
     throw twcore::InputError(d + ": holds " + foreign +
                              " that no twmock run wrote here (no .twmock-journal): refusing to overwrite it; "
@@ -119,16 +116,16 @@ RunDirectory::RunDirectory(const fs::path& dir, bool resume, bool maps) : dir_(d
   // Temporaries of killed runs, in a directory twmock runs wrote (never a
   // user's files elsewhere); the lock says no other run is writing them.
   if (ours || created_) remove_temporaries(dir, -1);
-  if (maps) {
-    fs::create_directory(dir / "maps", ec);
-    if (ec) throw twcore::InputError((dir / "maps").string() + ": cannot create: " + ec.message());
-  }
 }
 
 void RunDirectory::begin() {
   std::error_code ec;
   fs::remove(marker_path(dir_), ec);
   if (ec) throw twcore::InputError(marker_path(dir_).string() + ": cannot remove: " + ec.message());
+  if (maps_) {
+    fs::create_directory(dir_ / "maps", ec);
+    if (ec) throw twcore::InputError((dir_ / "maps").string() + ": cannot create: " + ec.message());
+  }
 }
 
 RunDirectory::~RunDirectory() {

@@ -21,7 +21,7 @@ class RunDirectory {
   // Makes (or opens) `dir`, locks it, and refuses: a path that is a file, a
   // directory it cannot create or write, a symbolic link among the names it
   // writes, a fresh run over outputs no twmock run wrote. Then removes stale
-  // temporaries, and makes maps/ when `maps`.
+  // temporaries.
   RunDirectory(const std::filesystem::path& dir, bool resume, bool maps);
   ~RunDirectory();
   RunDirectory(const RunDirectory&) = delete;
@@ -29,8 +29,8 @@ class RunDirectory {
 
   const std::filesystem::path& path() const { return dir_; }
 
-  // Removes the completion marker: the output set is about to change. Call
-  // once the run is checked and about to write.
+  // Removes the completion marker (the output set is about to change) and
+  // makes maps/ when `maps`. Call once the run is checked and about to write.
   void begin();
 
   // After the run failed: when nothing was journaled, removes what this run
@@ -48,6 +48,7 @@ class RunDirectory {
   int fd_ = -1;  // the directory, flock'ed
   bool created_ = false;
   bool resume_ = false;
+  bool maps_ = false;
 };
 
 // Whether `dir` holds a complete output set: the marker exists and every

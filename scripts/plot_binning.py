@@ -14,10 +14,10 @@ import twplot as tp
 
 def main():
     ap = tp.parser(__doc__)
-    ap.add_argument("run", help="twmock run directory (configs/paper/binning.yaml)")
+    ap.add_argument("runs", nargs="+", help="twmock run directories (configs/paper/binning.yaml, and more S/N)")
     ap.add_argument("--method", default="tw_average", help="TW method (paper: tw_average)")
     args = ap.parse_args()
-    rows = tp.where(tp.run_file(args.run, "results.csv"), method=args.method)
+    rows = [r for run in args.runs for r in tp.where(tp.run_file(run, "results.csv"), method=args.method)]
     incls = tp.values(rows, "incl")
     phis = tp.values(rows, "phi_bar")
     nb = [tp.num(r, "n_bins") for r in rows if tp.num(r, "n_bins")]
@@ -48,8 +48,8 @@ def main():
         ax.set_xticks(ticks + [x_none])
         ax.set_xticklabels([str(t) for t in ticks] + ["none"])
     axes[0][0].set_ylabel(r"$\Delta\Omega_{\rm p} / \Omega_{\rm p,true}$ (%)")
-    axes[0][-1].legend(fontsize=7)
-    fig.tight_layout()
+    tp.figure_legend(fig, axes, fontsize=7, loc="center right")
+    fig.tight_layout(rect=(0, 0, 0.93, 1))
     tp.save(fig, args.output)
 
 

@@ -47,8 +47,7 @@ def main():
         ax.set_xlabel(r"$\delta$PA$_{\rm disk}$ (deg)")
     for row in axes:
         row[0].set_ylabel(r"$\Delta\Omega_{\rm p}/\Omega_{\rm p,true}$ (%)")
-    handles, labels = axes.flat[0].get_legend_handles_labels()
-    fig.legend(handles, labels, title=r"$\phi_{\rm bar}$", fontsize=7, title_fontsize=8, loc="center right")
+    tp.figure_legend(fig, axes, title=r"$\phi_{\rm bar}$", fontsize=7, title_fontsize=8, loc="center right")
     fig.tight_layout(rect=(0, 0, 0.92, 1))
     tp.save(fig, args.output)
 

@@ -239,3 +239,12 @@ def phi_legend(ax, phis, **kw):
         c, m = phi_style(phi, phis)
         ax.plot([], [], m, color=c, label=rf"$\phi_{{\rm bar}}={phi:g}^\circ$")
     ax.legend(fontsize=7, ncol=2, **kw)
+
+
+def figure_legend(fig, axes, **kw):
+    """One legend for the figure, with every label of every panel once."""
+    seen = {}
+    for ax in np.ravel(axes):
+        for h, lab in zip(*ax.get_legend_handles_labels()):
+            seen.setdefault(lab, h)
+    fig.legend(list(seen.values()), list(seen.keys()), **kw)

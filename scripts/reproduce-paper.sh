@@ -1,0 +1,184 @@
+#!/usr/bin/env bash
+# Reproduce Zou, Shen, Bureau & Li figure by figure: run every configs/paper
+# experiment (and the small configs/reproduce ones the map figures need), draw
+# every figure with scripts/plot_*.py, and write OUTDIR/index.html with the
+# figures and the paper's findings (Sect. 5, (i)-(viii)) beside the run's.
+#
+#   scripts/reproduce-paper.sh [--quick] [--snapshot SNAP --omega-true auto|VALUE] OUTDIR
+#
+# --quick     smaller sweeps (the same experiments on fewer views), for CI
+# --snapshot  run on a snapshot instead of the built-in galaxy; --omega-true
+#             gives its true pattern speed [km/s/kpc], or `auto` for the
+#             single-snapshot estimate of `twmock intrinsic`
+# Environment: BUILD_DIR (default build), TWMOCK (the executable), THREADS.
+# Exit status 1 if a run failed or a figure is missing, empty or blank; the
+# report is written in any case. docs/REPRODUCTION.md explains the results.
+set -uo pipefail
+root=$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)
+usage() { sed -n '2,16p' "${BASH_SOURCE[0]}" | sed 's/^# \{0,1\}//'; exit 2; }
+
+quick=0 snapshot="" omega="" out=""
+while [ $# -gt 0 ]; do
+  case "$1" in
+    --quick) quick=1 ;;
+    --snapshot) snapshot=${2:?--snapshot needs a file}; shift ;;
+    --omega-true) omega=${2:?--omega-true needs auto or a value}; shift ;;
+    -h|--help) usage ;;
+    -*) echo "reproduce-paper: unknown option $1" >&2; usage ;;
+    *) [ -z "$out" ] || { echo "reproduce-paper: one OUTDIR only (got $out and $1)" >&2; exit 2; }; out=$1 ;;
+  esac
+  shift
+done
+[ -n "$out" ] || usage
+tw=${TWMOCK:-$root/${BUILD_DIR:-build}/pipelines/twmock}
+py=/usr/bin/python3
+[ -x "$tw" ] || { echo "reproduce-paper: $tw: not built (cmake --build build --target twmock, or set TWMOCK)" >&2; exit 2; }
+common=()
+if [ -n "$snapshot" ]; then
+  [ -r "$snapshot" ] || { echo "reproduce-paper: --snapshot $snapshot: no such readable file" >&2; exit 2; }
+  [ -n "$omega" ] || { echo "reproduce-paper: --snapshot needs --omega-true auto|VALUE (the truth rel_error is judged against)" >&2; exit 2; }
+  snapshot=$(cd "$(dirname "$snapshot")" && pwd)/$(basename "$snapshot")
+  common+=(--snapshot "$snapshot")
+  if [ "$omega" = auto ]; then
+    "$tw" intrinsic --help > /dev/null 2>&1 || { echo "reproduce-paper: --omega-true auto needs 'twmock intrinsic' (not in $tw); give the value" >&2; exit 2; }
+    common+=(--set snapshot.omega_true=intrinsic)
+  else
+    [[ $omega =~ ^[-+]?[0-9]*\.?[0-9]+([eE][-+]?[0-9]+)?$ ]] || { echo "reproduce-paper: --omega-true $omega: expected auto or a number [km/s/kpc]" >&2; exit 2; }
+    common+=(--set "snapshot.omega_true=$omega")
+  fi
+elif [ -n "$omega" ]; then
+  echo "reproduce-paper: --omega-true is for --snapshot (the built-in galaxy knows its Omega_b)" >&2; exit 2
+fi
+[ -n "${THREADS:-}" ] && common+=(--threads "$THREADS")
+
+mkdir -p "$out"/{runs,logs,figures} || exit 2
+out=$(cd "$out" && pwd)
+rm -f "$out"/figures/*.png "$out"/logs/*.log "$out"/index.html "$out"/findings.*  # nothing stale in the report
+status="$out/status.tsv"
+printf 'step\tkind\trc\tseconds\tload\tmessage\n' > "$status"
+t_start=$(date +%s.%N)
+load() { cut -d' ' -f1 /proc/loadavg; }
+elapsed() { echo "$(date +%s.%N) - $1" | bc; }
+
+# One campaign: name, config, extra twmock arguments (quick mode adds its own).
+declare -A quick_args=(
+  [orientation_grid]="--set view.phi_bar={from: 0, to: 180, step: 10}|--set view.incl={from: 0, to: 90, step: 10}"
+  [pa_error]="--set view.phi_bar=[30, 45, 60, 90, 120, 135, 150]|--set view.incl=[30, 45, 60]|--set view.dpa={from: -10, to: 10, step: 2.5}"
+  [pa_diagnostic]="--set view.phi_bar=[30, 45, 120]|--set view.incl=[45]|--set view.dpa=[-5, 0, 5]"
+  [pa_diagnostic_fixed]="--set view.phi_bar=[30, 45, 120]|--set view.incl=[45]"
+  [seeing]="--set view.phi_bar=[45, 135]|--set view.incl=[45, 60]"
+  [slit_width]="--set view.phi_bar=[45, 135]|--set view.incl=[45, 60]"
+  [slit_selection]="--set view.phi_bar=[45, 135]|--set view.incl=[30, 45, 60]"
+  [binning]="--set view.phi_bar=[45, 135]|--set view.incl=[45, 60]"
+  [binning_severe]="--set view.phi_bar=[45, 135]|--set view.incl=[45, 60]"
+  [recasting]="--set view.phi_bar=[15, 45, 135]|--set view.pa_disk={from: 0, to: 90, step: 10}"
+  [xc_vsys]="--set view.phi_bar=[45, 75, 135]|--set view.incl=[30, 45, 60]"
+)
+run() {
+  local name=$1 config=$2; shift 2
+  local args=("$@")
+  if [ $quick -eq 1 ] && [ -n "${quick_args[$name]:-}" ]; then
+    local parts a
+    IFS='|' read -ra parts <<< "${quick_args[$name]}"
+    for a in "${parts[@]}"; do args+=(--set "${a#--set }"); done
+  fi
+  local t0 rc; t0=$(date +%s.%N)
+  rm -rf "$out/runs/$name"
+  "$tw" run "$root/$config" --out "$out/runs/$name" --quiet --fft-wisdom "$out/fft-wisdom" \
+    "${common[@]}" "${args[@]}" > "$out/logs/$name.log" 2>&1
+  rc=$?
+  printf '%s\trun\t%d\t%.1f\t%s\t%s\n' "$name" $rc "$(elapsed "$t0")" "$(load)" \
+    "$( [ $rc -eq 0 ] || tail -n 1 "$out/logs/$name.log" | tr '\t' ' ')" >> "$status"
+  echo "reproduce-paper: run $name: $( [ $rc -eq 0 ] && echo ok || echo "FAILED (logs/$name.log)") [$(elapsed "$t0" | cut -c1-6) s]"
+}
+
+for c in "$root"/configs/paper/*.yaml; do
+  name=$(basename "$c" .yaml)
+  case $name in
+    convergence) run convergence configs/paper/convergence.yaml --set output.maps=true ;;
+    *) run "$name" "configs/paper/$name.yaml" ;;
+  esac
+done
+# Beyond the shipped configs: the paper's figures need maps of a few views,
+# the fixed-centre PA diagnostic (Fig. 14 dashed), binning severe enough to
+# reach the paper's 36 bins, and the convergence test with the spiral on (the
+# paper's galaxy has one; Fig. 8 with the Eq. 8 lines).
+run views configs/reproduce/views.yaml
+run mock_maps configs/reproduce/mock_maps.yaml
+run binned_maps configs/reproduce/binned_maps.yaml
+run pa_diagnostic_fixed configs/paper/pa_diagnostic.yaml --set view.dpa=0 --set tw.xc_vsys.fit=false
+run binning_severe configs/paper/binning.yaml --set 'observation.binning.target_sn=[300, 400, 600]'
+if [ -z "$snapshot" ]; then
+  run convergence_spiral configs/paper/convergence.yaml --set model.spiral.enabled=true --set output.maps=true
+fi
+
+# The figures: file, the runs it needs, the script and its arguments.
+fig() {
+  local file=$1 needs=$2 script=$3; shift 3
+  local n t0 rc missing=""
+  for n in ${needs//,/ }; do
+    grep -q "^$n	run	0	" "$status" || missing+=" $n"
+  done
+  t0=$(date +%s.%N)
+  if [ -n "$missing" ]; then
+    printf '%s\tfigure\t1\t0\t%s\tnot drawn: run%s failed\n' "$file" "$(load)" "$missing" >> "$status"
+    echo "reproduce-paper: figure $file: not drawn (run$missing failed)"
+    return
+  fi
+  (cd "$root/scripts" && "$py" "$script" "$@" -o "$out/figures/$file") > "$out/logs/$file.log" 2>&1
+  rc=$?
+  printf '%s\tfigure\t%d\t%.1f\t%s\t%s\n' "$file" $rc "$(elapsed "$t0")" "$(load)" \
+    "$( [ $rc -eq 0 ] || tail -n 1 "$out/logs/$file.log" | tr '\t' ' ')" >> "$status"
+  [ $rc -eq 0 ] || echo "reproduce-paper: figure $file: FAILED (logs/$file.log)"
+}
+R=$out/runs
+fig fig01_views.png views plot_views.py "$R/views"
+if [ -z "$snapshot" ]; then
+  # The built-in galaxy with its spiral, for both ridges of the spectrogram.
+  "$tw" make-galaxy --out "$out/galaxy_spiral.hdf5" --set spiral.enabled=true --quiet > "$out/logs/galaxy.log" 2>&1
+  printf 'galaxy_spiral\trun\t%d\t0\t%s\t\n' $? "$(load)" >> "$status"
+  model() { "$py" -c "import json; m = json.load(open('$R/views/manifest.json'))['config']['model']; print($1)"; }
+  fig fig02_spectrogram.png galaxy_spiral,views plot_spectrogram.py "$out/galaxy_spiral.hdf5" \
+    --pattern "2:$(model "m['omega_bar_kms_kpc']")" --pattern "4:$(model "m['spiral']['omega_kms_kpc']")" \
+    --bar-half-length "$(model "m['bar_half_length_kpc']")"
+fi
+fig fig03_mock_maps.png mock_maps plot_mock_maps.py "$R/mock_maps"
+fig fig04_pseudo_slits.png mock_maps plot_pseudo_slits.py "$R/mock_maps"
+fig fig06_xc_vsys.png xc_vsys plot_xc_vsys.py "$R/xc_vsys"
+fig fig07_xc_vsys_change.png xc_vsys plot_xc_vsys_change.py "$R/xc_vsys"
+fig fig08_convergence.png convergence plot_convergence.py "$R/convergence"
+[ -z "$snapshot" ] && fig fig08b_convergence_spiral.png convergence_spiral plot_convergence.py "$R/convergence_spiral"
+if [ -z "$snapshot" ]; then
+  fig fig09_slit_comparison.png convergence_spiral plot_slit_comparison.py "$R/convergence_spiral"
+else
+  fig fig09_slit_comparison.png slit_selection plot_slit_comparison.py "$R/slit_selection"
+fi
+fig fig10_binned_maps.png binned_maps plot_binned_maps.py "$R/binned_maps"
+fig fig11_binning.png binning,binning_severe plot_binning.py "$R/binning" "$R/binning_severe"
+fig fig12_recasting.png recasting plot_recasting.py "$R/recasting"
+fig fig13_pa_error.png pa_error plot_pa_error.py "$R/pa_error"
+fig fig14_pa_diagnostic.png pa_diagnostic,pa_diagnostic_fixed plot_pa_diagnostic.py "$R/pa_diagnostic" \
+  --no-offsets "$R/pa_diagnostic_fixed"
+fig fig15_orientation_maps.png orientation_grid plot_orientation_maps.py "$R/orientation_grid"
+fig fig16_omega_phibar.png orientation_grid plot_omega_phibar.py "$R/orientation_grid"
+fig fig17_slit_width.png slit_width plot_slit_width.py "$R/slit_width"
+fig fig18_seeing.png seeing plot_seeing.py "$R/seeing"
+# The older generic plots, kept working on the same runs.
+fig orientation_grid_signed.png orientation_grid plot_orientation_grid.py "$R/orientation_grid/results.csv"
+fig seeing_sweep.png seeing plot_sweep.py "$R/seeing/results.csv" --x seeing_fwhm --where incl=45
+
+# The findings table and the report (both read status.tsv and the runs).
+mode=$([ $quick -eq 1 ] && echo quick || echo full)
+t_total=$(elapsed "$t_start")
+"$py" "$root/scripts/paper_findings.py" "$out" --mode "$mode" > "$out/logs/findings.log" 2>&1 ||
+  { echo "reproduce-paper: findings FAILED (logs/findings.log)"; tail -n 3 "$out/logs/findings.log"; }
+"$py" "$root/scripts/paper_report.py" "$out" --mode "$mode" --seconds "$t_total" --cores "$(nproc)" \
+  --twmock "$("$tw" --version 2>&1 | head -n 1)" > "$out/logs/report.log" 2>&1 ||
+  { echo "reproduce-paper: report FAILED (logs/report.log)"; tail -n 3 "$out/logs/report.log"; }
+
+# Every figure must be a PNG that is not empty and not blank; every run must have succeeded.
+"$py" "$root/scripts/check_figures.py" "$out"
+rc=$?
+grep -q "	run	[1-9]" "$status" && rc=1
+echo "reproduce-paper: $mode mode, $(printf '%.0f' "$t_total") s on $(nproc) cores (load now $(load)); report: $out/index.html"
+exit $rc

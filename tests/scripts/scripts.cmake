@@ -1,0 +1,8 @@
+# Tests of the Python scripts (scripts/*.py), run with Debian's /usr/bin/python3.
+find_program(TWMOCK_SYSTEM_PYTHON /usr/bin/python3)
+if(TWMOCK_SYSTEM_PYTHON)
+  add_test(NAME test_reproduce_scripts
+           COMMAND ${TWMOCK_SYSTEM_PYTHON} ${CMAKE_CURRENT_LIST_DIR}/test_reproduce_scripts.py)
+  set_tests_properties(test_reproduce_scripts PROPERTIES
+    ENVIRONMENT "PYTHONPATH=${CMAKE_SOURCE_DIR}/scripts;MPLBACKEND=Agg")
+endif()

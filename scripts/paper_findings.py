@@ -196,7 +196,8 @@ def slit_selection(o):
               "inner median |error| <= 5% and all-slit median |error| larger", "fig09_slit_comparison.png")
     yield row("(ii)c", "TW fitting lower than TW averaging (inner slits, in-box views)", "slightly lower",
               f"fit - average: median {pct(median(d_fit), 2)}, lower in {sum(x < 0 for x in d_fit)} of {len(d_fit)}",
-              len(d_fit) > 0 and median(d_fit) < 0, "median < 0", "fig17_slit_width.png")
+              len(d_fit) > 0 and median(d_fit) < 0 and sum(x < 0 for x in d_fit) >= 2 / 3 * len(d_fit),
+              "median < 0 and lower in >= 2/3 of the views ('systematically')", "fig09_slit_comparison.png")
     try:
         sp = o.csv("convergence_spiral", "slits.csv")
         cfg = tp.config(o.run("convergence_spiral"))

@@ -1,6 +1,7 @@
 #!/usr/bin/python3
-"""Relative error of Omega_p over the (phi_bar, i) grid of a campaign
-(paper Fig. 17): one panel per TW method, from a twmock results.csv.
+"""Signed relative error of Omega_p over the (phi_bar, i) grid of a
+campaign, one panel per TW method, from a twmock results.csv (paper Fig. 15
+shows |error|; plot_orientation_maps.py draws that figure itself).
 
     /usr/bin/python3 scripts/plot_orientation_grid.py out/orientation_grid/results.csv -o grid.png
 """

@@ -2,7 +2,7 @@
 """Relative error of Omega_p against one swept column of a twmock
 results.csv (seeing_fwhm, slit_width, target_sn, n_bins, dpa, pa_disk, ...),
 one line per value of a grouping column (default phi_bar), one panel per
-method (paper Figs. 10, 14, 19, 20).
+method (paper Figs. 11, 13, 17, 18).
 
     /usr/bin/python3 scripts/plot_sweep.py out/seeing/results.csv --x seeing_fwhm --group phi_bar -o seeing.png
 """

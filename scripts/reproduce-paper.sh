@@ -40,7 +40,7 @@ if [ -n "$snapshot" ]; then
   snapshot=$(cd "$(dirname "$snapshot")" && pwd)/$(basename "$snapshot")
   common+=(--snapshot "$snapshot")
   if [ "$omega" = auto ]; then
-    "$tw" intrinsic --help > /dev/null 2>&1 || { echo "reproduce-paper: --omega-true auto needs 'twmock intrinsic' (not in $tw); give the value" >&2; exit 2; }
+    "$tw" --help 2>&1 | grep -qE '^ +intrinsic ' || { echo "reproduce-paper: --omega-true auto needs 'twmock intrinsic' (not in $tw); give the value" >&2; exit 2; }
     common+=(--set snapshot.omega_true=intrinsic)
   else
     [[ $omega =~ ^[-+]?[0-9]*\.?[0-9]+([eE][-+]?[0-9]+)?$ ]] || { echo "reproduce-paper: --omega-true $omega: expected auto or a number [km/s/kpc]" >&2; exit 2; }

@@ -1,13 +1,15 @@
 #!/usr/bin/python3
 """Spatial binning test (paper Fig. 11): relative Omega_p error of TW
 averaging against the number of Voronoi bins, one panel per inclination,
-one colour per bar angle; unbinned maps are drawn at the right ("none").
+one colour per bar angle; unbinned maps are drawn at the right ("none"),
+errors beyond the plotted range as triangles on its edge.
 Dotted: the paper's 200-bin limit and +-10%. From a twmock run of
 configs/paper/binning.yaml.
 
     /usr/bin/python3 scripts/plot_binning.py out/binning -o fig11_binning.png
 """
 import matplotlib.pyplot as plt
+import numpy as np
 
 import twplot as tp
 
@@ -16,6 +18,7 @@ def main():
     ap = tp.parser(__doc__)
     ap.add_argument("runs", nargs="+", help="twmock run directories (configs/paper/binning.yaml, and more S/N)")
     ap.add_argument("--method", default="tw_average", help="TW method (paper: tw_average)")
+    ap.add_argument("--ylim", type=float, default=40.0, help="|error| range shown [%%]; beyond: triangles at the edge")
     args = ap.parse_args()
     rows = [r for run in args.runs for r in tp.where(tp.run_file(run, "results.csv"), method=args.method)]
     incls = tp.values(rows, "incl")
@@ -35,9 +38,14 @@ def main():
                 pts.append((n, 100 * err))
             pts.sort()
             if pts:
-                ax.plot(*zip(*pts), "o-", ms=3, lw=0.8, color=cmap(k / max(len(phis) - 1, 1)),
-                        label=rf"$\phi_{{\rm bar}}={phi:g}^\circ$")
+                c = cmap(k / max(len(phis) - 1, 1))
+                clipped = [(n, max(-args.ylim, min(args.ylim, e))) for n, e in pts]
+                ax.plot(*zip(*clipped), "o-", ms=3, lw=0.8, color=c, label=rf"$\phi_{{\rm bar}}={phi:g}^\circ$")
+                for n, e in pts:
+                    if abs(e) > args.ylim:
+                        ax.plot(n, np.sign(e) * args.ylim, "^" if e > 0 else "v", color=c, ms=7)
         ax.set_xscale("log")
+        ax.set_ylim(-1.08 * args.ylim, 1.08 * args.ylim)
         ax.axvline(200, color="k", ls=":", lw=0.8)
         for v in (-10, 10):
             ax.axhline(v, color="k", ls=":", lw=0.6)

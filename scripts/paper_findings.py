@@ -82,6 +82,10 @@ def median(xs):
     return st.median(xs) if xs else math.nan
 
 
+def quantile(xs, q):
+    return float(np.percentile(xs, q)) if xs else math.nan
+
+
 def row(fid, topic, paper, measured, ok, criterion, figure=""):
     return {"id": fid, "topic": topic, "paper": paper, "twmock": measured,
             "verdict": "agree" if ok else "differs", "criterion": criterion, "figure": figure}
@@ -242,7 +246,7 @@ def binning(o):
     nb_w = median([n for n, _ in worst.values()])
     yield row("(iii)a", ">= 200 bins: no significant change (TW averaging, against unbinned)", "no effect",
               f"median |change| {apct(median([abs(c) for c in mild]))}, 90th percentile "
-              f"{apct(float(np.percentile(np.abs(mild), 90)) if mild else math.nan)} ({len(mild)} mocks)",
+              f"{apct(quantile([abs(c) for c in mild], 90))} ({len(mild)} mocks)",
               len(mild) > 0 and median([abs(c) for c in mild]) < 0.02, "median |change| < 2%", "fig11_binning.png")
     yield row("(iii)b", "< 200 bins: Omega_p underestimated", "almost always low, by up to ~15%",
               f"median change {pct(median(severe))} ({len(severe)} mocks); at each view's fewest bins "
@@ -318,8 +322,8 @@ def pa_error(o):
             sign_ok += (e > 0) == (expected_sign(phi, incl, dpa) > 0)
     m5 = median(at5)
     yield row("(v)a", "|error| at |dPA| = 5 deg (TW averaging, |phi - 90| >= 15)", "~35% for most views",
-              f"median {apct(m5)} over {len(at5)} mocks (quartiles {apct(float(np.percentile(at5, 25)) if at5 else math.nan)}"
-              f" - {apct(float(np.percentile(at5, 75)) if at5 else math.nan)})",
+              f"median {apct(m5)} over {len(at5)} mocks (quartiles {apct(quantile(at5, 25))} - "
+              f"{apct(quantile(at5, 75))})",
               len(at5) > 0 and 0.35 / 1.5 <= m5 <= 0.35 * 1.5, "median within a factor 1.5 of 35%",
               "fig13_pa_error.png")
     yield row("(v)b", "sign: overestimate when the bar-axis angle is widened", "systematic, as in Debattista (2003)",
@@ -327,7 +331,8 @@ def pa_error(o):
               sign_n > 0 and sign_ok >= 0.9 * sign_n, ">= 90% of the mocks", "fig13_pa_error.png")
     yield row("(v)c", "bar near the minor axis: large errors already at small dPA",
               "very large for 75 < phi < 105 at dPA < 5",
-              f"median |error| at 1 < |dPA| <= 2.5: {apct(median(small90))} for |phi - 90| < 15 ({len(small90)} mocks), "
+              f"median |error| at 1 < |dPA| <= 2.5: {apct(median(small90))} for |phi - 90| < 15 "
+              f"({len(small90)} mocks), "
               f"{apct(median(small))} elsewhere", len(small90) > 0 and median(small90) > 1.5 * median(small),
               "near-90 median > 1.5 x the rest ('very large')", "fig13_pa_error.png")
 
@@ -406,7 +411,8 @@ def slit_width(o):
     ref = dict(spreads).get((45.0, 45.0))
     ref_txt = apct(ref) if ref is not None else "n/a (view not run)"
     med = median([s for v, s in spreads if in_box(*v)])
-    yield row("(vii)a", "TW averaging over slit widths 0.4-2.0\": (max - min) / Omega", "agree within ~3% (phi 45, i 45)",
+    yield row("(vii)a", "TW averaging over slit widths 0.4-2.0\": (max - min) / Omega",
+              "agree within ~3% (phi 45, i 45)",
               f"phi 45, i 45: {ref_txt}; in-box views: median {apct(med)}",
               (ref is None or ref <= 0.03) and med <= 0.03, "<= 3% at phi 45 i 45 and median over views <= 3%",
               "fig17_slit_width.png")
@@ -450,7 +456,8 @@ def seeing(o):
               a is not None and abs(a[0]) < 0.01 and (a[1] is None or abs(a[1]) < 0.01),
               "TW averaging |change| < 1% at 5\" and 2\"", "fig18_seeing.png")
     yield row("(viii)b", "the same over all in-box views (TW averaging)", "no significant impact",
-              f"|5\" - 0\"|: median {apct(median(ch5), 2)}, max {apct(max(ch5, default=math.nan), 2)} ({len(ch5)} views)",
+              f"|5\" - 0\"|: median {apct(median(ch5), 2)}, max {apct(max(ch5, default=math.nan), 2)} "
+              f"({len(ch5)} views)",
               len(ch5) > 0 and median(ch5) < 0.01, "median < 1%", "fig18_seeing.png")
 
 

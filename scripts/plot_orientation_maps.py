@@ -12,7 +12,6 @@ configs/paper/orientation_grid.yaml.
 
     /usr/bin/python3 scripts/plot_orientation_maps.py out/orientation_grid -o fig15_orientation_maps.png
 """
-import math
 
 import matplotlib.pyplot as plt
 import numpy as np

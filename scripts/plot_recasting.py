@@ -59,8 +59,8 @@ def main():
                 mk = "o" if r["method"] == "tw_average" else "*"
                 ax.plot(float(r["pa_disk"]), om, mk, color=c, ms=3.5 if mk == "o" else 5, alpha=0.85)
             tp.omega_axis(ax, truth, label=False)
-            ax.set_title(rf"$\phi_{{\rm bar}}={phi:g}^\circ$ {label}" + "\n" + rf"$\Delta$ = {100 * spread(sel, truth):.1f}%",
-                         fontsize=7)
+            delta = rf"$\Delta$ = {100 * spread(sel, truth):.1f}%"
+            ax.set_title(rf"$\phi_{{\rm bar}}={phi:g}^\circ$ {label}" + "\n" + delta, fontsize=7)
     for ax in axes[-1]:
         ax.set_xlabel(r"PA$_{\rm disk}$ (deg)", fontsize=8)
     for row in axes:

@@ -21,10 +21,6 @@ import matplotlib.pyplot as plt  # noqa: E402
 import numpy as np  # noqa: E402
 from matplotlib.colors import LinearSegmentedColormap  # noqa: E402
 
-# The paper's galaxy (Sect. 3.1-3.2); shown beside twmock's own numbers.
-PAPER_OMEGA_BAR = 36.3
-PAPER_OMEGA_SPIRAL = 20.7
-
 # Offsets from the major axis, innermost first: magenta, red, orange, green
 # (the last inner slits), then blues for slits beyond the bar (paper Fig. 8).
 OFFSET_CMAP = LinearSegmentedColormap.from_list(
@@ -144,11 +140,6 @@ def slit_marker(ax, x, y, colour, offset, **kw):
     ax.plot(x, y, "o", mfc=face, mec=colour, ms=kw.pop("ms", 4), **kw)
 
 
-def omega_true(row):
-    v = num(row, "omega_true")
-    return v if v is not None else None
-
-
 def read_maps(path):
     """FLUX, VEL (numpy [iy, ix]), primary header and the extent in arcsec of a
     twmock FITS map set (docs/FORMATS.md: linear WCS in arcsec centred on the
@@ -217,7 +208,7 @@ def omega_vs_parameter(run, xkey, xlabel, output, phi=45.0, incl=45.0, title="")
         if pts:
             ax.plot(*zip(*pts), mk, color="k", ms=9 if mk == "*" else 7, zorder=5,
                     label="TW averaging" if mk == "o" else "TW fitting")
-    omega_axis(ax, omega_true(res[0]))
+    omega_axis(ax, num(res[0], "omega_true"))
     ax.set_xlabel(xlabel)
     ax.set_title(title or rf"$\phi_{{\rm bar}}={phi:g}^\circ$, $i={incl:g}^\circ$", fontsize=10)
     ax.legend(fontsize=8, loc="lower left")

@@ -19,6 +19,16 @@ import numpy as np
 import twplot as tp
 
 
+def bar_region_kpc(model):
+    """Extent of the m = 2 turning with the bar: the co-rotating outer m = 2
+    when the model has one (model.outer_m2), else the bar half-length (the
+    paper took this extent from its spectrogram, Fig. 2: 8 kpc)."""
+    outer = model.get("outer_m2", {})
+    if outer.get("amplitude", 0) > 0:
+        return outer["r_outer_kpc"]
+    return model["bar_half_length_kpc"]
+
+
 def eq8_weighted(run, task, slits, cfg, region_kpc, ellipticity):
     """Paper Eq. 8 per slit: flux-weighted mean of the bar and spiral pattern
     speeds, the bar's weight being the slit flux inside the projected ellipse
@@ -58,7 +68,8 @@ def main():
     ap.add_argument("--task", type=int, default=None, help="task to draw (default: the first)")
     ap.add_argument("--outer", type=int, default=3, help="offsets beyond the inner slits to draw")
     ap.add_argument("--region-kpc", type=float, default=None,
-                    help="Eq. 8 bar region semi-major axis [kpc] (default: model.bar_half_length_kpc; paper: 8)")
+                    help="Eq. 8 bar region semi-major axis [kpc] (default: model.outer_m2.r_outer_kpc if on, "
+                         "else model.bar_half_length_kpc; paper: 8)")
     ap.add_argument("--ellipticity", type=float, default=0.47, help="Eq. 8 bar region ellipticity (paper: 0.47)")
     args = ap.parse_args()
     prof = tp.run_file(args.run, "profiles.csv")
@@ -77,7 +88,7 @@ def main():
     weighted = {}
     spiral = cfg["model"]["spiral"]["enabled"] and not cfg["snapshot"]["path"]
     if spiral and os.path.isdir(os.path.join(args.run, "maps")):
-        region = args.region_kpc or cfg["model"]["bar_half_length_kpc"]
+        region = args.region_kpc or bar_region_kpc(cfg["model"])
         weighted = eq8_weighted(args.run, task, slits, cfg, region, args.ellipticity)
     curves = {}
     for p in prof:

@@ -8,9 +8,9 @@ population's pattern speed, --pattern TYPE:OMEGA (Gadget type: 2 = bar
 population, 4 = spiral). The model defines its density at time t as the
 snapshot's pattern turned by Omega t (docs/MODEL.md), so the time series
 here is that: each population's particles turned at its own pattern speed.
-The figure therefore shows where each pattern carries m = 2 power (the bar's
-ends at its half-length); it does not measure the pattern speeds. For an
-N-body series, use the spectrogram of `twmock intrinsic`.
+The figure therefore shows where each pattern carries m = 2 power and how far
+the bar's extends; it does not measure the pattern speeds. For an N-body
+series, use the spectrogram of `twmock intrinsic`.
 
     /usr/bin/python3 scripts/plot_spectrogram.py galaxy.hdf5 --pattern 2:36.3 --pattern 4:20.7 -o fig02.png
 """

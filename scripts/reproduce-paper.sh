@@ -134,11 +134,13 @@ fig() {
 R=$out/runs
 fig fig01_views.png views plot_views.py "$R/views"
 if [ -z "$snapshot" ]; then
-  # The built-in galaxy with its spiral, for both ridges of the spectrogram.
-  "$tw" make-galaxy --out "$out/galaxy_spiral.hdf5" --set spiral.enabled=true --quiet > "$out/logs/galaxy.log" 2>&1
+  # The galaxy of the convergence test (the paper's: its bar's m = 2 as far
+  # as the model carries it) with its spiral, for both ridges of the spectrogram.
+  "$tw" make-galaxy "$root/configs/paper/convergence.yaml" --out "$out/galaxy_spiral.hdf5" \
+    --set spiral.enabled=true --quiet > "$out/logs/galaxy.log" 2>&1
   printf 'galaxy_spiral\trun\t%d\t0\t%s\t\n' $? "$(load)" >> "$status"
-  model() { "$py" -c "import json; m = json.load(open('$R/views/manifest.json'))['config']['model']; print($1)"; }
-  fig fig02_spectrogram.png galaxy_spiral,views plot_spectrogram.py "$out/galaxy_spiral.hdf5" \
+  model() { "$py" -c "import json; m = json.load(open('$R/convergence_spiral/manifest.json'))['config']['model']; print($1)" 2> /dev/null; }
+  fig fig02_spectrogram.png galaxy_spiral,convergence_spiral plot_spectrogram.py "$out/galaxy_spiral.hdf5" \
     --pattern "2:$(model "m['omega_bar_kms_kpc']")" --pattern "4:$(model "m['spiral']['omega_kms_kpc']")" \
     --bar-half-length "$(model "m['bar_half_length_kpc']")"
 fi

@@ -202,21 +202,32 @@ def slit_selection(o):
               f"fit - average: median {pct(median(d_fit), 2)}, lower in {sum(x < 0 for x in d_fit)} of {len(d_fit)}",
               len(d_fit) > 0 and median(d_fit) < 0 and sum(x < 0 for x in d_fit) >= 2 / 3 * len(d_fit),
               "median < 0 and lower in >= 2/3 of the views ('systematically')", "fig09_slit_comparison.png")
-    try:
-        sp = o.csv("convergence_spiral", "slits.csv")
-        cfg = tp.config(o.run("convergence_spiral"))
-    except NotRun:
+    cfg = tp.config(o.run("slit_selection"))
+    if not cfg["model"]["spiral"]["enabled"] or cfg["snapshot"]["path"]:
+        yield {"id": "(ii)d", "topic": "outer slits pulled toward the spiral's pattern speed",
+               "paper": "outer slits tend to Omega_spiral ~ 21", "twmock": "slit_selection ran without the model's "
+               "spiral (or on a snapshot of unknown spiral speed)", "verdict": "not run", "criterion": "",
+               "figure": "fig09_slit_comparison.png"}
         return
     om_b, om_s = cfg["model"]["omega_bar_kms_kpc"], cfg["model"]["spiral"]["omega_kms_kpc"]
-    outer = [f(s, "omega_p") for s in sp if s["inner"] == "0" and f(s, "omega_p") is not None]
+    sp = [s for s in o.csv("slit_selection", "slits.csv") if s["tw.slits"] == "all"
+          and float(s["phi_bar"]) == 45 and float(s["incl"]) == 45]
+    # The paper's "three outer slits" (Figs. 8-9): the three offsets just beyond the inner ones; their
+    # Omega_p "systematically decreases" with offset and "slowly tends to Omega_spiral".
+    beyond = sorted({round(abs(float(s["offset_arcsec"])), 6) for s in sp if s["inner"] == "0"})[:3]
+    means = []
+    for b in beyond:
+        oms = [f(s, "omega_p") for s in sp if round(abs(float(s["offset_arcsec"])), 6) == b
+               and f(s, "omega_p") is not None]
+        means.append(st.mean(oms) if oms else math.nan)
     inner = [f(s, "omega_p") for s in sp if s["inner"] == "1" and f(s, "omega_p") is not None]
-    m_out = median(outer)
-    yield row("(ii)d", "outer slits pulled toward the spiral's pattern speed (spiral on, phi 45, i 45)",
-              "outer slits tend to Omega_spiral ~ 21 (Omega_bar 36.3)",
-              f"outer slits ({len(outer)} defined): median {m_out:.1f}; inner: median {median(inner):.1f} "
-              f"(Omega_b {om_b:g}, Omega_s {om_s:g})",
-              len(outer) > 0 and om_s <= m_out < 0.95 * om_b,
-              "outer median between Omega_s and 0.95 Omega_b", "fig08b_convergence_spiral.png")
+    ok = (len(means) == 3 and all(a > b for a, b in zip(means, means[1:]))
+          and abs(means[-1] - om_s) < abs(means[-1] - om_b))
+    yield row("(ii)d", "the three outer slit offsets pulled toward the spiral's pattern speed (spiral on, "
+              "phi 45, i 45)", "decrease with offset, tending to Omega_spiral ~ 21 (Omega_bar 36.3)",
+              "pair means " + ", ".join(f'{m:.1f} at {b:.1f}"' for m, b in zip(means, beyond))
+              + f"; inner slits median {median(inner):.1f} (Omega_b {om_b:g}, Omega_s {om_s:g})", ok,
+              "decreasing with offset, the outermost closer to Omega_s than to Omega_b", "fig09_slit_comparison.png")
 
 
 @finding

@@ -150,11 +150,7 @@ fig fig06_xc_vsys.png xc_vsys plot_xc_vsys.py "$R/xc_vsys"
 fig fig07_xc_vsys_change.png xc_vsys plot_xc_vsys_change.py "$R/xc_vsys"
 fig fig08_convergence.png convergence plot_convergence.py "$R/convergence"
 [ -z "$snapshot" ] && fig fig08b_convergence_spiral.png convergence_spiral plot_convergence.py "$R/convergence_spiral"
-if [ -z "$snapshot" ]; then
-  fig fig09_slit_comparison.png convergence_spiral plot_slit_comparison.py "$R/convergence_spiral"
-else
-  fig fig09_slit_comparison.png slit_selection plot_slit_comparison.py "$R/slit_selection"
-fi
+fig fig09_slit_comparison.png slit_selection plot_slit_comparison.py "$R/slit_selection"
 fig fig10_binned_maps.png binned_maps plot_binned_maps.py "$R/binned_maps"
 fig fig11_binning.png binning,binning_severe plot_binning.py "$R/binning" "$R/binning_severe"
 fig fig12_recasting.png recasting plot_recasting.py "$R/recasting"

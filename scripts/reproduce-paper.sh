@@ -56,9 +56,9 @@ out=$(cd "$out" && pwd)
 rm -f "$out"/figures/*.png "$out"/logs/*.log "$out"/index.html "$out"/findings.*  # nothing stale in the report
 status="$out/status.tsv"
 printf 'step\tkind\trc\tseconds\tload\tmessage\n' > "$status"
-t_start=$(date +%s.%N)
+t_start=$(date +%s%N)
 load() { cut -d' ' -f1 /proc/loadavg; }
-elapsed() { echo "$(date +%s.%N) - $1" | bc; }
+elapsed() { local ms=$((($(date +%s%N) - $1) / 1000000)); printf '%d.%03d' $((ms / 1000)) $((ms % 1000)); }
 
 # One campaign: name, config, extra twmock arguments (quick mode adds its own).
 declare -A quick_args=(
@@ -82,14 +82,14 @@ run() {
     IFS='|' read -ra parts <<< "${quick_args[$name]}"
     for a in "${parts[@]}"; do args+=(--set "${a#--set }"); done
   fi
-  local t0 rc; t0=$(date +%s.%N)
+  local t0 rc; t0=$(date +%s%N)
   rm -rf "$out/runs/$name"
   "$tw" run "$root/$config" --out "$out/runs/$name" --quiet --fft-wisdom "$out/fft-wisdom" \
     "${common[@]}" "${args[@]}" > "$out/logs/$name.log" 2>&1
   rc=$?
   printf '%s\trun\t%d\t%.1f\t%s\t%s\n' "$name" $rc "$(elapsed "$t0")" "$(load)" \
     "$( [ $rc -eq 0 ] || tail -n 1 "$out/logs/$name.log" | tr '\t' ' ')" >> "$status"
-  echo "reproduce-paper: run $name: $( [ $rc -eq 0 ] && echo ok || echo "FAILED (logs/$name.log)") [$(elapsed "$t0" | cut -c1-6) s]"
+  echo "reproduce-paper: run $name: $( [ $rc -eq 0 ] && echo ok || echo "FAILED (logs/$name.log)") [$(elapsed "$t0") s]"
 }
 
 for c in "$root"/configs/paper/*.yaml; do
@@ -119,7 +119,7 @@ fig() {
   for n in ${needs//,/ }; do
     grep -q "^$n	run	0	" "$status" || missing+=" $n"
   done
-  t0=$(date +%s.%N)
+  t0=$(date +%s%N)
   if [ -n "$missing" ]; then
     printf '%s\tfigure\t1\t0\t%s\tnot drawn: run%s failed\n' "$file" "$(load)" "$missing" >> "$status"
     echo "reproduce-paper: figure $file: not drawn (run$missing failed)"
@@ -168,15 +168,18 @@ fig seeing_sweep.png seeing plot_sweep.py "$R/seeing/results.csv" --x seeing_fwh
 # The findings table and the report (both read status.tsv and the runs).
 mode=$([ $quick -eq 1 ] && echo quick || echo full)
 t_total=$(elapsed "$t_start")
+report_rc=0
 "$py" "$root/scripts/paper_findings.py" "$out" --mode "$mode" > "$out/logs/findings.log" 2>&1 ||
-  { echo "reproduce-paper: findings FAILED (logs/findings.log)"; tail -n 3 "$out/logs/findings.log"; }
+  { report_rc=1; echo "reproduce-paper: findings FAILED (logs/findings.log)"; tail -n 3 "$out/logs/findings.log"; }
 "$py" "$root/scripts/paper_report.py" "$out" --mode "$mode" --seconds "$t_total" --cores "$(nproc)" \
   --twmock "$("$tw" --version 2>&1 | head -n 1)" > "$out/logs/report.log" 2>&1 ||
-  { echo "reproduce-paper: report FAILED (logs/report.log)"; tail -n 3 "$out/logs/report.log"; }
+  { report_rc=1; echo "reproduce-paper: report FAILED (logs/report.log)"; tail -n 3 "$out/logs/report.log"; }
 
-# Every figure must be a PNG that is not empty and not blank; every run must have succeeded.
+# Every figure must be a PNG that is not empty and not blank; every run, the
+# findings and the report must have succeeded.
 "$py" "$root/scripts/check_figures.py" "$out"
 rc=$?
 grep -q "	run	[1-9]" "$status" && rc=1
+[ $report_rc -eq 0 ] || rc=1
 echo "reproduce-paper: $mode mode, $(printf '%.0f' "$t_total") s on $(nproc) cores (load now $(load)); report: $out/index.html"
 exit $rc

@@ -2,8 +2,10 @@
 """Voronoi-binned flux (top) and mean velocity (bottom) maps at increasing
 target S/N (paper Fig. 10; the paper's S/N 0, 50, 100, 150, 200 gave 10101,
 516, 142, 64 and 36 bins). Each panel is titled with twmock's target S/N and
-bin count. From a twmock run with maps and a target_sn sweep
-(configs/reproduce/binned_maps.yaml).
+bin count. From a twmock run with maps and a target_sn sweep, e.g.
+configs/paper/binning.yaml at one view:
+    twmock run configs/paper/binning.yaml --set view.phi_bar=45 --set view.incl=45 \
+      --set 'observation.binning.target_sn=[0, 50, 100, 150, 200]' --set output.maps=true --out out/binned_maps
 
     /usr/bin/python3 scripts/plot_binned_maps.py out/binned_maps -o fig10_binned_maps.png
 """

@@ -99,15 +99,20 @@ for c in "$root"/configs/paper/*.yaml; do
     *) run "$name" "configs/paper/$name.yaml" ;;
   esac
 done
-# Beyond the shipped configs: the paper's figures need maps of a few views,
-# the fixed-centre PA diagnostic (Fig. 14 dashed), binning severe enough to
-# reach the paper's 36 bins, and the convergence test with the spiral on (the
-# paper's galaxy has one; Fig. 8 with the Eq. 8 lines).
+# Beyond the shipped configs: the paper's figures need maps of a few views
+# (the binned ones with binning.yaml's own binning settings), the fixed-centre
+# PA diagnostic (Fig. 14 dashed), binning severe enough to reach the paper's
+# 36 bins, and the convergence test with the spiral on (the paper's galaxy
+# has one; Fig. 8 with the Eq. 8 lines).
 run views configs/reproduce/views.yaml
 run mock_maps configs/reproduce/mock_maps.yaml
-run binned_maps configs/reproduce/binned_maps.yaml
+run binned_maps configs/paper/binning.yaml --set view.phi_bar=45 --set view.incl=45 \
+  --set 'observation.binning.target_sn=[0, 50, 100, 150, 200]' --set output.maps=true
 run pa_diagnostic_fixed configs/paper/pa_diagnostic.yaml --set view.dpa=0 --set tw.xc_vsys.fit=false
-run binning_severe configs/paper/binning.yaml --set 'observation.binning.target_sn=[300, 400, 600]'
+fewest=$("$py" -c "import csv; print(min(int(r['n_bins']) for r in csv.DictReader(open('$out/runs/binning/results.csv')) if r['n_bins']))" 2> /dev/null || echo 0)
+if [ "$fewest" -gt 50 ]; then  # the config's S/N scale stops short of the paper's 36 bins
+  run binning_severe configs/paper/binning.yaml --set 'observation.binning.target_sn=[300, 400, 600]'
+fi
 if [ -z "$snapshot" ]; then
   run convergence_spiral configs/paper/convergence.yaml --set model.spiral.enabled=true --set output.maps=true
 fi
@@ -152,7 +157,11 @@ fig fig08_convergence.png convergence plot_convergence.py "$R/convergence"
 [ -z "$snapshot" ] && fig fig08b_convergence_spiral.png convergence_spiral plot_convergence.py "$R/convergence_spiral"
 fig fig09_slit_comparison.png slit_selection plot_slit_comparison.py "$R/slit_selection"
 fig fig10_binned_maps.png binned_maps plot_binned_maps.py "$R/binned_maps"
-fig fig11_binning.png binning,binning_severe plot_binning.py "$R/binning" "$R/binning_severe"
+if [ -d "$R/binning_severe" ]; then
+  fig fig11_binning.png binning,binning_severe plot_binning.py "$R/binning" "$R/binning_severe"
+else
+  fig fig11_binning.png binning plot_binning.py "$R/binning"
+fi
 fig fig12_recasting.png recasting plot_recasting.py "$R/recasting"
 fig fig13_pa_error.png pa_error plot_pa_error.py "$R/pa_error"
 fig fig14_pa_diagnostic.png pa_diagnostic,pa_diagnostic_fixed plot_pa_diagnostic.py "$R/pa_diagnostic" \

@@ -152,14 +152,12 @@ def read_maps(path):
         flux = np.array(h["FLUX"].data, dtype=float)
         vel = np.array(h["VEL"].data, dtype=float)
         head = h["FLUX"].header
-        binid = np.array(h["BINID"].data) if "BINID" in h else None
-        mask = np.array(h["MASK"].data) if "MASK" in h else None
     ny, nx = flux.shape
     d = head["CDELT1"]
     x0 = (1 - head["CRPIX1"]) * d - d / 2
     y0 = (1 - head["CRPIX2"]) * head["CDELT2"] - head["CDELT2"] / 2
     extent = (x0, x0 + nx * d, y0, y0 + ny * head["CDELT2"])
-    return {"flux": flux, "vel": vel, "header": head, "extent": extent, "binid": binid, "mask": mask}
+    return {"flux": flux, "vel": vel, "header": head, "extent": extent}
 
 
 def map_of_task(run, task):
@@ -217,8 +215,8 @@ def omega_vs_parameter(run, xkey, xlabel, output, phi=45.0, incl=45.0, title="")
 
 
 def phi_style(phi, phis):
-    """Colour by |90 - |90 - phi|| (phi and 180 - phi alike), circle for phi < 90,
-    square for phi > 90 (paper Figs. 6-7)."""
+    """Colour by min(phi, 180 - phi) (phi and 180 - phi alike), circle for
+    phi < 90, square for phi > 90 (paper Figs. 6-7)."""
     folded = sorted({min(p, 180.0 - p) for p in phis})
     k = folded.index(min(phi, 180.0 - phi))
     colour = plt.get_cmap("viridis")(k / max(len(folded) - 1, 1))

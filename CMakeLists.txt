@@ -34,6 +34,7 @@ find_package(fmt REQUIRED)
 pkg_check_modules(FFTW3 REQUIRED IMPORTED_TARGET fftw3)
 find_library(FFTW3_OMP_LIBRARY NAMES fftw3_omp REQUIRED)
 pkg_check_modules(CFITSIO REQUIRED IMPORTED_TARGET cfitsio)
+pkg_check_modules(WCSLIB REQUIRED IMPORTED_TARGET wcslib)
 
 if(TWMOCK_WITH_MPI)
   find_package(MPI COMPONENTS C)

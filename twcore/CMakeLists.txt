@@ -1,7 +1,7 @@
 # twcore: units, errors, map types, FITS map I/O and the Tremaine-Weinberg method.
 # Knows nothing of particles; usable on real IFS data products.
 twmock_component(twcore base)
-twmock_component(twcore fits DEPS twcore_base PkgConfig::CFITSIO)
+twmock_component(twcore fits DEPS twcore_base PkgConfig::CFITSIO PkgConfig::WCSLIB)
 twmock_component(twcore tw DEPS twcore_base Eigen3::Eigen OpenMP::OpenMP_CXX)
 
 add_library(twcore INTERFACE)

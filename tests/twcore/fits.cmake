@@ -5,6 +5,7 @@ twmock_test(test_twcore_fits
           ${CMAKE_CURRENT_LIST_DIR}/test_fits_user_ext.cpp
           ${CMAKE_CURRENT_LIST_DIR}/test_fits_errors.cpp
           ${CMAKE_CURRENT_LIST_DIR}/test_fits_atomic.cpp
+          ${CMAKE_CURRENT_LIST_DIR}/test_fits_wcs.cpp
   LIBS twcore_fits PkgConfig::CFITSIO)
 
 # astropy check: a writer makes a sample file, scripts/check_fits_astropy.py

@@ -7,7 +7,9 @@
 // NBINS, and a linear WCS in arcsec with the galaxy centre at CRPIX1/CRPIX2.
 // The reader also takes real data products whose extensions are named by the
 // user (e.g. a MaNGA DAP MAPS file). docs/FORMATS.md describes every card.
+#include <cstdint>
 #include <filesystem>
+#include <map>
 #include <optional>
 #include <string>
 
@@ -27,6 +29,9 @@ struct FitsReadOptions {
   std::string velocity_err_ext = "VEL_ERR";
   // Non-zero = masked (twcore's MASK and MaNGA DAP's *_MASK bitmasks alike).
   std::string mask_ext = "MASK";
+  // Which bits of the mask extension mask a spaxel; nullopt = any non-zero
+  // value. MaNGA DAP: only DONOTUSE (bit 30), plus bits the user names.
+  std::optional<std::uint64_t> mask_bits;
   // For 3-D extensions holding several planes (MaNGA DAP), the plane to take
   // (0-based). FLUX_ERR follows flux_plane; SIGMA and VEL_ERR follow
   // velocity_plane; the mask takes mask_plane, or velocity_plane if unset.
@@ -34,9 +39,13 @@ struct FitsReadOptions {
   int velocity_plane = 0;
   int binid_plane = 0;
   std::optional<int> mask_plane;
-  // The error extensions hold inverse variances (MaNGA DAP *_IVAR): the reader
-  // converts them to 1-sigma errors and masks spaxels with ivar <= 0.
-  bool errors_are_ivar = false;
+  // What the error extensions hold. The header says it when it can: the
+  // HDUCLASS convention (HDUCLAS2 = 'ERROR', HDUCLAS3 = 'INVMSE' / 'MSE' /
+  // 'RMSE', as in MaNGA DAP and ESO products), else an EXTNAME ending in
+  // _IVAR or _VAR. Otherwise `errors_are_ivar` decides (unset = 1-sigma
+  // errors); set against what the header says, it is an error. Inverse
+  // variances become 1-sigma errors and ivar <= 0 masks the spaxel.
+  std::optional<bool> errors_are_ivar;
   // Values that override (or supply) the header's geometry.
   std::optional<double> incl_deg;
   std::optional<double> pa_disk_deg;
@@ -44,6 +53,13 @@ struct FitsReadOptions {
   std::optional<double> distance_mpc;
   std::optional<double> centre_x_pix;  // 0-based; the header gives CRPIX1 - 1
   std::optional<double> centre_y_pix;
+  // Names under which the caller shows these options in messages (e.g.
+  // "flux_ext" -> "--flux-ext" for the command line); absent = the field name.
+  std::map<std::string, std::string> option_names;
+  std::string name_of(const std::string& field) const {
+    const auto it = option_names.find(field);
+    return it == option_names.end() ? field : it->second;
+  }
 };
 
 // Reads a map set; throws InputError naming the file, the HDU or card, and

@@ -15,6 +15,7 @@
 #include "fits/fits_cards.hpp"
 #include "fits/fits_handle.hpp"
 #include "fits/fits_probe.hpp"
+#include "fits/map_planes.hpp"
 #include "twcore/error.hpp"
 #include "twcore/fits_io.hpp"
 #include "twcore/units.hpp"
@@ -50,8 +51,11 @@ std::string list_extensions(const FitsHandle& f) {
   for (int k = 2; k <= n; ++k) {
     move_to(f, k);
     const auto name = detail::read_string(f, card::extname, "#" + std::to_string(k));
+    int type = IMAGE_HDU;
+    fits_get_hdu_type(f.get(), &type, &status);
     if (!out.empty()) out += ", ";
     out += name ? *name : "#" + std::to_string(k) + " (no EXTNAME)";
+    if (type != IMAGE_HDU) out += " (table)";
   }
   return out.empty() ? "none" : out;
 }
@@ -90,15 +94,27 @@ std::optional<ImageHdu> find_image(const FitsHandle& f, const std::string& name)
   return hdu;
 }
 
-ImageHdu require_image(const FitsHandle& f, const std::string& name, const char* role, const char* option) {
+bool has_table(const FitsHandle& f, const std::string& name) {
+  int status = 0;
+  fits_movnam_hdu(f.get(), BINARY_TBL, const_cast<char*>(name.c_str()), 0, &status);
+  if (status != 0) fits_clear_errmsg();
+  return status == 0;
+}
+
+ImageHdu require_image(const FitsHandle& f, const std::string& name, const char* role,
+                       const std::string& option) {
   if (name.empty()) {
-    throw InputError(f.name() + ": no extension named for the " + role + " map (option " + option +
-                     " is empty)");
+    throw InputError(f.name() + ": no extension named for the " + role + " map (" + option + " is empty)");
   }
   auto hdu = find_image(f, name);
   if (!hdu) {
-    throw InputError(f.name() + ": no image extension EXTNAME = '" + name + "' (the " + role +
-                     " map; option " + option + "); the file has: " + list_extensions(f));
+    if (has_table(f, name)) {
+      throw InputError(f.name() + ": extension '" + name + "' (the " + role + " map, " + option +
+                       ") is a binary table, not an image: a table of bins (e.g. an nGIST/GIST *_kin.fits) " +
+                       "is read through its *_table.fits (layout gist), not as a map");
+    }
+    throw InputError(f.name() + ": no image extension EXTNAME = '" + name + "' (the " + role + " map, " +
+                     option + "); the file has: " + list_extensions(f));
   }
   return *hdu;
 }
@@ -108,7 +124,7 @@ std::string shape_text(long nx, long ny) { return std::to_string(nx) + "x" + std
 // Reads one 2-D plane of `hdu` as doubles. A 3-D extension gives its plane
 // `plane`; a 2-D one is taken whole, and `plane` must then be 0 unless the
 // plane only follows another extension's choice (`plane_follows`).
-std::vector<double> read_plane(const FitsHandle& f, const ImageHdu& hdu, int plane, const char* plane_option,
+std::vector<double> read_plane(const FitsHandle& f, const ImageHdu& hdu, int plane, const std::string& plane_option,
                                bool plane_follows, long nx, long ny, const std::string& reference) {
   if (hdu.naxes[0] != nx || hdu.naxes[1] != ny) {
     throw InputError(f.name() + ": HDU " + hdu.name + " is " + shape_text(hdu.naxes[0], hdu.naxes[1]) +
@@ -212,7 +228,12 @@ double arcsec_per_unit(const FitsHandle& f, const std::string& hdu, const char* 
 
 // Spaxel side (arcsec) from the WCS of one HDU: the CD matrix, or CDELTi
 // with an optional PCi_j matrix (Greisen & Calabretta 2002, Sect. 2.1).
-std::optional<double> wcs_spaxel_arcsec(const FitsHandle& f, const ImageHdu& hdu) {
+}  // namespace
+
+namespace detail {
+
+std::optional<double> wcs_spaxel_arcsec(const FitsHandle& f, int number, const std::string& name) {
+  const ImageHdu hdu{number, name, 2, {1, 1, 1}};
   move_to(f, hdu.number);
   const auto cd11 = detail::read_double(f, "CD1_1", hdu.name);
   const auto cd22 = detail::read_double(f, "CD2_2", hdu.name);
@@ -251,6 +272,10 @@ std::optional<double> wcs_spaxel_arcsec(const FitsHandle& f, const ImageHdu& hdu
   return std::sqrt(area);
 }
 
+}  // namespace detail
+
+namespace {
+
 // Masks spaxels whose value is not finite and zeroes the value, so that no
 // NaN travels further (the TW sums multiply by the mask, they do not skip).
 void mask_non_finite(std::vector<double>& values, std::vector<std::uint8_t>& valid) {
@@ -272,6 +297,75 @@ void ivar_to_error(std::vector<double>& values, std::vector<std::uint8_t>& valid
       valid[k] = 0;
     }
   }
+}
+
+// Variance -> 1-sigma error; a negative or non-finite variance masks the spaxel.
+void variance_to_error(std::vector<double>& values, std::vector<std::uint8_t>& valid) {
+  for (std::size_t k = 0; k < values.size(); ++k) {
+    if (std::isfinite(values[k]) && values[k] >= 0.0) {
+      values[k] = std::sqrt(values[k]);
+    } else {
+      values[k] = 0.0;
+      valid[k] = 0;
+    }
+  }
+}
+
+enum class ErrorKind { sigma, variance, ivar };
+
+const char* to_string(ErrorKind k) {
+  switch (k) {
+    case ErrorKind::sigma:
+      return "1-sigma errors";
+    case ErrorKind::variance:
+      return "variances";
+    case ErrorKind::ivar:
+      return "inverse variances";
+  }
+  return "errors";
+}
+
+bool ends_with(const std::string& s, const std::string& suffix) {
+  return s.size() >= suffix.size() && s.compare(s.size() - suffix.size(), suffix.size(), suffix) == 0;
+}
+
+std::string upper(std::string s) {
+  for (char& c : s) c = static_cast<char>(std::toupper(static_cast<unsigned char>(c)));
+  while (!s.empty() && s.back() == ' ') s.pop_back();
+  return s;
+}
+
+// What an error extension holds: its HDUCLASS cards (ESO VLT-SPE-ESO-19500-5667
+// Sect. 5; used by MaNGA DAP), else its name, else the option; the option may
+// not contradict what the file says.
+ErrorKind error_kind(const FitsHandle& f, const ImageHdu& hdu, const FitsReadOptions& options) {
+  move_to(f, hdu.number);
+  std::optional<ErrorKind> said;
+  std::string why;
+  const auto clas2 = detail::read_string(f, "HDUCLAS2", hdu.name);
+  const auto clas3 = detail::read_string(f, "HDUCLAS3", hdu.name);
+  if (clas2 && upper(*clas2) == "ERROR" && clas3) {
+    const std::string c = upper(*clas3);
+    if (c == "INVMSE") said = ErrorKind::ivar;
+    if (c == "MSE") said = ErrorKind::variance;
+    if (c == "RMSE") said = ErrorKind::sigma;
+    why = "HDUCLAS3 = '" + c + "'";
+  }
+  const std::string name = upper(hdu.name);
+  if (!said && ends_with(name, "_IVAR")) {
+    said = ErrorKind::ivar;
+    why = "its name ends in _IVAR";
+  } else if (!said && ends_with(name, "_VAR")) {
+    said = ErrorKind::variance;
+    why = "its name ends in _VAR";
+  }
+  if (said && options.errors_are_ivar && *options.errors_are_ivar != (*said == ErrorKind::ivar)) {
+    throw InputError(f.name() + ": HDU " + hdu.name + " holds " + to_string(*said) + " (" + why + "), but " +
+                     options.name_of("errors_are_ivar") + " says " +
+                     (*options.errors_are_ivar ? "inverse variances" : "1-sigma errors"));
+  }
+  if (said) return *said;
+  return options.errors_are_ivar.value_or(false) ? ErrorKind::ivar : ErrorKind::sigma;
 }
 
 std::vector<int> to_bin_ids(const FitsHandle& f, const ImageHdu& hdu, const std::vector<double>& values) {
@@ -331,57 +425,81 @@ LosvdCube read_cube(const FitsHandle& f, const ImageHdu& hdu, long nx, long ny) 
 
 }  // namespace
 
-MapSet read_maps(const std::filesystem::path& path, const FitsReadOptions& options) {
-  detail::probe_fits_file(path);
-  FitsHandle f = FitsHandle::open_read(path);
+namespace detail {
 
-  const ImageHdu flux_hdu = require_image(f, options.flux_ext, "flux", "flux_ext");
-  const ImageHdu vel_hdu = require_image(f, options.velocity_ext, "velocity", "velocity_ext");
+MapPlanes read_planes(const FitsHandle& f, const FitsReadOptions& options) {
+  const auto opt = [&](const char* field) { return options.name_of(field); };
+  const ImageHdu flux_hdu = require_image(f, options.flux_ext, "flux", opt("flux_ext"));
+  const ImageHdu vel_hdu = require_image(f, options.velocity_ext, "velocity", opt("velocity_ext"));
   const long nx = flux_hdu.naxes[0];
   const long ny = flux_hdu.naxes[1];
   const std::string ref = "HDU " + flux_hdu.name;
 
-  MapSet m;
+  MapPlanes out;
+  out.flux_hdu = flux_hdu.number;
+  out.velocity_hdu = vel_hdu.number;
+  out.flux_ext = flux_hdu.name;
+  out.velocity_ext = vel_hdu.name;
+  MapSet& m = out.maps;
   const std::size_t n = static_cast<std::size_t>(nx) * static_cast<std::size_t>(ny);
   // Read the velocity first so a shape mismatch names VEL against FLUX.
   std::vector<double> vel =
-      read_plane(f, vel_hdu, options.velocity_plane, "velocity_plane", false, nx, ny, ref);
+      read_plane(f, vel_hdu, options.velocity_plane, opt("velocity_plane"), false, nx, ny, ref);
   scale(vel, velocity_factor(f, vel_hdu));
-  std::vector<double> flux = read_plane(f, flux_hdu, options.flux_plane, "flux_plane", false, nx, ny, ref);
+  std::vector<double> flux = read_plane(f, flux_hdu, options.flux_plane, opt("flux_plane"), false, nx, ny, ref);
 
-  // Mask: the mask extension (non-zero = masked), then non-finite values.
+  // Mask: the mask extension (the selected bits, or any non-zero value), then
+  // non-finite values.
   std::vector<std::uint8_t> valid(n, 1);
   bool have_mask_ext = false;
   if (auto hdu = find_image(f, options.mask_ext)) {
     const int plane = options.mask_plane.value_or(options.velocity_plane);
-    const auto bad = read_plane(f, *hdu, plane, options.mask_plane ? "mask_plane" : "velocity_plane",
+    const auto bad = read_plane(f, *hdu, plane, options.mask_plane ? opt("mask_plane") : opt("velocity_plane"),
                                 !options.mask_plane, nx, ny, ref);
     for (std::size_t k = 0; k < n; ++k) {
-      if (!std::isfinite(bad[k]) || bad[k] != 0.0) valid[k] = 0;
+      if (!std::isfinite(bad[k])) {
+        valid[k] = 0;
+      } else if (options.mask_bits) {
+        // Bitmasks are stored as integers (DAP: 32-bit); a non-integer is not a bitmask.
+        if (bad[k] != std::floor(bad[k]) || bad[k] < 0.0 || bad[k] > 1.8e19) {
+          throw InputError(f.name() + ": HDU " + hdu->name + ": value " + std::to_string(bad[k]) +
+                           " at pixel " + std::to_string(k) + " is not a non-negative integer bitmask");
+        }
+        if ((static_cast<std::uint64_t>(bad[k]) & *options.mask_bits) != 0) valid[k] = 0;
+      } else if (bad[k] != 0.0) {
+        valid[k] = 0;
+      }
     }
     have_mask_ext = true;
+    for (const auto v : valid) out.n_masked_by_mask_ext += v == 0 ? 1 : 0;
   }
   mask_non_finite(flux, valid);
   mask_non_finite(vel, valid);
 
-  const auto optional_plane = [&](const std::string& ext, int plane, const char* plane_option,
+  const auto optional_plane = [&](const std::string& ext, int plane, const std::string& plane_option,
                                   bool is_velocity, bool is_error) -> std::optional<Image> {
     auto hdu = find_image(f, ext);
     if (!hdu) return std::nullopt;
     std::vector<double> v = read_plane(f, *hdu, plane, plane_option, true, nx, ny, ref);
-    if (is_error && options.errors_are_ivar) {
+    const ErrorKind kind = is_error ? error_kind(f, *hdu, options) : ErrorKind::sigma;
+    if (kind == ErrorKind::ivar) {
+      // The error is then in the velocity map's unit (an ivar's BUNIT is its inverse square).
       ivar_to_error(v, valid);
+      if (is_velocity) scale(v, velocity_factor(f, vel_hdu));
+    } else if (kind == ErrorKind::variance) {
+      variance_to_error(v, valid);
+      if (is_velocity) scale(v, velocity_factor(f, vel_hdu));
     } else {
       if (is_velocity) scale(v, velocity_factor(f, *hdu));
       mask_non_finite(v, valid);
     }
+    if (is_error) out.error_kinds.push_back(hdu->name + ": " + to_string(kind));
     return to_image(std::move(v), nx, ny);
   };
-  m.dispersion =
-      optional_plane(options.dispersion_ext, options.velocity_plane, "velocity_plane", true, false);
-  m.flux_err = optional_plane(options.flux_err_ext, options.flux_plane, "flux_plane", false, true);
+  m.dispersion = optional_plane(options.dispersion_ext, options.velocity_plane, opt("velocity_plane"), true, false);
+  m.flux_err = optional_plane(options.flux_err_ext, options.flux_plane, opt("flux_plane"), false, true);
   m.velocity_err =
-      optional_plane(options.velocity_err_ext, options.velocity_plane, "velocity_plane", true, true);
+      optional_plane(options.velocity_err_ext, options.velocity_plane, opt("velocity_plane"), true, true);
 
   m.flux = to_image(std::move(flux), nx, ny);
   m.velocity = to_image(std::move(vel), nx, ny);
@@ -389,46 +507,64 @@ MapSet read_maps(const std::filesystem::path& path, const FitsReadOptions& optio
   if (have_mask_ext || any_masked) m.mask = std::move(valid);
 
   if (auto hdu = find_image(f, options.binid_ext)) {
-    const auto ids = read_plane(f, *hdu, options.binid_plane, "binid_plane", false, nx, ny, ref);
+    const auto ids = read_plane(f, *hdu, options.binid_plane, opt("binid_plane"), false, nx, ny, ref);
     m.bin_id = to_bin_ids(f, *hdu, ids);
   }
   if (auto hdu = find_image(f, options.cube_ext)) m.losvd = read_cube(f, *hdu, nx, ny);
 
   move_to(f, flux_hdu.number);
   m.flux_unit = detail::read_string(f, card::bunit, flux_hdu.name).value_or("");
+  if (m.bin_id) {
+    std::set<int> distinct;
+    for (const int id : *m.bin_id) {
+      if (id >= 0) distinct.insert(id);
+    }
+    m.n_bins = static_cast<int>(distinct.size());
+  }
+  return out;
+}
+
+}  // namespace detail
+
+MapSet read_maps(const std::filesystem::path& path, const FitsReadOptions& options) {
+  detail::probe_fits_file(path);
+  FitsHandle f = FitsHandle::open_read(path);
+  detail::MapPlanes planes = detail::read_planes(f, options);
+  MapSet& m = planes.maps;
+  const auto opt = [&](const char* field) { return options.name_of(field); };
 
   // Geometry and provenance: cards of the velocity HDU, then FLUX, then the
   // primary; options override.
-  const CardSearch cards(f,
-                         {{vel_hdu.number, vel_hdu.name}, {flux_hdu.number, flux_hdu.name}, {1, "primary"}});
-  const CardSearch wcs(f, {{vel_hdu.number, vel_hdu.name}, {flux_hdu.number, flux_hdu.name}});
+  const int vel_number = planes.velocity_hdu, flux_number = planes.flux_hdu;
+  const CardSearch cards(f, {{vel_number, planes.velocity_ext}, {flux_number, planes.flux_ext}, {1, "primary"}});
+  const CardSearch wcs(f, {{vel_number, planes.velocity_ext}, {flux_number, planes.flux_ext}});
   SkyGeometry& g = m.geometry;
 
   if (options.spaxel_arcsec) {
     g.spaxel_arcsec = *options.spaxel_arcsec;
   } else if (const auto s = cards.number(card::spaxel)) {
     g.spaxel_arcsec = *s;
-  } else if (const auto sv = wcs_spaxel_arcsec(f, vel_hdu)) {
+  } else if (const auto sv = detail::wcs_spaxel_arcsec(f, vel_number, planes.velocity_ext)) {
     g.spaxel_arcsec = *sv;
-  } else if (const auto sf = wcs_spaxel_arcsec(f, flux_hdu)) {
+  } else if (const auto sf = detail::wcs_spaxel_arcsec(f, flux_number, planes.flux_ext)) {
     g.spaxel_arcsec = *sf;
   } else {
     throw InputError(path.string() + ": no spaxel size: no SPAXSIZE card (HDUs " + cards.labels() +
-                     "), no CDELT1/CDELT2 or CD matrix (HDUs " + wcs.labels() +
-                     "), and no spaxel_arcsec option: give the spaxel side in arcsec");
+                     "), no CDELT1/CDELT2 or CD matrix (HDUs " + wcs.labels() + "), and no " +
+                     opt("spaxel_arcsec") + ": give the spaxel side in arcsec");
   }
 
   const auto distance = options.distance_mpc ? options.distance_mpc : cards.number(card::distance);
   if (!distance) {
-    throw InputError(path.string() + ": no distance: no DISTMPC card (HDUs " + cards.labels() +
-                     ") and no distance_mpc option: give the distance in Mpc");
+    throw InputError(path.string() + ": no distance: no DISTMPC card (HDUs " + cards.labels() + ") and no " +
+                     opt("distance_mpc") + ": give the distance in Mpc");
   }
   g.distance_mpc = *distance;
 
   const auto pa = options.pa_disk_deg ? options.pa_disk_deg : cards.number(card::pa);
   if (!pa) {
     throw InputError(path.string() + ": no disk position angle: no PA card (HDUs " + cards.labels() +
-                     ") and no pa_disk_deg option: give the disk PA in deg from +Y_grid towards +X_grid");
+                     ") and no " + opt("pa_disk_deg") + ": give the disk PA in deg from +Y_grid towards +X_grid");
   }
   g.pa_disk_deg = *pa;
   g.incl_deg = options.incl_deg ? options.incl_deg : cards.number(card::incl);
@@ -436,8 +572,8 @@ MapSet read_maps(const std::filesystem::path& path, const FitsReadOptions& optio
   const auto crpix1 = wcs.number("CRPIX1");
   const auto crpix2 = wcs.number("CRPIX2");
   if ((!options.centre_x_pix && !crpix1) || (!options.centre_y_pix && !crpix2)) {
-    throw InputError(path.string() + ": no galaxy centre: no CRPIX1/CRPIX2 (HDUs " + wcs.labels() +
-                     ") and no centre_x_pix/centre_y_pix options: give the 0-based centre pixel");
+    throw InputError(path.string() + ": no galaxy centre: no CRPIX1/CRPIX2 (HDUs " + wcs.labels() + ") and no " +
+                     opt("centre_x_pix") + "/" + opt("centre_y_pix") + ": give the 0-based centre pixel");
   }
   // FITS pixels count from 1 (conventions.hpp).
   g.centre_x_pix = options.centre_x_pix ? *options.centre_x_pix : *crpix1 - 1.0;
@@ -451,16 +587,7 @@ MapSet read_maps(const std::filesystem::path& path, const FitsReadOptions& optio
   p.seeing_fwhm_arcsec = cards.number(card::seeing);
   p.omega_true_kms_kpc = cards.number(card::omega_true);
   p.n_particles = cards.integer(card::n_particles);
-
-  if (const auto nb = cards.integer(card::n_bins)) {
-    m.n_bins = static_cast<int>(*nb);
-  } else if (m.bin_id) {
-    std::set<int> distinct;
-    for (const int id : *m.bin_id) {
-      if (id >= 0) distinct.insert(id);
-    }
-    m.n_bins = static_cast<int>(distinct.size());
-  }
+  if (const auto nb = cards.integer(card::n_bins)) m.n_bins = static_cast<int>(*nb);
 
   f.close();
   m.validate(path.string());

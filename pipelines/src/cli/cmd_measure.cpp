@@ -1,7 +1,12 @@
-// twmock measure MAPS.fits: the TW method on an existing map set (a twmock mock
-// or a real MaNGA / CALIFA / MUSE data product), a table on stdout and
-// DIR/results.csv + DIR/slits.csv (docs/TW_METHOD.md, "twmock measure").
+// twmock measure MAPS: the TW method on an existing map set, a twmock mock or
+// a real survey product (MaNGA DAP MAPS, GIST/nGIST, PHANGS-MUSE; layout
+// detected by content), with the geometry given as an astronomer gives it
+// (sky PA, RA/Dec centre, distance, systemic velocity). A table on stdout and
+// DIR/results.csv + DIR/slits.csv (docs/TW_METHOD.md "twmock measure",
+// docs/REAL_DATA.md). --config FILE takes a config's tw: section; every flag
+// maps one to one onto a key of it and overrides it.
 #include <fmt/core.h>
+#include <yaml-cpp/yaml.h>
 
 #include <cstdio>
 #include <filesystem>
@@ -12,10 +17,13 @@
 #include <vector>
 
 #include "cli/commands.hpp"
+#include "pipelines/config_loader.hpp"
 #include "twcore/csv_table.hpp"
 #include "twcore/error.hpp"
 #include "twcore/fits_io.hpp"
 #include "twcore/pa_diagnostic.hpp"
+#include "twcore/slits.hpp"
+#include "twcore/survey_maps.hpp"
 #include "twcore/tw_method.hpp"
 #include "twcore/tw_tables.hpp"
 
@@ -23,80 +31,241 @@ namespace pipelines::cli {
 
 namespace {
 
+// Each TW flag and the tw: key it sets (one to one).
+struct TwFlags {
+  std::optional<std::string> slit_width;  // with a unit: 1.2, 3spx, 0.6kpc
+  std::optional<double> half_length_kpc;
+  std::optional<std::string> footprint;  // auto, aligned, irregular, exact
+  std::vector<std::string> methods;
+  std::optional<std::string> slits;
+  std::vector<double> offsets_arcsec;
+  std::optional<int> n_pairs;
+  std::optional<double> bar_half_length_kpc;
+  std::optional<double> phi_bar_deg;
+  bool no_xc_vsys_fit = false;
+  std::optional<int> n_bootstrap, n_monte_carlo;
+  std::optional<double> sigma_pa_deg, sigma_centre_arcsec, sigma_incl_deg;
+  std::optional<unsigned long long> seed;
+  bool pa_scan = false;
+};
+
 struct MeasureArgs {
   std::string maps;
   std::string out = ".";
-  std::optional<double> incl_deg, pa_deg, spaxel_arcsec, distance_mpc;
-  double slit_width_arcsec = 1.2;
-  double half_length_kpc = 10.0;
-  std::string footprint = "auto";
-  std::vector<std::string> methods = {"tw_average", "tw_fit", "mk"};
-  std::string slits = "inner";
-  std::vector<double> offsets_arcsec;
-  int n_pairs = 0;
-  double bar_half_length_kpc = 4.6;
-  std::optional<double> phi_bar_deg;
-  bool no_xc_vsys_fit = false;
-  int n_bootstrap = 0;
-  int n_monte_carlo = 0;
-  double sigma_pa_deg = 0.0, sigma_centre_arcsec = 0.0, sigma_incl_deg = 0.0;
-  unsigned long long seed = 2024;
-  bool pa_scan = false;
-  twcore::FitsReadOptions fits;
+  std::string config;
+  std::string layout = "auto";
+  std::string line;
+  std::vector<int> mask_bits;
+  std::optional<double> incl_deg, pa_deg, pa_grid_deg, spaxel_arcsec, distance_mpc, vsys_kms;
+  std::vector<double> centre, centre_pix;
+  TwFlags tw;
+  // Layout `user`: extension names and planes.
+  std::optional<std::string> flux_ext, vel_ext, sigma_ext, flux_err_ext, vel_err_ext, mask_ext, binid_ext, cube_ext;
+  std::optional<int> flux_plane, vel_plane;
+  bool ivar = false;
 };
+
+// The flag of each library option and tw: key, for messages.
+const std::map<std::string, std::string> option_flags = {
+    {"flux_ext", "--flux-ext"},         {"velocity_ext", "--vel-ext"},   {"dispersion_ext", "--sigma-ext"},
+    {"flux_err_ext", "--flux-err-ext"}, {"velocity_err_ext", "--vel-err-ext"}, {"mask_ext", "--mask-ext"},
+    {"binid_ext", "--binid-ext"},       {"cube_ext", "--cube-ext"},      {"flux_plane", "--flux-plane"},
+    {"velocity_plane", "--vel-plane"},  {"mask_plane", "--vel-plane"},   {"binid_plane", "--layout"},
+    {"errors_are_ivar", "--ivar"},      {"spaxel_arcsec", "--spaxel"},   {"distance_mpc", "--distance"},
+    {"pa_disk_deg", "--pa-grid"},       {"sky_pa_deg", "--pa"},          {"centre_sky", "--centre"},
+    {"centre_pix", "--centre-pix"},     {"centre_x_pix", "--centre-pix"}, {"centre_y_pix", "--centre-pix"},
+    {"vsys_kms", "--vsys"},             {"incl_deg", "--incl"},          {"line", "--line"},
+    {"mask_bits", "--mask-bits"},       {"layout", "--layout"}};
+
+const std::map<std::string, std::string> tw_key_flags = {
+    {"slit_width_arcsec", "--slit-width"},
+    {"half_length_kpc", "--half-length"},
+    {"footprint", "--footprint"},
+    {"methods", "--methods"},
+    {"slits", "--slits"},
+    {"slit_offsets_arcsec", "--offsets"},
+    {"n_slit_pairs", "--n-pairs"},
+    {"bar_half_length_kpc", "--bar-half-length"},
+    {"phi_bar_deg", "--phi-bar"},
+    {"xc_vsys.fit", "--no-xc-vsys-fit"},
+    {"uncertainty.n_bootstrap", "--bootstrap"},
+    {"uncertainty.n_monte_carlo", "--monte-carlo"},
+    {"uncertainty.sigma_pa_deg", "--sigma-pa"},
+    {"uncertainty.sigma_centre_arcsec", "--sigma-centre"},
+    {"uncertainty.sigma_incl_deg", "--sigma-incl"},
+    {"uncertainty.seed", "--seed"}};
 
 std::string cell(const std::optional<double>& v, const char* format = "{:.4f}") {
   return v ? fmt::format(fmt::runtime(format), *v) : std::string("-");
 }
 
-twcore::TwOptions tw_options(const MeasureArgs& a, const twcore::MapSet& maps) {
-  twcore::TwOptions o;
-  o.methods.clear();
-  for (const auto& m : a.methods) {
-    if (m == "tw_average")
-      o.methods.push_back(twcore::TwMethod::tw_average);
-    else if (m == "tw_fit")
-      o.methods.push_back(twcore::TwMethod::tw_fit);
-    else if (m == "mk")
-      o.methods.push_back(twcore::TwMethod::mk);
-    else
-      throw twcore::ConfigError("--methods " + m + ": expected tw_average, tw_fit or mk");
+// Where each tw: value came from: a flag the user typed, the config, or the default.
+struct TwSetup {
+  twcore::TwOptions options;
+  twcore::PaScanOptions pa_scan_range;
+  bool pa_scan = false;
+  std::map<std::string, std::string> from_flag;  // tw key -> flag
+  std::string config_label;                      // "FILE: tw" or ""
+  bool footprint_auto = true;
+  std::optional<std::string> slit_width_text;
+  bool slit_width_from_config = false;
+};
+
+TwSetup tw_setup(const MeasureArgs& a) {
+  TwSetup s;
+  s.options.methods = {twcore::TwMethod::tw_average, twcore::TwMethod::tw_fit, twcore::TwMethod::mk};
+  if (!a.config.empty()) {
+    const CampaignConfig config = load_campaign_config(std::filesystem::path(a.config), {});
+    for (const auto& axis : config.axes) {
+      if (axis.path.rfind("tw.", 0) == 0) {
+        throw twcore::ConfigError(a.config + ": " + axis.path + " is a sweep of " +
+                                  std::to_string(axis.values.size()) + " values: twmock measure takes one value");
+      }
+    }
+    s.options = config.base.tw;
+    s.pa_scan = config.base.pa_scan.enabled;
+    s.pa_scan_range = config.base.pa_scan.range;
+    s.config_label = a.config + ": tw";
+    // Keys the file sets itself (a default width is chosen for the grid otherwise).
+    const YAML::Node root = YAML::LoadFile(a.config);
+    s.slit_width_from_config = root["tw"] && root["tw"]["slit_width_arcsec"];
+    s.footprint_auto = !(root["tw"] && root["tw"]["footprint"]);
   }
-  o.slit_width_arcsec = a.slit_width_arcsec;
-  o.half_length_kpc = a.half_length_kpc;
-  if (!a.offsets_arcsec.empty()) {
+  const TwFlags& f = a.tw;
+  twcore::TwOptions& o = s.options;
+  auto mark = [&](const char* key) { s.from_flag[key] = tw_key_flags.at(key); };
+  if (!f.methods.empty()) {
+    o.methods.clear();
+    for (const auto& m : f.methods) {
+      if (m == "tw_average")
+        o.methods.push_back(twcore::TwMethod::tw_average);
+      else if (m == "tw_fit")
+        o.methods.push_back(twcore::TwMethod::tw_fit);
+      else if (m == "mk")
+        o.methods.push_back(twcore::TwMethod::mk);
+      else
+        throw twcore::ConfigError("--methods " + m + ": expected tw_average, tw_fit or mk");
+    }
+    mark("methods");
+  }
+  if (f.slit_width) {
+    s.slit_width_text = f.slit_width;
+    mark("slit_width_arcsec");
+  }
+  if (f.half_length_kpc) o.half_length_kpc = *f.half_length_kpc, mark("half_length_kpc");
+  if (!f.offsets_arcsec.empty()) {
     o.slits = twcore::SlitSelection::list;
-    o.slit_offsets_arcsec = a.offsets_arcsec;
-  } else if (a.slits == "all") {
-    o.slits = twcore::SlitSelection::all;
-  } else if (a.slits != "inner") {
-    throw twcore::ConfigError("--slits " + a.slits + ": expected inner or all");
+    o.slit_offsets_arcsec = f.offsets_arcsec;
+    mark("slit_offsets_arcsec");
+  } else if (f.slits) {
+    if (*f.slits == "all")
+      o.slits = twcore::SlitSelection::all;
+    else if (*f.slits == "inner")
+      o.slits = twcore::SlitSelection::inner;
+    else
+      throw twcore::ConfigError("--slits " + *f.slits + ": expected inner or all");
+    mark("slits");
   }
-  o.n_slit_pairs = a.n_pairs;
-  o.bar_half_length_kpc = a.bar_half_length_kpc;
-  o.phi_bar_deg = a.phi_bar_deg;
-  if (a.footprint == "auto") {
-    // Whole rows where the major axis is on X_grid, exact fractions otherwise.
-    o.footprint =
-        maps.geometry.pa_disk_deg == 90.0 ? twcore::SlitFootprint::aligned : twcore::SlitFootprint::exact;
-  } else if (a.footprint == "aligned") {
-    o.footprint = twcore::SlitFootprint::aligned;
-  } else if (a.footprint == "irregular") {
-    o.footprint = twcore::SlitFootprint::irregular;
-  } else if (a.footprint == "exact") {
-    o.footprint = twcore::SlitFootprint::exact;
-  } else {
-    throw twcore::ConfigError("--footprint " + a.footprint + ": expected auto, aligned, irregular or exact");
+  if (f.n_pairs) o.n_slit_pairs = *f.n_pairs, mark("n_slit_pairs");
+  if (f.bar_half_length_kpc) o.bar_half_length_kpc = *f.bar_half_length_kpc, mark("bar_half_length_kpc");
+  if (f.phi_bar_deg) o.phi_bar_deg = f.phi_bar_deg, mark("phi_bar_deg");
+  if (f.footprint) {
+    mark("footprint");
+    s.footprint_auto = *f.footprint == "auto";
+    if (*f.footprint == "aligned")
+      o.footprint = twcore::SlitFootprint::aligned;
+    else if (*f.footprint == "irregular")
+      o.footprint = twcore::SlitFootprint::irregular;
+    else if (*f.footprint == "exact")
+      o.footprint = twcore::SlitFootprint::exact;
+    else if (*f.footprint != "auto")
+      throw twcore::ConfigError("--footprint " + *f.footprint + ": expected auto, aligned, irregular or exact");
   }
-  o.xc_vsys.fit = !a.no_xc_vsys_fit;
-  o.uncertainty.n_bootstrap = a.n_bootstrap;
-  o.uncertainty.n_monte_carlo = a.n_monte_carlo;
-  o.uncertainty.sigma_pa_deg = a.sigma_pa_deg;
-  o.uncertainty.sigma_centre_arcsec = a.sigma_centre_arcsec;
-  o.uncertainty.sigma_incl_deg = a.sigma_incl_deg;
-  o.uncertainty.seed = a.seed;
-  o.validate("twmock measure");
-  return o;
+  if (f.no_xc_vsys_fit) o.xc_vsys.fit = false, mark("xc_vsys.fit");
+  if (f.n_bootstrap) o.uncertainty.n_bootstrap = *f.n_bootstrap, mark("uncertainty.n_bootstrap");
+  if (f.n_monte_carlo) o.uncertainty.n_monte_carlo = *f.n_monte_carlo, mark("uncertainty.n_monte_carlo");
+  if (f.sigma_pa_deg) o.uncertainty.sigma_pa_deg = *f.sigma_pa_deg, mark("uncertainty.sigma_pa_deg");
+  if (f.sigma_centre_arcsec)
+    o.uncertainty.sigma_centre_arcsec = *f.sigma_centre_arcsec, mark("uncertainty.sigma_centre_arcsec");
+  if (f.sigma_incl_deg) o.uncertainty.sigma_incl_deg = *f.sigma_incl_deg, mark("uncertainty.sigma_incl_deg");
+  if (f.seed) o.uncertainty.seed = *f.seed, mark("uncertainty.seed");
+  if (f.pa_scan) s.pa_scan = true;
+  return s;
+}
+
+// A ConfigError from TwOptions::validate or the slit layout names "tw.<key> =
+// value" or "tw.<key>"; say it as the user typed it: the flag, or FILE: tw.<key>.
+[[noreturn]] void rethrow_as_typed(const twcore::ConfigError& e, const TwSetup& s) {
+  std::string msg = e.what();
+  const std::string prefix = "tw.";
+  const auto at = msg.find(prefix);
+  if (at != std::string::npos) {
+    std::size_t end = at + prefix.size();
+    while (end < msg.size() && msg[end] != ' ' && msg[end] != ':' && msg[end] != '=') ++end;
+    const std::string key = msg.substr(at + prefix.size(), end - at - prefix.size());
+    const auto flag = s.from_flag.find(key);
+    if (flag != s.from_flag.end()) {
+      std::size_t value_end = end;
+      if (msg.compare(end, 3, " = ") == 0) value_end = end + 3;
+      msg = msg.substr(0, at) + flag->second + (value_end > end ? " " : "") + msg.substr(value_end);
+    } else if (!s.config_label.empty()) {
+      msg = msg.substr(0, at) + s.config_label.substr(0, s.config_label.size() - 2) + msg.substr(at);
+    }
+  }
+  throw twcore::ConfigError(msg);
+}
+
+twcore::SurveyReadOptions read_options(const MeasureArgs& a, const twcore::TwOptions& tw) {
+  twcore::SurveyReadOptions r;
+  r.fits.option_names = option_flags;
+  const bool user_ext = a.flux_ext || a.vel_ext || a.sigma_ext || a.flux_err_ext || a.vel_err_ext || a.mask_ext ||
+                        a.binid_ext || a.cube_ext || a.flux_plane || a.vel_plane || a.ivar;
+  if (a.layout != "auto") r.layout = twcore::parse_layout(a.layout, "--layout");
+  if (user_ext) {
+    if (r.layout && *r.layout != twcore::MapLayout::user) {
+      throw twcore::ConfigError("--flux-ext, --vel-ext and the other extension flags name the maps of --layout "
+                                "user; --layout " + a.layout + " knows its own extensions");
+    }
+    r.layout = twcore::MapLayout::user;
+  }
+  twcore::FitsReadOptions& fo = r.fits;
+  if (a.flux_ext) fo.flux_ext = *a.flux_ext;
+  if (a.vel_ext) fo.velocity_ext = *a.vel_ext;
+  if (a.sigma_ext) fo.dispersion_ext = *a.sigma_ext;
+  if (a.flux_err_ext) fo.flux_err_ext = *a.flux_err_ext;
+  if (a.vel_err_ext) fo.velocity_err_ext = *a.vel_err_ext;
+  if (a.mask_ext) fo.mask_ext = *a.mask_ext;
+  if (a.binid_ext) fo.binid_ext = *a.binid_ext;
+  if (a.cube_ext) fo.cube_ext = *a.cube_ext;
+  if (a.flux_plane) fo.flux_plane = *a.flux_plane;
+  if (a.vel_plane) fo.velocity_plane = *a.vel_plane;
+  if (a.ivar) fo.errors_are_ivar = true;
+  r.line = a.line;
+  r.mask_bits = a.mask_bits;
+  r.incl_deg = a.incl_deg;
+  r.sky_pa_deg = a.pa_deg;
+  r.pa_disk_deg = a.pa_grid_deg;
+  r.spaxel_arcsec = a.spaxel_arcsec;
+  r.distance_mpc = a.distance_mpc;
+  r.vsys_kms = a.vsys_kms;
+  auto pair = [](const std::vector<double>& v, const char* flag, const char* what) {
+    if (v.size() != 2) {
+      throw twcore::ConfigError(std::string(flag) + ": expected two comma-separated numbers " + what + ", got " +
+                                std::to_string(v.size()));
+    }
+  };
+  if (!a.centre.empty()) {
+    pair(a.centre, "--centre", "RA,DEC (deg)");
+    r.centre_sky = twcore::SkyCoord{a.centre[0], a.centre[1]};
+  }
+  if (!a.centre_pix.empty()) {
+    pair(a.centre_pix, "--centre-pix", "X,Y (0-based pixels)");
+    r.centre_pix = twcore::PixelPoint{a.centre_pix[0], a.centre_pix[1]};
+  }
+  // The TW fit's Vsys range: velocities whose zero point is off by more are
+  // shifted by the reader's estimate first.
+  r.vsys_tolerance_kms = std::min(std::fabs(tw.xc_vsys.vsys_min_kms), std::fabs(tw.xc_vsys.vsys_max_kms));
+  return r;
 }
 
 twcore::CsvTable pa_table(const twcore::PaDiagnostic& d) {
@@ -108,9 +277,27 @@ twcore::CsvTable pa_table(const twcore::PaDiagnostic& d) {
   return t;
 }
 
-void print_result(const std::string& name, const twcore::TwResult& r) {
-  std::printf("%s: i = %g deg, PA_disk = %g deg, footprint %s, %zu slits\n", name.c_str(), r.incl_deg,
-              r.pa_disk_deg, twcore::to_string(r.footprint), r.slits.size());
+void print_geometry(const std::string& name, const twcore::SurveyMaps& s, const twcore::TwOptions& o,
+                    const std::string& footprint_note) {
+  const auto& g = s.maps.geometry;
+  std::printf("%s: layout %s: %s\n", name.c_str(), twcore::to_string(s.layout), s.description.c_str());
+  std::printf("centre: pixel (%.3f, %.3f)", g.centre_x_pix, g.centre_y_pix);
+  if (s.centre_sky) std::printf(", RA %.6f Dec %.6f deg", s.centre_sky->ra_deg, s.centre_sky->dec_deg);
+  std::printf(" (%s)\n", s.centre_source.c_str());
+  std::printf("PA: PA_disk %.3f deg on the grid", g.pa_disk_deg);
+  if (s.sky_pa_deg) std::printf(", %.3f deg on the sky (receding half, N through E)", *s.sky_pa_deg);
+  std::printf(" (%s)\n", s.pa_source.c_str());
+  std::printf("spaxel %.4g\", distance %.4g Mpc (%s)\n", g.spaxel_arcsec, g.distance_mpc, s.distance_source.c_str());
+  std::printf("Vsys subtracted: %.3f km/s (%s)\n", s.vsys_kms, s.vsys_source.c_str());
+  std::printf("masked spaxels: %d of %zu\n", s.n_masked, s.maps.flux.size());
+  for (const auto& n : s.notes) std::printf("note: %s\n", n.c_str());
+  std::printf("slits: width %.4g\" (%.3g spaxels), footprint %s%s\n", o.slit_width_arcsec,
+              o.slit_width_arcsec / g.spaxel_arcsec, twcore::to_string(o.footprint), footprint_note.c_str());
+}
+
+void print_result(const twcore::TwResult& r) {
+  std::printf("i = %g deg, PA_disk = %g deg, footprint %s, %zu slits\n", r.incl_deg, r.pa_disk_deg,
+              twcore::to_string(r.footprint), r.slits.size());
   std::printf("inner slits: %s\n", r.inner_rule.c_str());
   std::printf("Xc = %.4f kpc, Vsys = %.3f km/s (%s%s%s)\n", r.xc_vsys.xc_kpc, r.xc_vsys.vsys_kms,
               twcore::to_string(r.xc_vsys.status), r.xc_vsys.reason.empty() ? "" : ": ",
@@ -136,34 +323,87 @@ void print_result(const std::string& name, const twcore::TwResult& r) {
                 r.two_pattern.preferred ? "preferred over one line by BIC" : "one line suffices by BIC");
 }
 
-void run_measure(const MeasureArgs& a) {
-  twcore::FitsReadOptions fo = a.fits;
-  fo.incl_deg = a.incl_deg;
-  fo.pa_disk_deg = a.pa_deg;
-  fo.spaxel_arcsec = a.spaxel_arcsec;
-  fo.distance_mpc = a.distance_mpc;
-  const twcore::MapSet maps = twcore::read_maps(a.maps, fo);
-  if (!maps.geometry.incl_deg) {
-    throw twcore::InputError(a.maps + ": no inclination: the file has no INCL card; give --incl DEG");
+// results.csv with the geometry actually used appended to every row: the
+// same for every method (the map's), with the file-frame Vsys = what the
+// reader subtracted + the TW fit's Vsys.
+std::string results_with_geometry(const twcore::TwResult& r, const twcore::SurveyMaps& s) {
+  const auto& g = s.maps.geometry;
+  twcore::CsvTable geo({"layout", "pa_sky_deg", "pa_disk_deg", "incl_deg", "centre_x_pix", "centre_y_pix",
+                        "centre_ra_deg", "centre_dec_deg", "spaxel_arcsec", "distance_mpc", "vsys_subtracted_kms",
+                        "vsys_file_kms", "n_masked"});
+  geo.add_row({twcore::to_string(s.layout), s.sky_pa_deg, g.pa_disk_deg, r.incl_deg, g.centre_x_pix,
+               g.centre_y_pix, s.centre_sky ? std::optional<double>(s.centre_sky->ra_deg) : std::nullopt,
+               s.centre_sky ? std::optional<double>(s.centre_sky->dec_deg) : std::nullopt, g.spaxel_arcsec,
+               g.distance_mpc, s.vsys_kms, s.vsys_kms + r.xc_vsys.vsys_kms, s.n_masked});
+  const std::string geo_text = geo.to_string();
+  const auto nl = geo_text.find('\n');
+  const std::string geo_head = geo_text.substr(0, nl);
+  const std::string geo_row = geo_text.substr(nl + 1, geo_text.size() - nl - 2);
+  const std::string base = twcore::results_table(r).to_string();
+  std::string out;
+  std::size_t start = 0;
+  bool head = true;
+  while (start < base.size()) {
+    const auto end = base.find('\n', start);
+    out += base.substr(start, end - start) + "," + (head ? geo_head : geo_row) + "\n";
+    head = false;
+    start = end + 1;
   }
-  const twcore::TwOptions options = tw_options(a, maps);
-  const twcore::TwResult result = twcore::measure_tw(maps, options);
+  return out;
+}
+
+void run_measure(const MeasureArgs& a) {
+  TwSetup setup = tw_setup(a);
+  const twcore::SurveyMaps survey = twcore::read_survey_maps(a.maps, read_options(a, setup.options));
+  const twcore::MapSet& maps = survey.maps;
+  if (!maps.geometry.incl_deg) {
+    throw twcore::InputError(a.maps + ": no inclination" +
+                             std::string(survey.layout == twcore::MapLayout::twmock ? ": the file has no INCL card"
+                                                                                    : "") +
+                             "; give --incl DEG");
+  }
+  twcore::TwOptions& o = setup.options;
+  std::string footprint_note;
+  try {
+    if (setup.slit_width_text) {
+      o.slit_width_arcsec = twcore::parse_slit_width_arcsec(*setup.slit_width_text, maps.geometry, "--slit-width");
+    } else if (!setup.slit_width_from_config) {
+      o.slit_width_arcsec = twcore::default_slit_width_arcsec(maps.geometry.spaxel_arcsec);
+      footprint_note = "; default width: the whole number of spaxels nearest 1.2\"";
+    }
+    if (setup.footprint_auto) {
+      // Whole rows only where they tile exactly; exact fractions otherwise.
+      const bool tiles = twcore::aligned_footprint_tiles(maps, o.slit_width_arcsec);
+      o.footprint = tiles ? twcore::SlitFootprint::aligned : twcore::SlitFootprint::exact;
+      footprint_note += tiles ? " (auto: whole spaxel rows tile)" : " (auto: whole rows do not tile these slits)";
+    }
+    o.validate("tw");
+  } catch (const twcore::ConfigError& e) {
+    rethrow_as_typed(e, setup);
+  }
+  twcore::TwResult result;
   std::optional<twcore::PaDiagnostic> pa;
-  if (a.pa_scan) pa = twcore::pa_diagnostic(maps, options);
+  try {
+    result = twcore::measure_tw(maps, o);
+    if (setup.pa_scan) pa = twcore::pa_diagnostic(maps, o, setup.pa_scan_range);
+  } catch (const twcore::ConfigError& e) {
+    rethrow_as_typed(e, setup);
+  }
 
   // Every table is complete before anything is written; each file goes
   // through a temporary name.
-  const twcore::CsvTable results = twcore::results_table(result);
+  const std::string results = results_with_geometry(result, survey);
   const twcore::CsvTable slits = twcore::slits_table(result);
   const std::string pa_text = pa ? pa_table(*pa).to_string() : std::string();
   const std::filesystem::path dir(a.out);
   std::error_code ec;
   std::filesystem::create_directories(dir, ec);
   if (ec) throw twcore::InputError(a.out + ": cannot create the output directory: " + ec.message());
-  print_result(a.maps, result);
+  print_geometry(a.maps, survey, o, footprint_note);
+  print_result(result);
   slits.write(dir / "slits.csv");
   if (pa) twcore::write_text_atomically(dir / "pa_scan.csv", pa_text);
-  results.write(dir / "results.csv");
+  twcore::write_text_atomically(dir / "results.csv", results);
   std::printf("wrote %s, %s%s\n", (dir / "results.csv").c_str(), (dir / "slits.csv").c_str(),
               pa ? (", " + (dir / "pa_scan.csv").string()).c_str() : "");
 }
@@ -172,52 +412,55 @@ void run_measure(const MeasureArgs& a) {
 
 void add_measure_command(CLI::App& app) {
   auto args = std::make_shared<MeasureArgs>();
-  auto* cmd = app.add_subcommand(
-      "measure", "Measure bar pattern speeds (TW, TW averaging/fitting, MK) on a FITS map set");
-  cmd->add_option("maps", args->maps, "FITS map set (twmock mock or a real data product)")->required();
-  cmd->add_option("--out", args->out, "output directory for results.csv and slits.csv")
-      ->capture_default_str();
-  cmd->add_option("--incl", args->incl_deg, "inclination [deg] (overrides the INCL card)");
-  cmd->add_option("--pa", args->pa_deg,
-                  "disk PA from Y_grid [deg] (overrides the PA card; 90 = major axis on X)");
-  cmd->add_option("--spaxel", args->spaxel_arcsec, "spaxel size [arcsec] (overrides SPAXSIZE)");
-  cmd->add_option("--distance", args->distance_mpc, "distance [Mpc] (overrides DISTMPC)");
-  cmd->add_option("--slit-width", args->slit_width_arcsec, "slit width [arcsec]")->capture_default_str();
-  cmd->add_option("--half-length", args->half_length_kpc, "slit half-length [kpc]")->capture_default_str();
-  cmd->add_option("--footprint", args->footprint, "auto, aligned, irregular or exact")->capture_default_str();
-  cmd->add_option("--methods", args->methods, "tw_average, tw_fit, mk (comma-separated)")->delimiter(',');
-  cmd->add_option("--slits", args->slits, "inner or all")->capture_default_str();
-  cmd->add_option("--offsets", args->offsets_arcsec, "explicit slit offsets [arcsec] (comma-separated)")
+  auto* cmd = app.add_subcommand("measure",
+                                 "Measure bar pattern speeds (TW, TW averaging/fitting, MK) on a map set: a twmock "
+                                 "mock, a MaNGA DAP MAPS file, a GIST/nGIST run, a PHANGS-MUSE MAPS file");
+  cmd->add_option("maps", args->maps, "FITS map file, or a GIST run directory")->required();
+  cmd->add_option("--out", args->out, "output directory for results.csv and slits.csv")->capture_default_str();
+  cmd->add_option("--config", args->config, "YAML config whose tw: section sets the TW options (flags override)");
+  cmd->add_option("--layout", args->layout, "auto, twmock, manga-dap, gist, phangs or user")->capture_default_str();
+  cmd->add_option("--line", args->line, "emission line by the layout's name (DAP: Ha-6564; PHANGS: HA6562)");
+  cmd->add_option("--mask-bits", args->mask_bits, "MaNGA DAP mask bits that mask besides DONOTUSE (30)")
       ->delimiter(',');
-  cmd->add_option("--n-pairs", args->n_pairs, "number of slit pairs (0 = as many as fit)")
-      ->capture_default_str();
-  cmd->add_option("--bar-half-length", args->bar_half_length_kpc,
-                  "bar half-length [kpc] for inner slits (0 = data-driven)")
-      ->capture_default_str();
-  cmd->add_option("--phi-bar", args->phi_bar_deg,
-                  "bar angle in the disk plane [deg] (default: header, else measured)");
-  cmd->add_flag("--no-xc-vsys-fit", args->no_xc_vsys_fit, "keep Xc = Vsys = 0 instead of fitting them");
-  cmd->add_option("--bootstrap", args->n_bootstrap, "bootstrap resamples of the slits");
-  cmd->add_option("--monte-carlo", args->n_monte_carlo,
-                  "Monte Carlo realisations (noise, PA, centre, inclination)");
-  cmd->add_option("--sigma-pa", args->sigma_pa_deg, "PA uncertainty [deg] for Monte Carlo");
-  cmd->add_option("--sigma-centre", args->sigma_centre_arcsec, "centre uncertainty [arcsec] for Monte Carlo");
-  cmd->add_option("--sigma-incl", args->sigma_incl_deg, "inclination uncertainty [deg] for Monte Carlo");
-  cmd->add_option("--seed", args->seed, "random seed of bootstrap and Monte Carlo")->capture_default_str();
-  cmd->add_flag("--pa-scan", args->pa_scan,
-                "also write pa_scan.csv: the PA diagnostic for dPA = -10..10 deg");
-  cmd->add_option("--flux-ext", args->fits.flux_ext, "EXTNAME of the flux map")->capture_default_str();
-  cmd->add_option("--vel-ext", args->fits.velocity_ext, "EXTNAME of the velocity map")->capture_default_str();
-  cmd->add_option("--sigma-ext", args->fits.dispersion_ext, "EXTNAME of the dispersion map ('' = none)")
-      ->capture_default_str();
-  cmd->add_option("--flux-err-ext", args->fits.flux_err_ext, "EXTNAME of the flux error map ('' = none)")
-      ->capture_default_str();
-  cmd->add_option("--binid-ext", args->fits.binid_ext, "EXTNAME of the bin ids ('' = none)")
-      ->capture_default_str();
-  cmd->add_option("--cube-ext", args->fits.cube_ext, "EXTNAME of the LOSVD cube ('' = none)")
-      ->capture_default_str();
-  cmd->add_option("--flux-plane", args->fits.flux_plane, "plane of a 3-D flux extension (0-based)");
-  cmd->add_option("--vel-plane", args->fits.velocity_plane, "plane of a 3-D velocity extension (0-based)");
+  cmd->add_option("--incl", args->incl_deg, "inclination [deg] (twmock: overrides the INCL card)");
+  cmd->add_option("--pa", args->pa_deg,
+                  "PA [deg] of the receding half of the major axis, North through East (through the WCS)");
+  cmd->add_option("--pa-grid", args->pa_grid_deg, "PA_disk [deg] on the grid, from +Y_grid towards +X_grid");
+  cmd->add_option("--centre", args->centre, "galaxy centre RA,DEC [deg] (through the WCS)")->delimiter(',');
+  cmd->add_option("--centre-pix", args->centre_pix, "galaxy centre X,Y [0-based pixels]")->delimiter(',');
+  cmd->add_option("--distance", args->distance_mpc, "distance [Mpc] (default: DISTMPC, or the header redshift)");
+  cmd->add_option("--vsys", args->vsys_kms, "systemic velocity [km/s] in the file's frame, subtracted");
+  cmd->add_option("--spaxel", args->spaxel_arcsec, "spaxel size [arcsec] (default: header or WCS)");
+  TwFlags& t = args->tw;
+  cmd->add_option("--slit-width", t.slit_width,
+                  "slit width: arcsec (1.2), spaxels (3spx) or kpc (0.6kpc); default: whole spaxels nearest 1.2\"");
+  cmd->add_option("--half-length", t.half_length_kpc, "slit half-length [kpc] (default 10)");
+  cmd->add_option("--footprint", t.footprint, "auto, aligned, irregular or exact (default auto)");
+  cmd->add_option("--methods", t.methods, "tw_average, tw_fit, mk (comma-separated)")->delimiter(',');
+  cmd->add_option("--slits", t.slits, "inner or all (default inner)");
+  cmd->add_option("--offsets", t.offsets_arcsec, "explicit slit offsets [arcsec] (comma-separated)")->delimiter(',');
+  cmd->add_option("--n-pairs", t.n_pairs, "number of slit pairs (0 = as many as fit)");
+  cmd->add_option("--bar-half-length", t.bar_half_length_kpc, "bar half-length [kpc] for inner slits (0 = data-driven)");
+  cmd->add_option("--phi-bar", t.phi_bar_deg, "bar angle in the disk plane [deg] (default: header, else measured)");
+  cmd->add_flag("--no-xc-vsys-fit", t.no_xc_vsys_fit, "keep Xc and Vsys fixed instead of fitting them");
+  cmd->add_option("--bootstrap", t.n_bootstrap, "bootstrap resamples of the slits");
+  cmd->add_option("--monte-carlo", t.n_monte_carlo, "Monte Carlo realisations (noise, PA, centre, inclination)");
+  cmd->add_option("--sigma-pa", t.sigma_pa_deg, "PA uncertainty [deg] for Monte Carlo");
+  cmd->add_option("--sigma-centre", t.sigma_centre_arcsec, "centre uncertainty [arcsec] for Monte Carlo");
+  cmd->add_option("--sigma-incl", t.sigma_incl_deg, "inclination uncertainty [deg] for Monte Carlo");
+  cmd->add_option("--seed", t.seed, "random seed of bootstrap and Monte Carlo");
+  cmd->add_flag("--pa-scan", t.pa_scan, "also write pa_scan.csv: the PA diagnostic for dPA = -10..10 deg");
+  cmd->add_option("--flux-ext", args->flux_ext, "layout user: EXTNAME of the flux map");
+  cmd->add_option("--vel-ext", args->vel_ext, "layout user: EXTNAME of the velocity map");
+  cmd->add_option("--sigma-ext", args->sigma_ext, "layout user: EXTNAME of the dispersion map ('' = none)");
+  cmd->add_option("--flux-err-ext", args->flux_err_ext, "layout user: EXTNAME of the flux error ('' = none)");
+  cmd->add_option("--vel-err-ext", args->vel_err_ext, "layout user: EXTNAME of the velocity error ('' = none)");
+  cmd->add_option("--mask-ext", args->mask_ext, "layout user: EXTNAME of the mask, non-zero = masked ('' = none)");
+  cmd->add_option("--binid-ext", args->binid_ext, "layout user: EXTNAME of the bin ids ('' = none)");
+  cmd->add_option("--cube-ext", args->cube_ext, "layout user: EXTNAME of the LOSVD cube ('' = none)");
+  cmd->add_option("--flux-plane", args->flux_plane, "layout user: plane of a 3-D flux extension (0-based)");
+  cmd->add_option("--vel-plane", args->vel_plane, "layout user: plane of a 3-D velocity extension (0-based)");
+  cmd->add_flag("--ivar", args->ivar, "layout user: the error extensions hold inverse variances");
   cmd->callback([args] { run_measure(*args); });
 }
 

@@ -93,6 +93,22 @@ struct SlitSums {
 // Throws ConfigError for an aligned footprint that cannot tile spaxel rows.
 std::vector<SlitSpec> slit_layout(const MapSet& maps, const TwOptions& options);
 
+// Whether the aligned footprint tiles whole spaxel rows for slits of this
+// width on these maps: the major axis on X_grid (PA_disk = +/-90 deg), the
+// width a whole number of spaxels, and every edge on a spaxel edge (pairs
+// about a central slit, or pairs touching on the axis; see slit_layout).
+bool aligned_footprint_tiles(const MapSet& maps, double width_arcsec);
+
+// The default slit width on a grid of this spaxel: the whole number of
+// spaxels nearest the paper's 1.2" (3 spaxels of 0.4"; Sect. 3.3), at least one.
+double default_slit_width_arcsec(double spaxel_arcsec);
+
+// A slit width as a user writes it: "1.2" or "1.2arcsec" (arcsec), "3spx" /
+// "3spaxels" (spaxels), "0.6kpc" or "600pc" (physical); converted with the
+// map's spaxel and distance. Throws ConfigError naming `what` for anything
+// else or a width <= 0.
+double parse_slit_width_arcsec(const std::string& text, const SkyGeometry& geometry, const std::string& what);
+
 // Lays one slit on the maps: cells within the usable half-length
 // min(half_length_kpc, field of view, first masked spaxel) on both sides.
 // major_axis_rad: angle of the assumed major axis from X_grid.

@@ -2,7 +2,9 @@
 
 #include <algorithm>
 #include <cmath>
+#include <exception>
 #include <limits>
+#include <string>
 
 #include "twcore/conventions.hpp"
 #include "twcore/error.hpp"
@@ -47,7 +49,57 @@ bool band_inside_grid_at_centre(const MapSet& maps, double y_lo_pix, double y_hi
   return true;
 }
 
+// PA_disk = +/-90 deg (mod 360): the major axis along X_grid either way.
+bool major_axis_on_x(double pa_disk_deg) {
+  const double r = std::fmod(std::fabs(pa_disk_deg), 180.0);
+  return std::fabs(r - 90.0) < 1.0e-9;
+}
+
 }  // namespace
+
+bool aligned_footprint_tiles(const MapSet& maps, double width_arcsec) {
+  const auto& g = maps.geometry;
+  if (!major_axis_on_x(g.pa_disk_deg)) return false;
+  const RowTiling t = row_tiling(width_arcsec / g.spaxel_arcsec, g.centre_y_pix);
+  return t.central || t.touching;
+}
+
+double default_slit_width_arcsec(double spaxel_arcsec) {
+  const double paper_width_arcsec = 1.2;  // 3 x 0.4" (paper Sect. 3.3)
+  const double w = std::max(1.0, std::round(paper_width_arcsec / spaxel_arcsec)) * spaxel_arcsec;
+  // 3 x 0.4 is 1.2000000000000002: keep the paper's width bit for bit.
+  return std::fabs(w - paper_width_arcsec) <= 1.0e-12 ? paper_width_arcsec : w;
+}
+
+double parse_slit_width_arcsec(const std::string& text, const SkyGeometry& g, const std::string& what) {
+  std::size_t used = 0;
+  double v = 0.0;
+  try {
+    v = std::stod(text, &used);
+  } catch (const std::exception&) {
+    used = 0;
+  }
+  std::string unit = text.substr(used);
+  while (!unit.empty() && unit.front() == ' ') unit.erase(unit.begin());
+  double arcsec = 0.0;
+  if (used == 0 || !std::isfinite(v)) {
+    arcsec = -1.0;
+  } else if (unit.empty() || unit == "arcsec" || unit == "\"") {
+    arcsec = v;
+  } else if (unit == "spx" || unit == "spaxel" || unit == "spaxels") {
+    arcsec = v * g.spaxel_arcsec;
+  } else if (unit == "kpc" || unit == "pc") {
+    const double kpc = unit == "pc" ? v * units::kpc_per_pc : v;
+    arcsec = units::kpc_to_arcsec(kpc, g.distance_mpc);
+  } else {
+    throw ConfigError(what + " " + text + ": unknown unit '" + unit +
+                      "': expected a number of arcsec (1.2), spaxels (3spx) or kpc / pc (0.6kpc)");
+  }
+  if (!(std::isfinite(arcsec) && arcsec > 0.0)) {
+    throw ConfigError(what + " " + text + ": expected a width > 0 in arcsec (1.2), spaxels (3spx) or kpc (0.6kpc)");
+  }
+  return arcsec;
+}
 
 const char* to_string(SlitFootprint footprint) {
   switch (footprint) {
@@ -67,9 +119,9 @@ std::vector<SlitSpec> slit_layout(const MapSet& maps, const TwOptions& options) 
   const double sp = g.spaxel_arcsec;
   std::vector<SlitSpec> out;
 
-  if (options.footprint == SlitFootprint::aligned && std::fabs(g.pa_disk_deg - 90.0) > 1.0e-9) {
+  if (options.footprint == SlitFootprint::aligned && !major_axis_on_x(g.pa_disk_deg)) {
     throw ConfigError("tw.footprint = aligned: PA_disk = " + std::to_string(g.pa_disk_deg) +
-                      " deg: aligned slits need the major axis on X_grid (PA_disk = 90 deg); use footprint "
+                      " deg: aligned slits need the major axis on X_grid (PA_disk = +/-90 deg); use footprint "
                       "irregular or exact, or recast the grid");
   }
 

@@ -43,6 +43,39 @@ class RawFits {
                    &status_);
     check("write_img " + extname);
   }
+  // Appends an image HDU without data (NAXIS = 0), e.g. a header carrying a WCS.
+  void empty_image(const std::string& extname = "") {
+    fits_create_img(f_, BYTE_IMG, 0, nullptr, &status_);
+    check("create empty image");
+    if (!extname.empty()) key_str("EXTNAME", extname);
+  }
+  // Appends a binary table of scalar columns (TFORM "J", "D", "E", ...), all
+  // given as doubles (CFITSIO converts to the column's type).
+  void table(const std::string& extname, const std::vector<std::string>& names,
+             const std::vector<std::string>& forms, const std::vector<std::vector<double>>& columns) {
+    std::vector<char*> ttype, tform;
+    std::vector<std::string> n = names, fm = forms;
+    for (auto& x : n) ttype.push_back(x.data());
+    for (auto& x : fm) tform.push_back(x.data());
+    const LONGLONG rows = columns.empty() ? 0 : static_cast<LONGLONG>(columns[0].size());
+    fits_create_tbl(f_, BINARY_TBL, rows, static_cast<int>(n.size()), ttype.data(), tform.data(), nullptr,
+                    extname.c_str(), &status_);
+    check("create_tbl " + extname);
+    for (std::size_t c = 0; c < columns.size(); ++c) {
+      fits_write_col(f_, TDOUBLE, static_cast<int>(c + 1), 1, 1, rows, const_cast<double*>(columns[c].data()),
+                     &status_);
+      check("write_col " + names[c]);
+    }
+  }
+  void key_lng(const char* key, long long value) {
+    fits_write_key_lng(f_, key, static_cast<LONGLONG>(value), nullptr, &status_);
+    check(key);
+  }
+  // Moves to the primary HDU (to add its cards after the extensions exist).
+  void to_primary() {
+    fits_movabs_hdu(f_, 1, nullptr, &status_);
+    check("primary");
+  }
   void key_dbl(const char* key, double value) {
     fits_write_key_dbl(f_, key, value, -17, nullptr, &status_);
     check(key);

@@ -113,10 +113,21 @@ SurveyMaps resolve_geometry(LayoutRead&& read, const SurveyReadOptions& options)
       throw ConfigError(name("centre_sky") + ": " + where + " has no celestial WCS to place RA, Dec on the grid; " +
                         "give " + name("centre_pix") + " X,Y (0-based pixels)");
     }
-    c = out.wcs->sky_to_pixel(*options.centre_sky);
+    try {
+      c = out.wcs->sky_to_pixel(*options.centre_sky);
+    } catch (const InputError&) {
+      throw InputError(name("centre_sky") + " " + num(options.centre_sky->ra_deg, 10) + "," +
+                       num(options.centre_sky->dec_deg, 10) + ": no pixel of " + where +
+                       " (the position is far from the field)");
+    }
     out.centre_source = name("centre_sky") + " through the WCS";
   } else if (read.object && out.wcs) {
-    c = out.wcs->sky_to_pixel(*read.object);
+    try {
+      c = out.wcs->sky_to_pixel(*read.object);
+    } catch (const InputError&) {
+      throw InputError(where + ": " + read.object_source + " = " + num(read.object->ra_deg, 10) + ", " +
+                       num(read.object->dec_deg, 10) + " deg has no pixel in the map's WCS");
+    }
     out.centre_source = read.object_source + " through the WCS";
     if (read.centre) {
       const double d = std::hypot(c.x - read.centre->x, c.y - read.centre->y);

@@ -132,6 +132,11 @@ LayoutRead read_user(const std::filesystem::path& path, const SurveyReadOptions&
 LayoutRead read_phangs(const std::filesystem::path& path, const SurveyReadOptions& options) {
   probe_fits_file(path);
   FitsHandle f = FitsHandle::open_read(path);
+  if (!has_hdu(f, "V_STARS", IMAGE_HDU) && !has_phangs_line(f)) {
+    throw InputError(path.string() + ": " + options.fits.name_of("layout") +
+                     " phangs: no image extension V_STARS or <LINE>_VEL (a PHANGS-MUSE MAPS file has FLUX, "
+                     "V_STARS, ...); the file has: " + list_hdus(f));
+  }
   FitsReadOptions fo;
   fo.option_names = options.fits.option_names;
   fo.mask_ext = "";

@@ -6,9 +6,12 @@ Prints the HDUs (EXTNAME, shape, BUNIT) and the WCS centre, and verifies:
   - the primary HDU is empty and carries SPAXSIZE, DISTMPC and PA;
   - every image HDU has an EXTNAME, a BUNIT card and the same 2-D shape
     (LOSVD: that shape times the channels);
+  - BUNIT parses as an astropy unit (per-spaxel fluxes: with SPAXAREA);
   - astropy.wcs puts world (0, 0) arcsec at CRPIX - 1 (0-based), one pixel
     along each axis is SPAXSIZE arcsec, and the LOSVD velocity axis gives
-    CRVAL3 at channel 0 in km/s.
+    CRVAL3 at channel 0 in km/s; with a celestial WCS (--expect-sky) the
+    centre is at RA, Dec, +x points East and +y North, and the offsets are
+    the alternate WCS 'A'.
 Options --expect-* compare with known values. Exit 0 if all checks pass,
 1 on a failed check, 77 when astropy cannot be imported (ctest SKIP_RETURN_CODE).
 
@@ -43,6 +46,7 @@ def main():
     ap.add_argument("--expect-shape", nargs=2, type=int, metavar=("NY", "NX"), help="numpy shape of the 2-D maps")
     ap.add_argument("--expect-centre", nargs=2, type=float, metavar=("X", "Y"), help="0-based galaxy centre")
     ap.add_argument("--expect-spaxel", type=float, help="spaxel side in arcsec")
+    ap.add_argument("--expect-sky", nargs=2, type=float, metavar=("RA", "DEC"), help="sky position of the centre")
     args = ap.parse_args()
 
     # Any astropy warning (a bad CHECKSUM, a header wcslib had to fix) fails the check.
@@ -64,6 +68,10 @@ def main():
             print(f"  {name:9s} shape={shape} dtype={hdu.data.dtype} BUNIT={h.get('BUNIT')!r}")
             check(name is not None, "image HDU without EXTNAME")
             check("BUNIT" in h, f"{name}: no BUNIT card")
+            try:
+                u.Unit(h.get("BUNIT", ""))
+            except ValueError as exc:
+                check(False, f"{name}: BUNIT {h.get('BUNIT')!r} does not parse as an astropy unit: {exc}")
             check("SPAXSIZE" in h, f"{name}: no SPAXSIZE card (each extension should describe itself)")
             plane = shape[-2:]
             if shape2d is None:
@@ -88,8 +96,29 @@ def main():
     return 0
 
 
+def check_sky_wcs(name, header, args):
+    w = WCS(header).celestial
+    centre = [header["CRPIX1"] - 1.0, header["CRPIX2"] - 1.0]
+    ra, dec = w.wcs_pix2world([centre], 0)[0]
+    check(abs(ra - args.expect_sky[0]) < 1e-10 and abs(dec - args.expect_sky[1]) < 1e-10,
+          f"{name}: centre at RA, Dec {ra}, {dec}, expected {args.expect_sky}")
+    scales = w.proj_plane_pixel_scales()
+    check(np.allclose([s.to(u.arcsec).value for s in scales], header["SPAXSIZE"], rtol=1e-9),
+          f"{name}: pixel scales {scales}, expected SPAXSIZE")
+    east = w.wcs_pix2world([[centre[0] + 1.0, centre[1]]], 0)[0]
+    north = w.wcs_pix2world([[centre[0], centre[1] + 1.0]], 0)[0]
+    check(east[0] > ra and abs(east[1] - dec) < 1e-9, f"{name}: +x should point East")
+    check(north[1] > dec and abs(north[0] - ra) < 1e-9, f"{name}: +y should point North")
+    if name == "FLUX":
+        print(f"  sky WCS: {list(w.wcs.ctype)} centre RA, Dec {ra:.6f}, {dec:.6f}; +x East, +y North")
+
+
 def check_wcs(name, header, args):
-    w = WCS(header)
+    if args.expect_sky:
+        check_sky_wcs(name, header, args)
+        w = WCS(header, key="A")
+    else:
+        w = WCS(header)
     spaxel = header["SPAXSIZE"]
     ndim = w.pixel_n_dim
     centre = [header["CRPIX1"] - 1.0, header["CRPIX2"] - 1.0] + [0.0] * (ndim - 2)

@@ -23,4 +23,12 @@ if(TWMOCK_SYSTEM_PYTHON)
             --expect-shape 15 21 --expect-centre 10 7 --expect-spaxel 0.4
             --expect-ext FLUX,VEL,SIGMA,FLUX_ERR,VEL_ERR,BINID,MASK,LOSVD)
   set_tests_properties(fits_astropy_check PROPERTIES FIXTURES_REQUIRED fits_sample SKIP_RETURN_CODE 77)
+  # The same maps with a celestial WCS (RA, Dec of the centre given).
+  set(fits_sky_sample ${CMAKE_BINARY_DIR}/test-scratch/fits_sky_sample.fits)
+  add_test(NAME fits_sky_sample_write COMMAND fits_sample_writer ${fits_sky_sample} 150.25 -20.5)
+  set_tests_properties(fits_sky_sample_write PROPERTIES FIXTURES_SETUP fits_sky_sample)
+  add_test(NAME fits_astropy_sky_check
+    COMMAND ${TWMOCK_SYSTEM_PYTHON} ${CMAKE_SOURCE_DIR}/scripts/check_fits_astropy.py ${fits_sky_sample}
+            --expect-shape 15 21 --expect-centre 10 7 --expect-spaxel 0.4 --expect-sky 150.25 -20.5)
+  set_tests_properties(fits_astropy_sky_check PROPERTIES FIXTURES_REQUIRED fits_sky_sample SKIP_RETURN_CODE 77)
 endif()

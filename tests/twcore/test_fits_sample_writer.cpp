@@ -1,7 +1,9 @@
-// fits_sample_writer <out.fits>: writes the full sample map set of the FITS
-// tests (every optional plane, a cube, bins, a mask), for the astropy check
+// fits_sample_writer <out.fits> [RA DEC]: writes the full sample map set of
+// the FITS tests (every optional plane, a cube, bins, a mask), with a
+// celestial WCS when RA and Dec (deg) are given, for the astropy check
 // (scripts/check_fits_astropy.py) registered in tests/twcore/fits.cmake.
 #include <cstdio>
+#include <cstdlib>
 #include <exception>
 #include <filesystem>
 
@@ -9,8 +11,8 @@
 #include "twcore/fits_io.hpp"
 
 int main(int argc, char* argv[]) {
-  if (argc != 2) {
-    std::fprintf(stderr, "usage: fits_sample_writer <out.fits>\n");
+  if (argc != 2 && argc != 4) {
+    std::fprintf(stderr, "usage: fits_sample_writer <out.fits> [RA DEC]\n");
     return 2;
   }
   try {
@@ -20,7 +22,9 @@ int main(int argc, char* argv[]) {
     m.geometry.centre_y_pix = 7.0;
     const std::filesystem::path out(argv[1]);
     if (out.has_parent_path()) std::filesystem::create_directories(out.parent_path());
-    twcore::write_maps(m, out);
+    twcore::FitsWriteOptions o;
+    if (argc == 4) o.centre_sky = twcore::SkyCoord{std::strtod(argv[2], nullptr), std::strtod(argv[3], nullptr)};
+    twcore::write_maps(m, out, o);
   } catch (const std::exception& e) {
     std::fprintf(stderr, "fits_sample_writer: %s\n", e.what());
     return 1;

@@ -36,6 +36,8 @@ struct OutputSection {
   std::string dir = "out/twmock";
   bool maps = false;      // write maps/<task>.fits
   bool profiles = false;  // write profiles.csv (convergence profiles)
+  // Sky position of the galaxy centre: maps/*.fits get a celestial WCS.
+  std::optional<double> ra_deg, dec_deg;
 };
 
 // `tw.pa_scan:` the empirical disk-PA diagnostic (paper Sect. 4.5.2) run on

@@ -290,7 +290,9 @@ class PipelineExecutor : public TaskExecutor {
       std::filesystem::create_directories(settings_.out_dir / "maps");
       char name[32];
       std::snprintf(name, sizeof name, "task_%06zu.fits", task.id);
-      twcore::write_maps(maps, settings_.out_dir / "maps" / name);
+      twcore::FitsWriteOptions fits;  // a celestial WCS when the sky centre is given (tasks.cpp checks both)
+      if (c.output.ra_deg && c.output.dec_deg) fits.centre_sky = twcore::SkyCoord{*c.output.ra_deg, *c.output.dec_deg};
+      twcore::write_maps(maps, settings_.out_dir / "maps" / name, fits);
       times["write_maps"] += seconds_since(t0);
     }
 

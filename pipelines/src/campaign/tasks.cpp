@@ -84,6 +84,8 @@ CampaignPlan plan_campaign(const CampaignConfig& config) {
           !t.config.observation.cube.enabled)
         throw twcore::ConfigError(
             "tw.methods includes mk, which needs the LOSVD cube: set observation.cube.enabled");
+      if (t.config.output.ra_deg.has_value() != t.config.output.dec_deg.has_value())
+        throw twcore::ConfigError("output.ra_deg and output.dec_deg: give both (the sky centre), or neither");
     } catch (const twcore::Error& e) {
       throw twcore::ConfigError(config.source + (label.empty() ? "" : " (task " + label + ")") + ": " +
                                 e.what());

@@ -625,6 +625,12 @@ std::vector<Field> build_schema() {
   s.boolean(
       "output.profiles", [](auto& c) -> auto& { return c.output.profiles; },
       "write profiles.csv (convergence profiles)", out);
+  s.optional_number(
+      "output.ra_deg", [](auto& c) -> auto& { return c.output.ra_deg; }, Bounds{0.0, 360.0}, "deg",
+      "RA of the galaxy centre: maps/*.fits get a celestial WCS (with output.dec_deg); null = none", out);
+  s.optional_number(
+      "output.dec_deg", [](auto& c) -> auto& { return c.output.dec_deg; }, Bounds{-90.0, 90.0}, "deg",
+      "Dec of the galaxy centre (with output.ra_deg); null = none", out);
   return s.fields;
 }
 

@@ -14,6 +14,7 @@
 #include <string>
 
 #include "twcore/maps.hpp"
+#include "twcore/sky_wcs.hpp"
 
 namespace twcore {
 
@@ -67,9 +68,19 @@ struct FitsReadOptions {
 // spaxel size). Non-finite FLUX or VEL values are masked and set to 0.
 MapSet read_maps(const std::filesystem::path& path, const FitsReadOptions& options = {});
 
+struct FitsWriteOptions {
+  // Sky position of the galaxy centre: the primary WCS of every image becomes
+  // celestial (RA---TAN / DEC--TAN, +X_grid East, +Y_grid North: twmock's
+  // grid handedness, twcore/sky_wcs.hpp) and the arcsec offsets move to the
+  // alternate WCS 'A'. Absent: the offsets are the primary WCS.
+  std::optional<SkyCoord> centre_sky;
+};
+
 // Writes a map set to `path` atomically (a temporary name in the same
 // directory, renamed when complete; removed on any error). Images are written
 // as doubles (BITPIX -64), so read_maps(write_maps(m)) reproduces m exactly.
-void write_maps(const MapSet& maps, const std::filesystem::path& path);
+// BUNIT is a unit astropy parses (Lsun/spaxel -> 'solLum' with the spaxel
+// area in SPAXAREA); FLUXUNIT keeps MapSet::flux_unit as written.
+void write_maps(const MapSet& maps, const std::filesystem::path& path, const FitsWriteOptions& options = {});
 
 }  // namespace twcore

@@ -513,7 +513,9 @@ MapPlanes read_planes(const FitsHandle& f, const FitsReadOptions& options) {
   if (auto hdu = find_image(f, options.cube_ext)) m.losvd = read_cube(f, *hdu, nx, ny);
 
   move_to(f, flux_hdu.number);
-  m.flux_unit = detail::read_string(f, card::bunit, flux_hdu.name).value_or("");
+  // twmock writes its own name of the unit in FLUXUNIT beside an astropy BUNIT.
+  const auto named = detail::read_string(f, card::flux_unit, flux_hdu.name);
+  m.flux_unit = named ? *named : detail::read_string(f, card::bunit, flux_hdu.name).value_or("");
   if (m.bin_id) {
     std::set<int> distinct;
     for (const int id : *m.bin_id) {

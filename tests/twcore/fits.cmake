@@ -6,7 +6,8 @@ twmock_test(test_twcore_fits
           ${CMAKE_CURRENT_LIST_DIR}/test_fits_errors.cpp
           ${CMAKE_CURRENT_LIST_DIR}/test_fits_atomic.cpp
           ${CMAKE_CURRENT_LIST_DIR}/test_fits_wcs.cpp
-  LIBS twcore_fits PkgConfig::CFITSIO)
+          ${CMAKE_CURRENT_LIST_DIR}/test_fits_survey.cpp
+  LIBS twcore_fits twcore_tw PkgConfig::CFITSIO)
 
 # astropy check: a writer makes a sample file, scripts/check_fits_astropy.py
 # opens it with astropy.io.fits and astropy.wcs; skipped (exit 77) when

@@ -89,7 +89,8 @@ twmock_test::SurveyField model_field(const Sky& s) {
 twmock_test::DapFile dap_file(const Sky& s) {
   twmock_test::DapFile d;
   d.maps = model_field(s);
-  d.wcs = twmock_test::field_wcs(s.spaxel_arcsec, s.north_deg, s.east_ccw, 0.5 * (s.nx + 1), 0.5 * (s.ny + 1));
+  d.wcs =
+      twmock_test::field_wcs(s.spaxel_arcsec, s.north_deg, s.east_ccw, 0.5 * (s.nx + 1), 0.5 * (s.ny + 1));
   const auto obj = twmock_test::tan_pixel_to_sky(d.wcs, s.nucleus[0], s.nucleus[1]);
   d.objra = obj[0];
   d.objdec = obj[1];
@@ -136,8 +137,9 @@ const std::string one_liner = "--incl 50 --distance 80";
 
 }  // namespace
 
-TEST_CASE("MaNGA DAP MAPS: the one-liner recovers Omega_p on a clean file, PA 30, nucleus 6 spaxels off CRPIX",
-          "[measure][survey][dap]") {
+TEST_CASE(
+    "MaNGA DAP MAPS: the one-liner recovers Omega_p on a clean file, PA 30, nucleus 6 spaxels off CRPIX",
+    "[measure][survey][dap]") {
   twmock_test::ScratchDir dir("measure-dap-clean");
   Sky s;
   s.nucleus[0] = 22 + 6;  // the issue's 6 spaxels off the reference pixel
@@ -197,7 +199,8 @@ TEST_CASE("MaNGA DAP MAPS: PA 150 on a field rotated by 25 deg, velocities offse
   }
 }
 
-TEST_CASE("MaNGA DAP MAPS: a foreground star masked in STELLAR_VEL_MASK is not data", "[measure][survey][dap]") {
+TEST_CASE("MaNGA DAP MAPS: a foreground star masked in STELLAR_VEL_MASK is not data",
+          "[measure][survey][dap]") {
   twmock_test::ScratchDir dir("measure-dap-star");
   Sky s;
   twmock_test::DapFile d = dap_file(s);
@@ -242,7 +245,8 @@ TEST_CASE("MaNGA DAP MAPS: a foreground star masked in STELLAR_VEL_MASK is not d
   SECTION("--mask-bits adds bits to DONOTUSE") {
     const auto more = measure((dir / "maps.fits").string(), one_liner + " --pa 30 --mask-bits 5", dir);
     check_recovered(more);
-    CHECK(more.out.find(std::to_string(n_star + 1) + " spaxels masked by STELLAR_VEL_MASK") != std::string::npos);
+    CHECK(more.out.find(std::to_string(n_star + 1) + " spaxels masked by STELLAR_VEL_MASK") !=
+          std::string::npos);
   }
 }
 
@@ -272,16 +276,19 @@ TEST_CASE("MaNGA DAP MAPS read with named extensions: an _IVAR error extension i
   write_manga_dap(dir / "maps.fits", dap_file(s));
   // The issue's failure: SPX_MFLUX_IVAR given as the error extension was
   // taken as 1-sigma errors and every slit came out undefined.
-  const auto m = measure((dir / "maps.fits").string(),
-                         one_liner + " --pa 30 --centre-pix 22,22 --flux-ext SPX_MFLUX --flux-err-ext SPX_MFLUX_IVAR "
-                                     "--vel-ext STELLAR_VEL --vel-err-ext STELLAR_VEL_IVAR --mask-ext STELLAR_VEL_MASK "
-                                     "--sigma-ext '' --binid-ext '' --cube-ext ''",
-                         dir);
+  const auto m =
+      measure((dir / "maps.fits").string(),
+              one_liner +
+                  " --pa 30 --centre-pix 22,22 --flux-ext SPX_MFLUX --flux-err-ext SPX_MFLUX_IVAR "
+                  "--vel-ext STELLAR_VEL --vel-err-ext STELLAR_VEL_IVAR --mask-ext STELLAR_VEL_MASK "
+                  "--sigma-ext '' --binid-ext '' --cube-ext ''",
+              dir);
   check_recovered(m);
   CHECK(m.out.find("SPX_MFLUX_IVAR: inverse variances") != std::string::npos);
 }
 
-TEST_CASE("wrong layouts and contradictory inputs: one clear line, exit 1, no results", "[measure][survey][input]") {
+TEST_CASE("wrong layouts and contradictory inputs: one clear line, exit 1, no results",
+          "[measure][survey][input]") {
   twmock_test::ScratchDir dir("measure-survey-bad");
   Sky s;
   twmock_test::DapFile d = dap_file(s);
@@ -411,7 +418,8 @@ TEST_CASE("--config FILE takes the tw: section; flags override it; messages name
   const auto m = measure(maps, one_liner + " --pa 30 --config " + (dir / "tw.yaml").string(), dir);
   check_recovered(m);
   CHECK(m.out.find("width 1.5\"") != std::string::npos);
-  const auto over = measure(maps, one_liner + " --pa 30 --slit-width 2spx --config " + (dir / "tw.yaml").string(), dir);
+  const auto over =
+      measure(maps, one_liner + " --pa 30 --slit-width 2spx --config " + (dir / "tw.yaml").string(), dir);
   check_recovered(over);
   CHECK(over.out.find("width 1\" (2 spaxels)") != std::string::npos);
   {
@@ -424,7 +432,8 @@ TEST_CASE("--config FILE takes the tw: section; flags override it; messages name
   CHECK(bad.err.find("tw.convergence.tolerance") != std::string::npos);
 }
 
-TEST_CASE("Monte Carlo over noise, PA, centre and inclination on a MaNGA-sized map", "[.][science][measure]") {
+TEST_CASE("Monte Carlo over noise, PA, centre and inclination on a MaNGA-sized map",
+          "[.][science][measure]") {
   // 74 x 74 spaxels (a 127-fibre bundle's MAPS). Run time is recorded in
   // docs/REAL_DATA.md, not asserted.
   twmock_test::ScratchDir dir("measure-dap-mc");
@@ -433,8 +442,9 @@ TEST_CASE("Monte Carlo over noise, PA, centre and inclination on a MaNGA-sized m
   s.nucleus[0] = s.nucleus[1] = 37;
   s.coverage_radius = 36.0;
   write_manga_dap(dir / "maps.fits", dap_file(s));
-  const auto m = measure((dir / "maps.fits").string(),
-                         one_liner + " --pa 30 --monte-carlo 200 --sigma-pa 2 --sigma-centre 0.5 --sigma-incl 3", dir);
+  const auto m =
+      measure((dir / "maps.fits").string(),
+              one_liner + " --pa 30 --monte-carlo 200 --sigma-pa 2 --sigma-centre 0.5 --sigma-incl 3", dir);
   check_recovered(m);
   const double err = number(m.tw_average, "omega_err_monte_carlo");
   CHECK(err > 0.0);

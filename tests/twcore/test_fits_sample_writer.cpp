@@ -23,7 +23,8 @@ int main(int argc, char* argv[]) {
     const std::filesystem::path out(argv[1]);
     if (out.has_parent_path()) std::filesystem::create_directories(out.parent_path());
     twcore::FitsWriteOptions o;
-    if (argc == 4) o.centre_sky = twcore::SkyCoord{std::strtod(argv[2], nullptr), std::strtod(argv[3], nullptr)};
+    if (argc == 4)
+      o.centre_sky = twcore::SkyCoord{std::strtod(argv[2], nullptr), std::strtod(argv[3], nullptr)};
     twcore::write_maps(m, out, o);
   } catch (const std::exception& e) {
     std::fprintf(stderr, "fits_sample_writer: %s\n", e.what());

@@ -78,7 +78,8 @@ TEST_CASE("layouts are told by their content, not their names", "[fits][survey][
   run.origin[1] = 3.0;
   write_gist_tables(dir.path(), "RUN", run);
   write_gist_maps(dir.path(), "RUN", run);
-  for (const char* f : {"RUN_table.fits", "RUN_kin.fits", "RUN_KIN_maps.fits", "RUN_SPATIAL_BINNING_maps.fits"})
+  for (const char* f :
+       {"RUN_table.fits", "RUN_kin.fits", "RUN_KIN_maps.fits", "RUN_SPATIAL_BINNING_maps.fits"})
     CHECK(twcore::detect_layout(dir / f) == twcore::MapLayout::gist);
   CHECK(twcore::detect_layout(dir.path()) == twcore::MapLayout::gist);
   {
@@ -86,12 +87,14 @@ TEST_CASE("layouts are told by their content, not their names", "[fits][survey][
     f.image("SOMETHING", 3, 3, 1, std::vector<double>(9, 1.0));
     f.close();
   }
-  CHECK_THROWS_WITH(twcore::detect_layout(dir / "odd.fits"),
-                    Catch::Matchers::Contains("cannot tell the layout") && Catch::Matchers::Contains("SOMETHING"));
+  CHECK_THROWS_WITH(
+      twcore::detect_layout(dir / "odd.fits"),
+      Catch::Matchers::Contains("cannot tell the layout") && Catch::Matchers::Contains("SOMETHING"));
   CHECK_THROWS_AS(twcore::parse_layout("califa", "--layout"), twcore::ConfigError);
 }
 
-TEST_CASE("MaNGA DAP: DONOTUSE masks, other bits do not, named bits do; ivar becomes sigma", "[fits][survey][dap]") {
+TEST_CASE("MaNGA DAP: DONOTUSE masks, other bits do not, named bits do; ivar becomes sigma",
+          "[fits][survey][dap]") {
   twmock_test::ScratchDir dir("survey-dap");
   twmock_test::DapFile d = small_dap();
   d.bits.assign(d.maps.size(), 0u);
@@ -132,7 +135,8 @@ TEST_CASE("MaNGA DAP: DONOTUSE masks, other bits do not, named bits do; ivar bec
   CHECK_THROWS_AS(twcore::read_survey_maps(dir / "m.fits", o), twcore::ConfigError);
 }
 
-TEST_CASE("MaNGA DAP: emission lines by their C<n> name, with the emission-line binning", "[fits][survey][dap]") {
+TEST_CASE("MaNGA DAP: emission lines by their C<n> name, with the emission-line binning",
+          "[fits][survey][dap]") {
   twmock_test::ScratchDir dir("survey-dap-line");
   write_manga_dap(dir / "m.fits", small_dap());
   auto o = sky();
@@ -147,7 +151,8 @@ TEST_CASE("MaNGA DAP: emission lines by their C<n> name, with the emission-line 
                     Catch::Matchers::Contains("Halpha") && Catch::Matchers::Contains("NII-6585"));
 }
 
-TEST_CASE("MaNGA DAP: a redshift distance, and OBJRA/OBJDEC contradicting SPX_SKYCOO", "[fits][survey][dap][input]") {
+TEST_CASE("MaNGA DAP: a redshift distance, and OBJRA/OBJDEC contradicting SPX_SKYCOO",
+          "[fits][survey][dap][input]") {
   twmock_test::ScratchDir dir("survey-dap-geo");
   twmock_test::DapFile d = small_dap();
   write_manga_dap(dir / "m.fits", d);
@@ -159,13 +164,15 @@ TEST_CASE("MaNGA DAP: a redshift distance, and OBJRA/OBJDEC contradicting SPX_SK
   CHECK_THAT(s.maps.geometry.distance_mpc, WithinRel(86.48144708785749, 1e-6));
   d.skycoo_nucleus[1] += 2.0;
   write_manga_dap(dir / "m.fits", d);
-  CHECK_THROWS_WITH(twcore::read_survey_maps(dir / "m.fits", sky()), Catch::Matchers::Contains("contradicts"));
+  CHECK_THROWS_WITH(twcore::read_survey_maps(dir / "m.fits", sky()),
+                    Catch::Matchers::Contains("contradicts"));
   auto pix = sky();
   pix.centre_pix = twcore::PixelPoint{5.0, 6.0};  // the user's centre settles it
   CHECK(twcore::read_survey_maps(dir / "m.fits", pix).maps.geometry.centre_y_pix == 6.0);
 }
 
-TEST_CASE("angular-diameter distances match astropy's FlatLambdaCDM(67.7, 0.31)", "[fits][survey][cosmology]") {
+TEST_CASE("angular-diameter distances match astropy's FlatLambdaCDM(67.7, 0.31)",
+          "[fits][survey][cosmology]") {
   // astropy 5.2.1: FlatLambdaCDM(H0=67.7, Om0=0.31, Tcmb0=0).angular_diameter_distance(z).
   // Simpson's rule with 2000 steps is exact to ~1e-12; the bound is round-off of the quadrature.
   CHECK_THAT(twcore::angular_diameter_distance_mpc(0.02), WithinRel(86.42307343283476, 1e-9));
@@ -236,7 +243,8 @@ TEST_CASE("GIST tables: damaged or inconsistent tables are errors, not maps", "[
   }
   SECTION("BIN_ID beyond the kinematics table") {
     twmock_test::RawFits f(dir / "G_kin.fits");
-    f.table("KIN_DATA", {"V", "SIGMA", "FORM_ERR_V"}, {"D", "D", "D"}, {{1.0, 2.0}, {50.0, 50.0}, {3.0, 3.0}});
+    f.table("KIN_DATA", {"V", "SIGMA", "FORM_ERR_V"}, {"D", "D", "D"},
+            {{1.0, 2.0}, {50.0, 50.0}, {3.0, 3.0}});
     f.close();
     CHECK_THROWS_WITH(twcore::read_survey_maps(dir / "G_kin.fits", sky()),
                       Catch::Matchers::Contains("BIN_ID") && Catch::Matchers::Contains("G_kin.fits"));
@@ -245,7 +253,8 @@ TEST_CASE("GIST tables: damaged or inconsistent tables are errors, not maps", "[
     twmock_test::RawFits f(dir / "G_table.fits");
     f.table("TABLE", {"BIN_ID", "X", "Y", "FLUX"}, {"J", "D", "D", "D"}, {{0.0}, {0.0}, {0.0}, {1.0}});
     f.close();
-    CHECK_THROWS_WITH(twcore::read_survey_maps(dir / "G_kin.fits", sky()), Catch::Matchers::Contains("PIXSIZE"));
+    CHECK_THROWS_WITH(twcore::read_survey_maps(dir / "G_kin.fits", sky()),
+                      Catch::Matchers::Contains("PIXSIZE"));
   }
 }
 
@@ -277,7 +286,8 @@ TEST_CASE("GIST maps and PHANGS MAPS: NaN is masked, never data", "[fits][survey
   CHECK_THAT(twcore::read_survey_maps(dir / "P.fits", o).maps.velocity(5, 4), WithinAbs(20.0, 1e-3));
 }
 
-TEST_CASE("error extensions: the header says ivar; an option saying otherwise is an error", "[fits][survey][input]") {
+TEST_CASE("error extensions: the header says ivar; an option saying otherwise is an error",
+          "[fits][survey][input]") {
   twmock_test::ScratchDir dir("survey-ivar");
   write_manga_dap(dir / "m.fits", small_dap());
   twcore::FitsReadOptions o;
@@ -293,11 +303,12 @@ TEST_CASE("error extensions: the header says ivar; an option saying otherwise is
   CHECK_THAT((*m.velocity_err)(4, 4), WithinRel(5.0, 1e-6));
   o.errors_are_ivar = false;
   o.option_names = {{"errors_are_ivar", "--sigma-errors"}};
-  CHECK_THROWS_WITH(twcore::read_maps(dir / "m.fits", o),
-                    Catch::Matchers::Contains("HDUCLAS3 = 'INVMSE'") && Catch::Matchers::Contains("--sigma-errors"));
+  CHECK_THROWS_WITH(twcore::read_maps(dir / "m.fits", o), Catch::Matchers::Contains("HDUCLAS3 = 'INVMSE'") &&
+                                                              Catch::Matchers::Contains("--sigma-errors"));
 }
 
-TEST_CASE("twmock maps written with a sky centre read back through their celestial WCS", "[fits][survey][wcs]") {
+TEST_CASE("twmock maps written with a sky centre read back through their celestial WCS",
+          "[fits][survey][wcs]") {
   twmock_test::ScratchDir dir("survey-twmock-sky");
   twcore::MapSet m = twmock_test::make_full_mapset(21, 15);
   m.geometry.centre_x_pix = 10.0;
@@ -327,7 +338,8 @@ TEST_CASE("twmock maps written with a sky centre read back through their celesti
              WithinAbs(30.0, 1e-12));
 }
 
-TEST_CASE("slit widths in arcsec, spaxels or kpc; the default near 1.2\" in whole spaxels", "[tw][slits][input]") {
+TEST_CASE("slit widths in arcsec, spaxels or kpc; the default near 1.2\" in whole spaxels",
+          "[tw][slits][input]") {
   twcore::SkyGeometry g;
   g.spaxel_arcsec = 0.5;
   g.distance_mpc = 100.0;
@@ -340,5 +352,5 @@ TEST_CASE("slit widths in arcsec, spaxels or kpc; the default near 1.2\" in whol
   CHECK(twcore::default_slit_width_arcsec(0.4) == 1.2);  // the paper's 3 x 0.4"
   CHECK(twcore::default_slit_width_arcsec(0.5) == 1.0);  // MaNGA: 2 spaxels (2.4 rounds to 2)
   CHECK_THAT(twcore::default_slit_width_arcsec(0.2), WithinRel(1.2, 1e-15));  // MUSE: 6 spaxels
-  CHECK(twcore::default_slit_width_arcsec(2.0) == 2.0);  // at least one spaxel
+  CHECK(twcore::default_slit_width_arcsec(2.0) == 2.0);                       // at least one spaxel
 }

@@ -123,7 +123,7 @@ struct DapFile {
   SurveyField maps;
   CelestialCards wcs;
   double objra = 150.0, objdec = 30.0;
-  double scinpvel = 6000.0;        // cz of the input redshift, km/s
+  double scinpvel = 6000.0;         // cz of the input redshift, km/s
   std::vector<std::uint32_t> bits;  // extra MANGA_DAPPIXMASK bits per spaxel (size 0 = none)
   double vel_err_kms = 5.0;
   double skycoo_nucleus[2] = {0.0, 0.0};  // where SPX_SKYCOO = 0 (0-based pixel)
@@ -132,11 +132,11 @@ struct DapFile {
 
 inline const std::array<const char*, 35>& dap_line_names() {
   static const std::array<const char*, 35> names = {
-      "OII-3727",  "OII-3729",   "H12-3751",   "H11-3771",  "Hthe-3798", "Heta-3836", "NeIII-3869",
-      "HeI-3889",  "Hzet-3890",  "NeIII-3968", "Heps-3971", "Hdel-4102", "Hgam-4341", "HeII-4687",
-      "Hb-4862",   "OIII-4960",  "OIII-5008",  "NI-5199",   "NI-5201",   "HeI-5877",  "OI-6302",
-      "OI-6365",   "NII-6549",   "Ha-6564",    "NII-6585",  "SII-6718",  "SII-6732",  "HeI-7067",
-      "ArIII-7137", "ArIII-7753", "Peta-9017", "SIII-9071", "Pzet-9231", "SIII-9533", "Peps-9548"};
+      "OII-3727",   "OII-3729",   "H12-3751",   "H11-3771",  "Hthe-3798", "Heta-3836", "NeIII-3869",
+      "HeI-3889",   "Hzet-3890",  "NeIII-3968", "Heps-3971", "Hdel-4102", "Hgam-4341", "HeII-4687",
+      "Hb-4862",    "OIII-4960",  "OIII-5008",  "NI-5199",   "NI-5201",   "HeI-5877",  "OI-6302",
+      "OI-6365",    "NII-6549",   "Ha-6564",    "NII-6585",  "SII-6718",  "SII-6732",  "HeI-7067",
+      "ArIII-7137", "ArIII-7753", "Peta-9017",  "SIII-9071", "Pzet-9231", "SIII-9533", "Peps-9548"};
   return names;
 }
 
@@ -259,8 +259,9 @@ inline void write_manga_dap(const std::filesystem::path& path, const DapFile& d)
       livar_v[c * n + k] = ivar_v[k];
       livar_f[c * n + k] = ivar_f[k];
     }
-  const std::pair<const char*, std::vector<double>> groups[] = {
-      {"EMLINE_GFLUX", stack(m.flux, 1.0)}, {"EMLINE_GVEL", stack(m.vel, 900.0)}, {"EMLINE_GSIGMA", stack(m.sigma, 50.0)}};
+  const std::pair<const char*, std::vector<double>> groups[] = {{"EMLINE_GFLUX", stack(m.flux, 1.0)},
+                                                                {"EMLINE_GVEL", stack(m.vel, 900.0)},
+                                                                {"EMLINE_GSIGMA", stack(m.sigma, 50.0)}};
   for (const auto& [name, values] : groups) {
     const std::string base = name;
     f.image(base, nx, ny, static_cast<long>(nl), values, FLOAT_IMG);
@@ -268,7 +269,8 @@ inline void write_manga_dap(const std::filesystem::path& path, const DapFile& d)
     hduclass("CUBE", "DATA", base + "_IVAR", base + "_MASK");
     channels(names);
     write_celestial(f, d.wcs);
-    f.image(base + "_IVAR", nx, ny, static_cast<long>(nl), base == "EMLINE_GFLUX" ? livar_f : livar_v, FLOAT_IMG);
+    f.image(base + "_IVAR", nx, ny, static_cast<long>(nl), base == "EMLINE_GFLUX" ? livar_f : livar_v,
+            FLOAT_IMG);
     hduclass("CUBE", "ERROR", "", "");
     channels(names);
     write_celestial(f, d.wcs);
@@ -298,7 +300,8 @@ inline std::vector<long> gist_bins(const SurveyField& m) {
     if (m.covered[k] != 0) order.push_back(static_cast<long>(k));
   std::vector<long> bin(m.size(), -1);
   const std::size_t nb = order.size();
-  for (std::size_t j = 0; j < nb; ++j) bin[static_cast<std::size_t>(order[j])] = static_cast<long>((j * 7919) % nb);
+  for (std::size_t j = 0; j < nb; ++j)
+    bin[static_cast<std::size_t>(order[j])] = static_cast<long>((j * 7919) % nb);
   return bin;
 }
 
@@ -388,7 +391,9 @@ inline void write_gist_maps(const std::filesystem::path& dir, const std::string&
     std::vector<double> b(m.size());
     for (std::size_t k = 0; k < m.size(); ++k) b[k] = static_cast<double>(bin[k]);
     const std::vector<std::pair<const char*, std::vector<double>>> planes = {
-        {"BINID", image(b)}, {"FLUX", image(m.flux)}, {"SNR", image(std::vector<double>(m.size(), 40.0))},
+        {"BINID", image(b)},
+        {"FLUX", image(m.flux)},
+        {"SNR", image(std::vector<double>(m.size(), 40.0))},
         {"SNRBIN", image(std::vector<double>(m.size(), 40.0))}};
     for (const auto& [name, v] : planes) {
       f.image(name, m.nx, m.ny, 1, v);

@@ -48,7 +48,8 @@ double wrap(double a) {
 
 }  // namespace
 
-TEST_CASE("sky PA of the receding half -> PA_disk, North up East left (MaNGA, MUSE)", "[fits][wcs][convention]") {
+TEST_CASE("sky PA of the receding half -> PA_disk, North up East left (MaNGA, MUSE)",
+          "[fits][wcs][convention]") {
   const auto w = field(90.0, true);
   const twcore::PixelPoint c{36.0, 36.0};
   CHECK(w.east_left_of_north(c));

@@ -291,7 +291,8 @@ class PipelineExecutor : public TaskExecutor {
       char name[32];
       std::snprintf(name, sizeof name, "task_%06zu.fits", task.id);
       twcore::FitsWriteOptions fits;  // a celestial WCS when the sky centre is given (tasks.cpp checks both)
-      if (c.output.ra_deg && c.output.dec_deg) fits.centre_sky = twcore::SkyCoord{*c.output.ra_deg, *c.output.dec_deg};
+      if (c.output.ra_deg && c.output.dec_deg)
+        fits.centre_sky = twcore::SkyCoord{*c.output.ra_deg, *c.output.dec_deg};
       twcore::write_maps(maps, settings_.out_dir / "maps" / name, fits);
       times["write_maps"] += seconds_since(t0);
     }

@@ -60,22 +60,39 @@ struct MeasureArgs {
   std::vector<double> centre, centre_pix;
   TwFlags tw;
   // Layout `user`: extension names and planes.
-  std::optional<std::string> flux_ext, vel_ext, sigma_ext, flux_err_ext, vel_err_ext, mask_ext, binid_ext, cube_ext;
+  std::optional<std::string> flux_ext, vel_ext, sigma_ext, flux_err_ext, vel_err_ext, mask_ext, binid_ext,
+      cube_ext;
   std::optional<int> flux_plane, vel_plane;
   bool ivar = false;
 };
 
 // The flag of each library option and tw: key, for messages.
-const std::map<std::string, std::string> option_flags = {
-    {"flux_ext", "--flux-ext"},         {"velocity_ext", "--vel-ext"},   {"dispersion_ext", "--sigma-ext"},
-    {"flux_err_ext", "--flux-err-ext"}, {"velocity_err_ext", "--vel-err-ext"}, {"mask_ext", "--mask-ext"},
-    {"binid_ext", "--binid-ext"},       {"cube_ext", "--cube-ext"},      {"flux_plane", "--flux-plane"},
-    {"velocity_plane", "--vel-plane"},  {"mask_plane", "--vel-plane"},   {"binid_plane", "--layout"},
-    {"errors_are_ivar", "--ivar"},      {"spaxel_arcsec", "--spaxel"},   {"distance_mpc", "--distance"},
-    {"pa_disk_deg", "--pa-grid"},       {"sky_pa_deg", "--pa"},          {"centre_sky", "--centre"},
-    {"centre_pix", "--centre-pix"},     {"centre_x_pix", "--centre-pix"}, {"centre_y_pix", "--centre-pix"},
-    {"vsys_kms", "--vsys"},             {"incl_deg", "--incl"},          {"line", "--line"},
-    {"mask_bits", "--mask-bits"},       {"layout", "--layout"}};
+const std::map<std::string, std::string> option_flags = {{"flux_ext", "--flux-ext"},
+                                                         {"velocity_ext", "--vel-ext"},
+                                                         {"dispersion_ext", "--sigma-ext"},
+                                                         {"flux_err_ext", "--flux-err-ext"},
+                                                         {"velocity_err_ext", "--vel-err-ext"},
+                                                         {"mask_ext", "--mask-ext"},
+                                                         {"binid_ext", "--binid-ext"},
+                                                         {"cube_ext", "--cube-ext"},
+                                                         {"flux_plane", "--flux-plane"},
+                                                         {"velocity_plane", "--vel-plane"},
+                                                         {"mask_plane", "--vel-plane"},
+                                                         {"binid_plane", "--layout"},
+                                                         {"errors_are_ivar", "--ivar"},
+                                                         {"spaxel_arcsec", "--spaxel"},
+                                                         {"distance_mpc", "--distance"},
+                                                         {"pa_disk_deg", "--pa-grid"},
+                                                         {"sky_pa_deg", "--pa"},
+                                                         {"centre_sky", "--centre"},
+                                                         {"centre_pix", "--centre-pix"},
+                                                         {"centre_x_pix", "--centre-pix"},
+                                                         {"centre_y_pix", "--centre-pix"},
+                                                         {"vsys_kms", "--vsys"},
+                                                         {"incl_deg", "--incl"},
+                                                         {"line", "--line"},
+                                                         {"mask_bits", "--mask-bits"},
+                                                         {"layout", "--layout"}};
 
 const std::map<std::string, std::string> tw_key_flags = {
     {"slit_width_arcsec", "--slit-width"},
@@ -119,7 +136,8 @@ TwSetup tw_setup(const MeasureArgs& a) {
     for (const auto& axis : config.axes) {
       if (axis.path.rfind("tw.", 0) == 0) {
         throw twcore::ConfigError(a.config + ": " + axis.path + " is a sweep of " +
-                                  std::to_string(axis.values.size()) + " values: twmock measure takes one value");
+                                  std::to_string(axis.values.size()) +
+                                  " values: twmock measure takes one value");
       }
     }
     s.options = config.base.tw;
@@ -179,7 +197,8 @@ TwSetup tw_setup(const MeasureArgs& a) {
     else if (*f.footprint == "exact")
       o.footprint = twcore::SlitFootprint::exact;
     else if (*f.footprint != "auto")
-      throw twcore::ConfigError("--footprint " + *f.footprint + ": expected auto, aligned, irregular or exact");
+      throw twcore::ConfigError("--footprint " + *f.footprint +
+                                ": expected auto, aligned, irregular or exact");
   }
   if (f.no_xc_vsys_fit) o.xc_vsys.fit = false, mark("xc_vsys.fit");
   if (f.n_bootstrap) o.uncertainty.n_bootstrap = *f.n_bootstrap, mark("uncertainty.n_bootstrap");
@@ -218,13 +237,15 @@ TwSetup tw_setup(const MeasureArgs& a) {
 twcore::SurveyReadOptions read_options(const MeasureArgs& a, const twcore::TwOptions& tw) {
   twcore::SurveyReadOptions r;
   r.fits.option_names = option_flags;
-  const bool user_ext = a.flux_ext || a.vel_ext || a.sigma_ext || a.flux_err_ext || a.vel_err_ext || a.mask_ext ||
-                        a.binid_ext || a.cube_ext || a.flux_plane || a.vel_plane || a.ivar;
+  const bool user_ext = a.flux_ext || a.vel_ext || a.sigma_ext || a.flux_err_ext || a.vel_err_ext ||
+                        a.mask_ext || a.binid_ext || a.cube_ext || a.flux_plane || a.vel_plane || a.ivar;
   if (a.layout != "auto") r.layout = twcore::parse_layout(a.layout, "--layout");
   if (user_ext) {
     if (r.layout && *r.layout != twcore::MapLayout::user) {
-      throw twcore::ConfigError("--flux-ext, --vel-ext and the other extension flags name the maps of --layout "
-                                "user; --layout " + a.layout + " knows its own extensions");
+      throw twcore::ConfigError(
+          "--flux-ext, --vel-ext and the other extension flags name the maps of --layout "
+          "user; --layout " +
+          a.layout + " knows its own extensions");
     }
     r.layout = twcore::MapLayout::user;
   }
@@ -250,8 +271,8 @@ twcore::SurveyReadOptions read_options(const MeasureArgs& a, const twcore::TwOpt
   r.vsys_kms = a.vsys_kms;
   auto pair = [](const std::vector<double>& v, const char* flag, const char* what) {
     if (v.size() != 2) {
-      throw twcore::ConfigError(std::string(flag) + ": expected two comma-separated numbers " + what + ", got " +
-                                std::to_string(v.size()));
+      throw twcore::ConfigError(std::string(flag) + ": expected two comma-separated numbers " + what +
+                                ", got " + std::to_string(v.size()));
     }
   };
   if (!a.centre.empty()) {
@@ -287,7 +308,8 @@ void print_geometry(const std::string& name, const twcore::SurveyMaps& s, const 
   std::printf("PA: PA_disk %.3f deg on the grid", g.pa_disk_deg);
   if (s.sky_pa_deg) std::printf(", %.3f deg on the sky (receding half, N through E)", *s.sky_pa_deg);
   std::printf(" (%s)\n", s.pa_source.c_str());
-  std::printf("spaxel %.4g\", distance %.4g Mpc (%s)\n", g.spaxel_arcsec, g.distance_mpc, s.distance_source.c_str());
+  std::printf("spaxel %.4g\", distance %.4g Mpc (%s)\n", g.spaxel_arcsec, g.distance_mpc,
+              s.distance_source.c_str());
   std::printf("Vsys subtracted: %.3f km/s (%s)\n", s.vsys_kms, s.vsys_source.c_str());
   std::printf("masked spaxels: %d of %zu\n", s.n_masked, s.maps.flux.size());
   for (const auto& n : s.notes) std::printf("note: %s\n", n.c_str());
@@ -329,8 +351,8 @@ void print_result(const twcore::TwResult& r) {
 std::string results_with_geometry(const twcore::TwResult& r, const twcore::SurveyMaps& s) {
   const auto& g = s.maps.geometry;
   twcore::CsvTable geo({"layout", "pa_sky_deg", "pa_disk_deg", "incl_deg", "centre_x_pix", "centre_y_pix",
-                        "centre_ra_deg", "centre_dec_deg", "spaxel_arcsec", "distance_mpc", "vsys_subtracted_kms",
-                        "vsys_file_kms", "n_masked"});
+                        "centre_ra_deg", "centre_dec_deg", "spaxel_arcsec", "distance_mpc",
+                        "vsys_subtracted_kms", "vsys_file_kms", "n_masked"});
   geo.add_row({twcore::to_string(s.layout), s.sky_pa_deg, g.pa_disk_deg, r.incl_deg, g.centre_x_pix,
                g.centre_y_pix, s.centre_sky ? std::optional<double>(s.centre_sky->ra_deg) : std::nullopt,
                s.centre_sky ? std::optional<double>(s.centre_sky->dec_deg) : std::nullopt, g.spaxel_arcsec,
@@ -357,16 +379,17 @@ void run_measure(const MeasureArgs& a) {
   const twcore::SurveyMaps survey = twcore::read_survey_maps(a.maps, read_options(a, setup.options));
   const twcore::MapSet& maps = survey.maps;
   if (!maps.geometry.incl_deg) {
-    throw twcore::InputError(a.maps + ": no inclination" +
-                             std::string(survey.layout == twcore::MapLayout::twmock ? ": the file has no INCL card"
-                                                                                    : "") +
-                             "; give --incl DEG");
+    throw twcore::InputError(
+        a.maps + ": no inclination" +
+        std::string(survey.layout == twcore::MapLayout::twmock ? ": the file has no INCL card" : "") +
+        "; give --incl DEG");
   }
   twcore::TwOptions& o = setup.options;
   std::string footprint_note;
   try {
     if (setup.slit_width_text) {
-      o.slit_width_arcsec = twcore::parse_slit_width_arcsec(*setup.slit_width_text, maps.geometry, "--slit-width");
+      o.slit_width_arcsec =
+          twcore::parse_slit_width_arcsec(*setup.slit_width_text, maps.geometry, "--slit-width");
     } else if (!setup.slit_width_from_config) {
       o.slit_width_arcsec = twcore::default_slit_width_arcsec(maps.geometry.spaxel_arcsec);
       footprint_note = "; default width: the whole number of spaxels nearest 1.2\"";
@@ -375,7 +398,8 @@ void run_measure(const MeasureArgs& a) {
       // Whole rows only where they tile exactly; exact fractions otherwise.
       const bool tiles = twcore::aligned_footprint_tiles(maps, o.slit_width_arcsec);
       o.footprint = tiles ? twcore::SlitFootprint::aligned : twcore::SlitFootprint::exact;
-      footprint_note += tiles ? " (auto: whole spaxel rows tile)" : " (auto: whole rows do not tile these slits)";
+      footprint_note +=
+          tiles ? " (auto: whole spaxel rows tile)" : " (auto: whole rows do not tile these slits)";
     }
     o.validate("tw");
   } catch (const twcore::ConfigError& e) {
@@ -412,13 +436,17 @@ void run_measure(const MeasureArgs& a) {
 
 void add_measure_command(CLI::App& app) {
   auto args = std::make_shared<MeasureArgs>();
-  auto* cmd = app.add_subcommand("measure",
-                                 "Measure bar pattern speeds (TW, TW averaging/fitting, MK) on a map set: a twmock "
-                                 "mock, a MaNGA DAP MAPS file, a GIST/nGIST run, a PHANGS-MUSE MAPS file");
+  auto* cmd =
+      app.add_subcommand("measure",
+                         "Measure bar pattern speeds (TW, TW averaging/fitting, MK) on a map set: a twmock "
+                         "mock, a MaNGA DAP MAPS file, a GIST/nGIST run, a PHANGS-MUSE MAPS file");
   cmd->add_option("maps", args->maps, "FITS map file, or a GIST run directory")->required();
-  cmd->add_option("--out", args->out, "output directory for results.csv and slits.csv")->capture_default_str();
-  cmd->add_option("--config", args->config, "YAML config whose tw: section sets the TW options (flags override)");
-  cmd->add_option("--layout", args->layout, "auto, twmock, manga-dap, gist, phangs or user")->capture_default_str();
+  cmd->add_option("--out", args->out, "output directory for results.csv and slits.csv")
+      ->capture_default_str();
+  cmd->add_option("--config", args->config,
+                  "YAML config whose tw: section sets the TW options (flags override)");
+  cmd->add_option("--layout", args->layout, "auto, twmock, manga-dap, gist, phangs or user")
+      ->capture_default_str();
   cmd->add_option("--line", args->line, "emission line by the layout's name (DAP: Ha-6564; PHANGS: HA6562)");
   cmd->add_option("--mask-bits", args->mask_bits, "MaNGA DAP mask bits that mask besides DONOTUSE (30)")
       ->delimiter(',');
@@ -428,23 +456,29 @@ void add_measure_command(CLI::App& app) {
   cmd->add_option("--pa-grid", args->pa_grid_deg, "PA_disk [deg] on the grid, from +Y_grid towards +X_grid");
   cmd->add_option("--centre", args->centre, "galaxy centre RA,DEC [deg] (through the WCS)")->delimiter(',');
   cmd->add_option("--centre-pix", args->centre_pix, "galaxy centre X,Y [0-based pixels]")->delimiter(',');
-  cmd->add_option("--distance", args->distance_mpc, "distance [Mpc] (default: DISTMPC, or the header redshift)");
+  cmd->add_option("--distance", args->distance_mpc,
+                  "distance [Mpc] (default: DISTMPC, or the header redshift)");
   cmd->add_option("--vsys", args->vsys_kms, "systemic velocity [km/s] in the file's frame, subtracted");
   cmd->add_option("--spaxel", args->spaxel_arcsec, "spaxel size [arcsec] (default: header or WCS)");
   TwFlags& t = args->tw;
-  cmd->add_option("--slit-width", t.slit_width,
-                  "slit width: arcsec (1.2), spaxels (3spx) or kpc (0.6kpc); default: whole spaxels nearest 1.2\"");
+  cmd->add_option(
+      "--slit-width", t.slit_width,
+      "slit width: arcsec (1.2), spaxels (3spx) or kpc (0.6kpc); default: whole spaxels nearest 1.2\"");
   cmd->add_option("--half-length", t.half_length_kpc, "slit half-length [kpc] (default 10)");
   cmd->add_option("--footprint", t.footprint, "auto, aligned, irregular or exact (default auto)");
   cmd->add_option("--methods", t.methods, "tw_average, tw_fit, mk (comma-separated)")->delimiter(',');
   cmd->add_option("--slits", t.slits, "inner or all (default inner)");
-  cmd->add_option("--offsets", t.offsets_arcsec, "explicit slit offsets [arcsec] (comma-separated)")->delimiter(',');
+  cmd->add_option("--offsets", t.offsets_arcsec, "explicit slit offsets [arcsec] (comma-separated)")
+      ->delimiter(',');
   cmd->add_option("--n-pairs", t.n_pairs, "number of slit pairs (0 = as many as fit)");
-  cmd->add_option("--bar-half-length", t.bar_half_length_kpc, "bar half-length [kpc] for inner slits (0 = data-driven)");
-  cmd->add_option("--phi-bar", t.phi_bar_deg, "bar angle in the disk plane [deg] (default: header, else measured)");
+  cmd->add_option("--bar-half-length", t.bar_half_length_kpc,
+                  "bar half-length [kpc] for inner slits (0 = data-driven)");
+  cmd->add_option("--phi-bar", t.phi_bar_deg,
+                  "bar angle in the disk plane [deg] (default: header, else measured)");
   cmd->add_flag("--no-xc-vsys-fit", t.no_xc_vsys_fit, "keep Xc and Vsys fixed instead of fitting them");
   cmd->add_option("--bootstrap", t.n_bootstrap, "bootstrap resamples of the slits");
-  cmd->add_option("--monte-carlo", t.n_monte_carlo, "Monte Carlo realisations (noise, PA, centre, inclination)");
+  cmd->add_option("--monte-carlo", t.n_monte_carlo,
+                  "Monte Carlo realisations (noise, PA, centre, inclination)");
   cmd->add_option("--sigma-pa", t.sigma_pa_deg, "PA uncertainty [deg] for Monte Carlo");
   cmd->add_option("--sigma-centre", t.sigma_centre_arcsec, "centre uncertainty [arcsec] for Monte Carlo");
   cmd->add_option("--sigma-incl", t.sigma_incl_deg, "inclination uncertainty [deg] for Monte Carlo");
@@ -454,8 +488,10 @@ void add_measure_command(CLI::App& app) {
   cmd->add_option("--vel-ext", args->vel_ext, "layout user: EXTNAME of the velocity map");
   cmd->add_option("--sigma-ext", args->sigma_ext, "layout user: EXTNAME of the dispersion map ('' = none)");
   cmd->add_option("--flux-err-ext", args->flux_err_ext, "layout user: EXTNAME of the flux error ('' = none)");
-  cmd->add_option("--vel-err-ext", args->vel_err_ext, "layout user: EXTNAME of the velocity error ('' = none)");
-  cmd->add_option("--mask-ext", args->mask_ext, "layout user: EXTNAME of the mask, non-zero = masked ('' = none)");
+  cmd->add_option("--vel-err-ext", args->vel_err_ext,
+                  "layout user: EXTNAME of the velocity error ('' = none)");
+  cmd->add_option("--mask-ext", args->mask_ext,
+                  "layout user: EXTNAME of the mask, non-zero = masked ('' = none)");
   cmd->add_option("--binid-ext", args->binid_ext, "layout user: EXTNAME of the bin ids ('' = none)");
   cmd->add_option("--cube-ext", args->cube_ext, "layout user: EXTNAME of the LOSVD cube ('' = none)");
   cmd->add_option("--flux-plane", args->flux_plane, "layout user: plane of a 3-D flux extension (0-based)");

@@ -68,8 +68,8 @@ struct SurveyMaps {
   std::string centre_source;  // "OBJRA/OBJDEC", "--centre", "GIST ORIGIN (X = Y = 0)", ...
   std::optional<double> sky_pa_deg;
   std::string pa_source;
-  double vsys_kms = 0.0;        // subtracted from the file's velocities
-  std::string vsys_source;      // "kept: relative velocities", "--vsys", "estimated ...", ...
+  double vsys_kms = 0.0;    // subtracted from the file's velocities
+  std::string vsys_source;  // "kept: relative velocities", "--vsys", "estimated ...", ...
   std::optional<double> vsys_estimate_kms;
   std::string distance_source;  // "--distance", "DISTMPC", "z = ... (flat LCDM ...)"
   std::optional<double> redshift;

@@ -23,7 +23,7 @@ inline constexpr const char* n_particles = "NPART";
 inline constexpr const char* omega_true = "OMEGATRU";  // km/s/kpc
 inline constexpr const char* n_bins = "NBINS";
 inline constexpr const char* bunit = "BUNIT";
-inline constexpr const char* flux_unit = "FLUXUNIT";     // MapSet::flux_unit as written
+inline constexpr const char* flux_unit = "FLUXUNIT";    // MapSet::flux_unit as written
 inline constexpr const char* spaxel_area = "SPAXAREA";  // arcsec^2, when BUNIT is per spaxel
 inline constexpr const char* extname = "EXTNAME";
 }  // namespace card

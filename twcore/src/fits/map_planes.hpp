@@ -13,10 +13,10 @@
 namespace twcore::detail {
 
 struct MapPlanes {
-  MapSet maps;  // geometry left at its defaults
+  MapSet maps;                         // geometry left at its defaults
   int flux_hdu = 0, velocity_hdu = 0;  // CFITSIO numbers (1 = primary)
   std::string flux_ext, velocity_ext;
-  int n_masked_by_mask_ext = 0;         // spaxels the mask extension masks
+  int n_masked_by_mask_ext = 0;          // spaxels the mask extension masks
   std::vector<std::string> error_kinds;  // "STELLAR_VEL_IVAR: inverse variances", ...
 };
 

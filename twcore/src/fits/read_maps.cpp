@@ -124,8 +124,9 @@ std::string shape_text(long nx, long ny) { return std::to_string(nx) + "x" + std
 // Reads one 2-D plane of `hdu` as doubles. A 3-D extension gives its plane
 // `plane`; a 2-D one is taken whole, and `plane` must then be 0 unless the
 // plane only follows another extension's choice (`plane_follows`).
-std::vector<double> read_plane(const FitsHandle& f, const ImageHdu& hdu, int plane, const std::string& plane_option,
-                               bool plane_follows, long nx, long ny, const std::string& reference) {
+std::vector<double> read_plane(const FitsHandle& f, const ImageHdu& hdu, int plane,
+                               const std::string& plane_option, bool plane_follows, long nx, long ny,
+                               const std::string& reference) {
   if (hdu.naxes[0] != nx || hdu.naxes[1] != ny) {
     throw InputError(f.name() + ": HDU " + hdu.name + " is " + shape_text(hdu.naxes[0], hdu.naxes[1]) +
                      " but " + reference + " is " + shape_text(nx, ny) +
@@ -446,7 +447,8 @@ MapPlanes read_planes(const FitsHandle& f, const FitsReadOptions& options) {
   std::vector<double> vel =
       read_plane(f, vel_hdu, options.velocity_plane, opt("velocity_plane"), false, nx, ny, ref);
   scale(vel, velocity_factor(f, vel_hdu));
-  std::vector<double> flux = read_plane(f, flux_hdu, options.flux_plane, opt("flux_plane"), false, nx, ny, ref);
+  std::vector<double> flux =
+      read_plane(f, flux_hdu, options.flux_plane, opt("flux_plane"), false, nx, ny, ref);
 
   // Mask: the mask extension (the selected bits, or any non-zero value), then
   // non-finite values.
@@ -454,8 +456,9 @@ MapPlanes read_planes(const FitsHandle& f, const FitsReadOptions& options) {
   bool have_mask_ext = false;
   if (auto hdu = find_image(f, options.mask_ext)) {
     const int plane = options.mask_plane.value_or(options.velocity_plane);
-    const auto bad = read_plane(f, *hdu, plane, options.mask_plane ? opt("mask_plane") : opt("velocity_plane"),
-                                !options.mask_plane, nx, ny, ref);
+    const auto bad =
+        read_plane(f, *hdu, plane, options.mask_plane ? opt("mask_plane") : opt("velocity_plane"),
+                   !options.mask_plane, nx, ny, ref);
     for (std::size_t k = 0; k < n; ++k) {
       if (!std::isfinite(bad[k])) {
         valid[k] = 0;
@@ -496,7 +499,8 @@ MapPlanes read_planes(const FitsHandle& f, const FitsReadOptions& options) {
     if (is_error) out.error_kinds.push_back(hdu->name + ": " + to_string(kind));
     return to_image(std::move(v), nx, ny);
   };
-  m.dispersion = optional_plane(options.dispersion_ext, options.velocity_plane, opt("velocity_plane"), true, false);
+  m.dispersion =
+      optional_plane(options.dispersion_ext, options.velocity_plane, opt("velocity_plane"), true, false);
   m.flux_err = optional_plane(options.flux_err_ext, options.flux_plane, opt("flux_plane"), false, true);
   m.velocity_err =
       optional_plane(options.velocity_err_ext, options.velocity_plane, opt("velocity_plane"), true, true);
@@ -538,7 +542,8 @@ MapSet read_maps(const std::filesystem::path& path, const FitsReadOptions& optio
   // Geometry and provenance: cards of the velocity HDU, then FLUX, then the
   // primary; options override.
   const int vel_number = planes.velocity_hdu, flux_number = planes.flux_hdu;
-  const CardSearch cards(f, {{vel_number, planes.velocity_ext}, {flux_number, planes.flux_ext}, {1, "primary"}});
+  const CardSearch cards(f,
+                         {{vel_number, planes.velocity_ext}, {flux_number, planes.flux_ext}, {1, "primary"}});
   const CardSearch wcs(f, {{vel_number, planes.velocity_ext}, {flux_number, planes.flux_ext}});
   SkyGeometry& g = m.geometry;
 
@@ -566,7 +571,8 @@ MapSet read_maps(const std::filesystem::path& path, const FitsReadOptions& optio
   const auto pa = options.pa_disk_deg ? options.pa_disk_deg : cards.number(card::pa);
   if (!pa) {
     throw InputError(path.string() + ": no disk position angle: no PA card (HDUs " + cards.labels() +
-                     ") and no " + opt("pa_disk_deg") + ": give the disk PA in deg from +Y_grid towards +X_grid");
+                     ") and no " + opt("pa_disk_deg") +
+                     ": give the disk PA in deg from +Y_grid towards +X_grid");
   }
   g.pa_disk_deg = *pa;
   g.incl_deg = options.incl_deg ? options.incl_deg : cards.number(card::incl);
@@ -574,8 +580,9 @@ MapSet read_maps(const std::filesystem::path& path, const FitsReadOptions& optio
   const auto crpix1 = wcs.number("CRPIX1");
   const auto crpix2 = wcs.number("CRPIX2");
   if ((!options.centre_x_pix && !crpix1) || (!options.centre_y_pix && !crpix2)) {
-    throw InputError(path.string() + ": no galaxy centre: no CRPIX1/CRPIX2 (HDUs " + wcs.labels() + ") and no " +
-                     opt("centre_x_pix") + "/" + opt("centre_y_pix") + ": give the 0-based centre pixel");
+    throw InputError(path.string() + ": no galaxy centre: no CRPIX1/CRPIX2 (HDUs " + wcs.labels() +
+                     ") and no " + opt("centre_x_pix") + "/" + opt("centre_y_pix") +
+                     ": give the 0-based centre pixel");
   }
   // FITS pixels count from 1 (conventions.hpp).
   g.centre_x_pix = options.centre_x_pix ? *options.centre_x_pix : *crpix1 - 1.0;

@@ -87,8 +87,8 @@ std::optional<CelestialWcs> CelestialWcs::from_header(const std::string& header,
   const QuietFpe quiet;
   int nreject = 0, nwcs = 0;
   wcsprm* all = nullptr;
-  const int status = wcspih(text.data(), static_cast<int>(text.size() / 80), WCSHDR_all, 0, &nreject, &nwcs,
-                            &all);
+  const int status =
+      wcspih(text.data(), static_cast<int>(text.size() / 80), WCSHDR_all, 0, &nreject, &nwcs, &all);
   if (status != 0) {
     if (all != nullptr) wcsvfree(&nwcs, &all);
     throw InputError(where + ": wcslib cannot parse the WCS cards (wcspih status " + std::to_string(status) +
@@ -122,8 +122,9 @@ std::optional<CelestialWcs> CelestialWcs::from_header(const std::string& header,
   }
   const int set_status = wcsset(&impl->wcs);
   if (set_status != 0) {
-    throw InputError(where + ": wcslib rejects the celestial WCS (wcsset status " + std::to_string(set_status) +
-                     ": " + (set_status < WCSERR_BAD_PIX ? wcs_errmsg[set_status] : "error") +
+    throw InputError(where + ": wcslib rejects the celestial WCS (wcsset status " +
+                     std::to_string(set_status) + ": " +
+                     (set_status < WCSERR_BAD_PIX ? wcs_errmsg[set_status] : "error") +
                      "); check CTYPE, CRVAL and the CD or CDELT/PC cards");
   }
   return CelestialWcs(header, std::move(impl));
@@ -257,8 +258,8 @@ double CelestialWcs::sky_pa_from_pa_disk(double pa_disk_deg, PixelPoint p) const
 double sky_position_angle_deg(SkyCoord from, SkyCoord to) {
   const double d1 = from.dec_deg * deg, d2 = to.dec_deg * deg;
   const double da = (to.ra_deg - from.ra_deg) * deg;
-  return std::atan2(std::sin(da) * std::cos(d2), std::cos(d1) * std::sin(d2) - std::sin(d1) * std::cos(d2) *
-                                                                                   std::cos(da)) /
+  return std::atan2(std::sin(da) * std::cos(d2),
+                    std::cos(d1) * std::sin(d2) - std::sin(d1) * std::cos(d2) * std::cos(da)) /
          deg;
 }
 
@@ -268,7 +269,8 @@ SkyCoord sky_offset(SkyCoord from, double pa_deg, double arcsec) {
   const double d1 = from.dec_deg * deg;
   const double sin_d2 = std::sin(d1) * std::cos(d) + std::cos(d1) * std::sin(d) * std::cos(pa);
   const double d2 = std::asin(std::max(-1.0, std::min(1.0, sin_d2)));
-  const double da = std::atan2(std::sin(pa) * std::sin(d) * std::cos(d1), std::cos(d) - std::sin(d1) * sin_d2);
+  const double da =
+      std::atan2(std::sin(pa) * std::sin(d) * std::cos(d1), std::cos(d) - std::sin(d1) * sin_d2);
   return {from.ra_deg + da / deg, d2 / deg};
 }
 

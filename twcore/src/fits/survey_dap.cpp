@@ -45,9 +45,11 @@ bool same_name(const std::string& a, const std::string& b) {
 
 // 0-based channel of emission line `line` in the 3-D extension `ext`, by its
 // C<n> card (C01 or C1: 1-based channel numbers).
-int line_channel(const FitsHandle& f, const std::string& ext, const std::string& line, const std::string& flag) {
+int line_channel(const FitsHandle& f, const std::string& ext, const std::string& line,
+                 const std::string& flag) {
   const int number = hdu_number(f, ext, IMAGE_HDU);
-  if (number == 0) throw InputError(f.name() + ": no image extension " + ext + "; the file has: " + list_hdus(f));
+  if (number == 0)
+    throw InputError(f.name() + ": no image extension " + ext + "; the file has: " + list_hdus(f));
   int status = 0;
   fits_movabs_hdu(f.get(), number, nullptr, &status);
   long naxes[3] = {1, 1, 1};
@@ -69,8 +71,8 @@ int line_channel(const FitsHandle& f, const std::string& ext, const std::string&
     names += (names.empty() ? "" : ", ") + name;
   }
   throw InputError(f.name() + ": " + flag + " " + line + ": no channel of " + ext +
-                   " has that name (cards C01..C" + std::to_string(n) + "); the lines are: " +
-                   (names.empty() ? "(no C<n> cards)" : names));
+                   " has that name (cards C01..C" + std::to_string(n) +
+                   "); the lines are: " + (names.empty() ? "(no C<n> cards)" : names));
 }
 
 // Pixel where both channels of SPX_SKYCOO ("sky-right offsets -- +x toward
@@ -95,7 +97,8 @@ std::optional<PixelPoint> skycoo_zero(const FitsHandle& f, long nx, long ny) {
     }
     // Cramer's rule on the 3x3 normal equations.
     const auto det3 = [](const double a[3][3]) {
-      return a[0][0] * (a[1][1] * a[2][2] - a[1][2] * a[2][1]) - a[0][1] * (a[1][0] * a[2][2] - a[1][2] * a[2][0]) +
+      return a[0][0] * (a[1][1] * a[2][2] - a[1][2] * a[2][1]) -
+             a[0][1] * (a[1][0] * a[2][2] - a[1][2] * a[2][0]) +
              a[0][2] * (a[1][0] * a[2][1] - a[1][1] * a[2][0]);
     };
     const double d = det3(m);
@@ -151,8 +154,9 @@ LayoutRead read_manga_dap(const std::filesystem::path& path, const SurveyReadOpt
     fo.dispersion_ext = "STELLAR_SIGMA";
     fo.mask_ext = "STELLAR_VEL_MASK";
     fo.binid_plane = binid_stellar_channel;
-    what = "stellar kinematics STELLAR_VEL (mask STELLAR_VEL_MASK, ivar STELLAR_VEL_IVAR), flux SPX_MFLUX, "
-           "BINID channel 1 (stellar continuum)";
+    what =
+        "stellar kinematics STELLAR_VEL (mask STELLAR_VEL_MASK, ivar STELLAR_VEL_IVAR), flux SPX_MFLUX, "
+        "BINID channel 1 (stellar continuum)";
   } else {
     const int k = line_channel(f, "EMLINE_GVEL", options.line, options.fits.name_of("line"));
     fo.flux_ext = "EMLINE_GFLUX";
@@ -187,8 +191,8 @@ LayoutRead read_manga_dap(const std::filesystem::path& path, const SurveyReadOpt
   const auto daptype = primary_string(f, "DAPTYPE");
   const auto plateifu = primary_string(f, "PLATEIFU");
   r.description = "MaNGA DAP MAPS" + (plateifu ? " " + trimmed(*plateifu) : std::string()) +
-                  (daptype ? " (" + trimmed(*daptype) + ")" : std::string()) + ": " + what + "; masked: " +
-                  bit_text + ", ivar <= 0, BINID < 0";
+                  (daptype ? " (" + trimmed(*daptype) + ")" : std::string()) + ": " + what +
+                  "; masked: " + bit_text + ", ivar <= 0, BINID < 0";
   r.wcs = read_celestial_wcs(f, planes.velocity_hdu, planes.velocity_ext);
   const auto ra = primary_number(f, "OBJRA");
   const auto dec = primary_number(f, "OBJDEC");

@@ -61,7 +61,9 @@ int hdu_number(const FitsHandle& f, const std::string& extname, int type) {
   return number;
 }
 
-bool has_hdu(const FitsHandle& f, const std::string& extname, int type) { return hdu_number(f, extname, type) > 0; }
+bool has_hdu(const FitsHandle& f, const std::string& extname, int type) {
+  return hdu_number(f, extname, type) > 0;
+}
 
 std::string list_hdus(const FitsHandle& f) {
   int status = 0;
@@ -98,7 +100,8 @@ int count_masked(const MapSet& m) {
 std::vector<double> read_image_plane(const FitsHandle& f, const std::string& extname, int plane, long nx,
                                      long ny) {
   const int number = hdu_number(f, extname, IMAGE_HDU);
-  if (number == 0) throw InputError(f.name() + ": no image extension " + extname + "; the file has: " + list_hdus(f));
+  if (number == 0)
+    throw InputError(f.name() + ": no image extension " + extname + "; the file has: " + list_hdus(f));
   move_to(f, number);
   int status = 0, naxis = 0;
   long naxes[3] = {1, 1, 1};
@@ -113,12 +116,14 @@ std::vector<double> read_image_plane(const FitsHandle& f, const std::string& ext
   if (naxes[0] != nx || naxes[1] != ny || plane < 0 || plane >= naxes[2]) {
     throw InputError(f.name() + ": HDU " + extname + " is " + std::to_string(naxes[0]) + "x" +
                      std::to_string(naxes[1]) + "x" + std::to_string(naxes[2]) + ": expected " +
-                     std::to_string(nx) + "x" + std::to_string(ny) + " with a plane " + std::to_string(plane));
+                     std::to_string(nx) + "x" + std::to_string(ny) + " with a plane " +
+                     std::to_string(plane));
   }
   std::vector<double> v(static_cast<std::size_t>(nx) * static_cast<std::size_t>(ny));
   long first[3] = {1, 1, plane + 1};
   int any_null = 0;
-  fits_read_pix(f.get(), TDOUBLE, first, static_cast<LONGLONG>(v.size()), nullptr, v.data(), &any_null, &status);
+  fits_read_pix(f.get(), TDOUBLE, first, static_cast<LONGLONG>(v.size()), nullptr, v.data(), &any_null,
+                &status);
   f.check(status, "HDU " + extname + ": reading plane " + std::to_string(plane));
   return v;
 }

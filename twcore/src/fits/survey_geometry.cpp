@@ -35,8 +35,8 @@ bool sample(const MapSet& m, const Image& img, double x, double y, double& out) 
     for (int dx = 0; dx <= 1; ++dx)
       if (!m.valid(x0 + dx, y0 + dy)) return false;
   const double fx = x - x0, fy = y - y0;
-  out = (1 - fx) * (1 - fy) * img(x0, y0) + fx * (1 - fy) * img(x0 + 1, y0) + (1 - fx) * fy * img(x0, y0 + 1) +
-        fx * fy * img(x0 + 1, y0 + 1);
+  out = (1 - fx) * (1 - fy) * img(x0, y0) + fx * (1 - fy) * img(x0 + 1, y0) +
+        (1 - fx) * fy * img(x0, y0 + 1) + fx * fy * img(x0 + 1, y0 + 1);
   return true;
 }
 
@@ -65,7 +65,8 @@ std::optional<double> estimate_systemic_velocity(const MapSet& m) {
 
 double angular_diameter_distance_mpc(double z) {
   if (!(std::isfinite(z) && z > 0.0 && z < 20.0)) {
-    throw InputError("redshift z = " + num(z) + ": expected 0 < z < 20 to derive a distance; give the distance");
+    throw InputError("redshift z = " + num(z) +
+                     ": expected 0 < z < 20 to derive a distance; give the distance");
   }
   // D_C = (c / H0) int_0^z dz' / E(z'), E = sqrt(Om (1 + z)^3 + 1 - Om)
   // (Hogg 1999, Eqs. 14-15; radiation neglected, < 1e-4 below z = 1); Simpson's rule.
@@ -97,7 +98,8 @@ SurveyMaps resolve_geometry(LayoutRead&& read, const SurveyReadOptions& options)
   const bool twmock = read.layout == MapLayout::twmock;
 
   if (options.centre_sky && options.centre_pix) {
-    throw ConfigError(name("centre_sky") + " and " + name("centre_pix") + " both given: give the centre once");
+    throw ConfigError(name("centre_sky") + " and " + name("centre_pix") +
+                      " both given: give the centre once");
   }
   if (options.sky_pa_deg && options.pa_disk_deg) {
     throw ConfigError(name("sky_pa_deg") + " and " + name("pa_disk_deg") + " both given: give the PA once");
@@ -110,8 +112,9 @@ SurveyMaps resolve_geometry(LayoutRead&& read, const SurveyReadOptions& options)
     out.centre_source = name("centre_pix");
   } else if (options.centre_sky) {
     if (!out.wcs) {
-      throw ConfigError(name("centre_sky") + ": " + where + " has no celestial WCS to place RA, Dec on the grid; " +
-                        "give " + name("centre_pix") + " X,Y (0-based pixels)");
+      throw ConfigError(name("centre_sky") + ": " + where +
+                        " has no celestial WCS to place RA, Dec on the grid; " + "give " +
+                        name("centre_pix") + " X,Y (0-based pixels)");
     }
     try {
       c = out.wcs->sky_to_pixel(*options.centre_sky);
@@ -144,13 +147,14 @@ SurveyMaps resolve_geometry(LayoutRead&& read, const SurveyReadOptions& options)
     out.centre_source = read.centre_source;
   } else {
     throw InputError(where + ": no galaxy centre (" + to_string(read.layout) + " layout" +
-                     (out.wcs ? "" : ", no celestial WCS") + "): give " + name("centre_sky") + " RA,DEC (deg) or " +
-                     name("centre_pix") + " X,Y (0-based pixels)");
+                     (out.wcs ? "" : ", no celestial WCS") + "): give " + name("centre_sky") +
+                     " RA,DEC (deg) or " + name("centre_pix") + " X,Y (0-based pixels)");
   }
   if (!(std::isfinite(c.x) && std::isfinite(c.y)) || c.x < -0.5 || c.y < -0.5 || c.x > m.nx() - 0.5 ||
       c.y > m.ny() - 0.5) {
     throw InputError(where + ": the centre (" + out.centre_source + ") falls at pixel (" + num(c.x) + ", " +
-                     num(c.y) + "), outside the " + std::to_string(m.nx()) + "x" + std::to_string(m.ny()) + " map");
+                     num(c.y) + "), outside the " + std::to_string(m.nx()) + "x" + std::to_string(m.ny()) +
+                     " map");
   }
   g.centre_x_pix = c.x;
   g.centre_y_pix = c.y;
@@ -181,8 +185,9 @@ SurveyMaps resolve_geometry(LayoutRead&& read, const SurveyReadOptions& options)
       g.pa_disk_deg = *options.sky_pa_deg;
       out.pa_source = name("sky_pa_deg") + " (twmock grid: +X_grid East, +Y_grid North)";
     } else {
-      throw ConfigError(name("sky_pa_deg") + ": " + where + " has no celestial WCS to turn a sky PA into the " +
-                        "grid's; give " + name("pa_disk_deg") + " DEG (from +Y_grid towards +X_grid)");
+      throw ConfigError(name("sky_pa_deg") + ": " + where +
+                        " has no celestial WCS to turn a sky PA into the " + "grid's; give " +
+                        name("pa_disk_deg") + " DEG (from +Y_grid towards +X_grid)");
     }
   } else if (read.pa_disk_deg) {
     g.pa_disk_deg = *read.pa_disk_deg;
@@ -210,8 +215,8 @@ SurveyMaps resolve_geometry(LayoutRead&& read, const SurveyReadOptions& options)
   } else if (read.redshift) {
     out.redshift = read.redshift;
     g.distance_mpc = angular_diameter_distance_mpc(*read.redshift);
-    out.distance_source = "angular-diameter distance at z = " + num(*read.redshift) + " (" + read.redshift_source +
-                          "; " + cosmology_name + ")";
+    out.distance_source = "angular-diameter distance at z = " + num(*read.redshift) + " (" +
+                          read.redshift_source + "; " + cosmology_name + ")";
   } else {
     throw InputError(where + ": no distance (the " + std::string(to_string(read.layout)) +
                      " layout has no redshift card): give " + name("distance_mpc") + " MPC");
@@ -234,9 +239,10 @@ SurveyMaps resolve_geometry(LayoutRead&& read, const SurveyReadOptions& options)
                       "), beyond the TW fit's +/-" + num(options.vsys_tolerance_kms) +
                       " km/s: subtracted, the fit refines the rest";
   } else {
-    out.vsys_source = "kept (" + read.frame + "; estimate " +
-                      (out.vsys_estimate_kms ? num(*out.vsys_estimate_kms, 3) + " km/s" : std::string("none")) +
-                      ", within the TW fit's range)";
+    out.vsys_source =
+        "kept (" + read.frame + "; estimate " +
+        (out.vsys_estimate_kms ? num(*out.vsys_estimate_kms, 3) + " km/s" : std::string("none")) +
+        ", within the TW fit's range)";
   }
   if (!std::isfinite(vsys)) throw ConfigError(name("vsys_kms") + ": not a finite velocity");
   out.vsys_kms = vsys;

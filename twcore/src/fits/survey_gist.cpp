@@ -35,9 +35,12 @@ namespace {
 
 namespace fs = std::filesystem;
 
-const std::vector<std::string> suffixes = {"_table.fits",      "_kin.fits",
-                                           "_KIN_maps.fits",   "_kin_maps.fits",
-                                           "_SPATIAL_BINNING_maps.fits", "_spatial_binning_maps.fits",
+const std::vector<std::string> suffixes = {"_table.fits",
+                                           "_kin.fits",
+                                           "_KIN_maps.fits",
+                                           "_kin_maps.fits",
+                                           "_SPATIAL_BINNING_maps.fits",
+                                           "_spatial_binning_maps.fits",
                                            "_mask.fits"};
 
 bool ends_with(const std::string& s, const std::string& suffix) {
@@ -45,7 +48,7 @@ bool ends_with(const std::string& s, const std::string& suffix) {
 }
 
 struct RunFiles {
-  fs::path prefix;  // <dir>/<RUN_ID>
+  fs::path prefix;      // <dir>/<RUN_ID>
   bool images = false;  // read the _maps images, not the tables
 };
 
@@ -71,8 +74,9 @@ RunFiles run_files(const fs::path& path) {
     }
     const auto& found = tables.empty() ? maps : tables;
     if (found.size() != 1) {
-      throw InputError(path.string() + ": a GIST run directory must hold exactly one <RUN_ID>_table.fits (or " +
-                       "one _KIN_maps.fits); found " + std::to_string(found.size()) + ": give the file instead");
+      throw InputError(
+          path.string() + ": a GIST run directory must hold exactly one <RUN_ID>_table.fits (or " +
+          "one _KIN_maps.fits); found " + std::to_string(found.size()) + ": give the file instead");
     }
     const std::string name = found[0].filename().string();
     for (const auto& s : suffixes) {
@@ -89,7 +93,8 @@ RunFiles run_files(const fs::path& path) {
       return r;
     }
   }
-  throw InputError(path.string() + ": a GIST product is named <RUN_ID>_table.fits, _kin.fits, _KIN_maps.fits " +
+  throw InputError(path.string() +
+                   ": a GIST product is named <RUN_ID>_table.fits, _kin.fits, _KIN_maps.fits " +
                    "or _SPATIAL_BINNING_maps.fits; this name is none of them");
 }
 
@@ -133,7 +138,8 @@ Grid table_grid(const std::string& where, const std::vector<double>& x, const st
                        std::to_string(y[k]) + " is not on the PIXSIZE grid");
     }
     const std::size_t i = static_cast<std::size_t>(iy * g.nx + ix);
-    if (seen[i] != 0) throw InputError(where + ": two rows at X, Y = " + std::to_string(x[k]) + ", " + std::to_string(y[k]));
+    if (seen[i] != 0)
+      throw InputError(where + ": two rows at X, Y = " + std::to_string(x[k]) + ", " + std::to_string(y[k]));
     seen[i] = 1;
     g.index[k] = i;
   }
@@ -141,7 +147,8 @@ Grid table_grid(const std::string& where, const std::vector<double>& x, const st
   return g;
 }
 
-std::vector<double> require_column(const FitsHandle& f, int hdu, const std::string& label, const std::string& col) {
+std::vector<double> require_column(const FitsHandle& f, int hdu, const std::string& label,
+                                   const std::string& col) {
   auto v = read_column(f, hdu, label, col);
   if (!v) throw InputError(f.name() + ": table " + label + " has no column " + col);
   return std::move(*v);
@@ -168,7 +175,8 @@ LayoutRead read_tables(const RunFiles& run, const SurveyReadOptions& options) {
   const auto flux = require_column(t, thdu, "TABLE", "FLUX");
   const auto pix = primary_number(t, "PIXSIZE");
   if (!pix || !(*pix > 0.0)) {
-    throw InputError(table_path.string() + ": no PIXSIZE > 0 card in the primary header (the spaxel side, arcsec)");
+    throw InputError(table_path.string() +
+                     ": no PIXSIZE > 0 card in the primary header (the spaxel side, arcsec)");
   }
   const Grid grid = table_grid(table_path.string(), x, y, *pix);
   int nhdu = 0, status = 0;
@@ -180,12 +188,14 @@ LayoutRead read_tables(const RunFiles& run, const SurveyReadOptions& options) {
   probe_fits_file(kin_path);
   FitsHandle k = FitsHandle::open_read(kin_path);
   const int khdu = hdu_number(k, "KIN_DATA", BINARY_TBL);
-  if (khdu == 0) throw InputError(kin_path.string() + ": no binary table KIN_DATA; the file has: " + list_hdus(k));
+  if (khdu == 0)
+    throw InputError(kin_path.string() + ": no binary table KIN_DATA; the file has: " + list_hdus(k));
   const auto v = require_column(k, khdu, "KIN_DATA", "V");
   const auto sigma = read_column(k, khdu, "KIN_DATA", "SIGMA");
   auto err = read_column(k, khdu, "KIN_DATA", "ERR_V");
   std::string err_name = "ERR_V (Monte Carlo)";
-  if (!err || std::any_of(err->begin(), err->end(), [](double e) { return !(std::isfinite(e) && e > 0.0); })) {
+  if (!err ||
+      std::any_of(err->begin(), err->end(), [](double e) { return !(std::isfinite(e) && e > 0.0); })) {
     err = read_column(k, khdu, "KIN_DATA", "FORM_ERR_V");
     err_name = "FORM_ERR_V (formal)";
   }
@@ -224,9 +234,9 @@ LayoutRead read_tables(const RunFiles& run, const SurveyReadOptions& options) {
     const std::size_t i = grid.index[row];
     const double b = bin_id[row];
     if (!std::isfinite(b) || b != std::floor(b) || b >= static_cast<double>(nbins)) {
-      throw InputError(table_path.string() + ": row " + std::to_string(row) + ": BIN_ID = " + std::to_string(b) +
-                       " is not a bin of " + kin_path.filename().string() + " (" + std::to_string(nbins) +
-                       " rows)");
+      throw InputError(table_path.string() + ": row " + std::to_string(row) +
+                       ": BIN_ID = " + std::to_string(b) + " is not a bin of " +
+                       kin_path.filename().string() + " (" + std::to_string(nbins) + " rows)");
     }
     // BIN_ID < 0: outside the Voronoi region (GIST stores minus the nearest
     // bin there). The mask file also catches masked spaxels next to bin 0,
@@ -252,8 +262,8 @@ LayoutRead read_tables(const RunFiles& run, const SurveyReadOptions& options) {
   r.centre_source = "GIST ORIGIN (X = Y = 0 in " + table_path.filename().string() + ")";
   r.frame = "relative to the redshift of the GIST configuration";
   r.description = "GIST/nGIST run " + run.prefix.filename().string() + ": " + kin_path.filename().string() +
-                  " (V, " + err_name + ") mapped to spaxels through BIN_ID of " + table_path.filename().string() +
-                  ", flux FLUX of the table";
+                  " (V, " + err_name + ") mapped to spaxels through BIN_ID of " +
+                  table_path.filename().string() + ", flux FLUX of the table";
   r.n_masked = count_masked(m);
   (void)options;
   return r;
@@ -263,7 +273,8 @@ LayoutRead read_images(const RunFiles& run, const SurveyReadOptions& options) {
   const fs::path kin = existing(run.prefix, {"_KIN_maps.fits", "_kin_maps.fits"});
   const fs::path sb = existing(run.prefix, {"_SPATIAL_BINNING_maps.fits", "_spatial_binning_maps.fits"});
   if (kin.empty() || sb.empty()) {
-    throw InputError(run.prefix.string() + "_KIN_maps.fits / _SPATIAL_BINNING_maps.fits: missing: the GIST maps " +
+    throw InputError(run.prefix.string() +
+                     "_KIN_maps.fits / _SPATIAL_BINNING_maps.fits: missing: the GIST maps " +
                      "need both (velocities, and the flux of the spatial binning)");
   }
   probe_fits_file(kin);
@@ -323,8 +334,8 @@ LayoutRead read_images(const RunFiles& run, const SurveyReadOptions& options) {
     }
   }
   r.frame = "relative to the redshift of the GIST configuration";
-  r.description = "GIST/nGIST maps " + kin.filename().string() + " (V, " + fo.velocity_err_ext + ") with FLUX of " +
-                  sb.filename().string() + "; NaN = outside the bins";
+  r.description = "GIST/nGIST maps " + kin.filename().string() + " (V, " + fo.velocity_err_ext +
+                  ") with FLUX of " + sb.filename().string() + "; NaN = outside the bins";
   r.n_masked = count_masked(m);
   return r;
 }

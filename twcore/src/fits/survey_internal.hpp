@@ -19,17 +19,17 @@ struct LayoutRead {
   std::string where;        // the file (or run) named in messages
   std::string description;  // what was read
   std::optional<CelestialWcs> wcs;
-  std::optional<SkyCoord> object;         // the galaxy's sky position from the header
-  std::string object_source;              // "OBJRA/OBJDEC"
-  std::optional<PixelPoint> centre;       // the layout's own centre (GIST ORIGIN, DAP SPX_SKYCOO zero)
+  std::optional<SkyCoord> object;    // the galaxy's sky position from the header
+  std::string object_source;         // "OBJRA/OBJDEC"
+  std::optional<PixelPoint> centre;  // the layout's own centre (GIST ORIGIN, DAP SPX_SKYCOO zero)
   std::string centre_source;
-  std::optional<double> spaxel_arcsec;    // from layout cards (PIXSIZE, SPAXSIZE)
-  std::optional<double> pa_disk_deg;      // twmock's PA card
-  std::optional<double> incl_deg;         // twmock's INCL card
-  std::optional<double> distance_mpc;     // twmock's DISTMPC
-  std::optional<double> redshift;         // DAP: SCINPVEL / c
+  std::optional<double> spaxel_arcsec;  // from layout cards (PIXSIZE, SPAXSIZE)
+  std::optional<double> pa_disk_deg;    // twmock's PA card
+  std::optional<double> incl_deg;       // twmock's INCL card
+  std::optional<double> distance_mpc;   // twmock's DISTMPC
+  std::optional<double> redshift;       // DAP: SCINPVEL / c
   std::string redshift_source;
-  std::string frame;                      // how the file's velocities are referenced
+  std::string frame;  // how the file's velocities are referenced
   int n_masked = 0;
   std::vector<std::string> notes;
 };
@@ -45,10 +45,11 @@ LayoutRead read_user(const std::filesystem::path& path, const SurveyReadOptions&
 SurveyMaps resolve_geometry(LayoutRead&& read, const SurveyReadOptions& options);
 
 // Helpers over an open file.
-std::string hdu_label(int number);  // "#3"
-std::string header_text(const FitsHandle& f, int hdu_number);       // 80-character cards
+std::string hdu_label(int number);                             // "#3"
+std::string header_text(const FitsHandle& f, int hdu_number);  // 80-character cards
 std::optional<CelestialWcs> read_celestial_wcs(const FitsHandle& f, int hdu_number, const std::string& label);
-bool has_hdu(const FitsHandle& f, const std::string& extname, int type);  // type: IMAGE_HDU, BINARY_TBL, ANY_HDU
+bool has_hdu(const FitsHandle& f, const std::string& extname,
+             int type);  // type: IMAGE_HDU, BINARY_TBL, ANY_HDU
 int hdu_number(const FitsHandle& f, const std::string& extname, int type);  // 0 if absent
 std::string list_hdus(const FitsHandle& f);
 std::optional<std::string> primary_string(const FitsHandle& f, const char* key);
@@ -56,7 +57,8 @@ std::optional<double> primary_number(const FitsHandle& f, const char* key);
 int count_masked(const MapSet& m);
 // Plane `plane` (0-based) of image `extname`, which must be nx x ny (x planes);
 // InputError naming the file and HDU otherwise.
-std::vector<double> read_image_plane(const FitsHandle& f, const std::string& extname, int plane, long nx, long ny);
+std::vector<double> read_image_plane(const FitsHandle& f, const std::string& extname, int plane, long nx,
+                                     long ny);
 
 // Columns of a binary table, checked against the file before allocating.
 struct TableColumns {

@@ -32,8 +32,8 @@ const char* to_string(MapLayout layout) {
 }
 
 MapLayout parse_layout(const std::string& name, const std::string& what) {
-  for (const MapLayout l : {MapLayout::twmock, MapLayout::manga_dap, MapLayout::gist, MapLayout::phangs,
-                            MapLayout::user}) {
+  for (const MapLayout l :
+       {MapLayout::twmock, MapLayout::manga_dap, MapLayout::gist, MapLayout::phangs, MapLayout::user}) {
     if (name == to_string(l)) return l;
   }
   if (name == "ngist" || name == "dap" || name == "manga") {
@@ -115,7 +115,8 @@ LayoutRead read_user(const std::filesystem::path& path, const SurveyReadOptions&
   fits_read_key(f.get(), TDOUBLE, "CRPIX2", &crpix[1], nullptr, &status);
   if (status == 0) {
     r.centre = PixelPoint{crpix[0] - 1.0, crpix[1] - 1.0};
-    r.centre_source = "CRPIX1/2 of " + planes.velocity_ext + " (the WCS reference pixel: check it is the nucleus)";
+    r.centre_source =
+        "CRPIX1/2 of " + planes.velocity_ext + " (the WCS reference pixel: check it is the nucleus)";
   } else {
     fits_clear_errmsg();
   }
@@ -135,7 +136,8 @@ LayoutRead read_phangs(const std::filesystem::path& path, const SurveyReadOption
   if (!has_hdu(f, "V_STARS", IMAGE_HDU) && !has_phangs_line(f)) {
     throw InputError(path.string() + ": " + options.fits.name_of("layout") +
                      " phangs: no image extension V_STARS or <LINE>_VEL (a PHANGS-MUSE MAPS file has FLUX, "
-                     "V_STARS, ...); the file has: " + list_hdus(f));
+                     "V_STARS, ...); the file has: " +
+                     list_hdus(f));
   }
   FitsReadOptions fo;
   fo.option_names = options.fits.option_names;
@@ -153,9 +155,9 @@ LayoutRead read_phangs(const std::filesystem::path& path, const SurveyReadOption
   } else {
     const std::string line = upper(options.line);
     if (!has_hdu(f, line + "_VEL", IMAGE_HDU)) {
-      throw InputError(path.string() + ": no image " + line + "_VEL for " + options.fits.name_of("line") + " " +
-                       options.line + " (PHANGS-MUSE names lines as e.g. HA6562, OIII5006); the file has: " +
-                       list_hdus(f));
+      throw InputError(path.string() + ": no image " + line + "_VEL for " + options.fits.name_of("line") +
+                       " " + options.line +
+                       " (PHANGS-MUSE names lines as e.g. HA6562, OIII5006); the file has: " + list_hdus(f));
     }
     fo.flux_ext = line + "_FLUX";
     fo.flux_err_ext = line + "_FLUX_ERR";
@@ -198,7 +200,8 @@ MapLayout detect_layout(const std::filesystem::path& path) {
     return MapLayout::gist;
   if (has_hdu(f, "BINID", IMAGE_HDU) && has_hdu(f, "FLUX", IMAGE_HDU) && has_hdu(f, "SNRBIN", IMAGE_HDU))
     return MapLayout::gist;
-  throw InputError(path.string() + ": cannot tell the layout (not a twmock mock, MaNGA DAP MAPS, GIST/nGIST " +
+  throw InputError(path.string() +
+                   ": cannot tell the layout (not a twmock mock, MaNGA DAP MAPS, GIST/nGIST " +
                    "product or PHANGS-MUSE MAPS); the file has: " + list_hdus(f) +
                    "; give --layout user with --flux-ext and --vel-ext");
 }

@@ -65,7 +65,8 @@ void write_wcs_axes(const FitsHandle& f, const MapSet& m, const LosvdCube* cube,
     detail::write_string(f, key("CUNIT2").c_str(), "deg", "");
     detail::write_double(f, key("CRVAL1").c_str(), sky->ra_deg, "[deg] RA of the galaxy centre");
     detail::write_double(f, key("CRVAL2").c_str(), sky->dec_deg, "[deg] Dec of the galaxy centre");
-    detail::write_double(f, key("CDELT1").c_str(), g.spaxel_arcsec / 3600.0, "[deg] spaxel side, East along +X");
+    detail::write_double(f, key("CDELT1").c_str(), g.spaxel_arcsec / 3600.0,
+                         "[deg] spaxel side, East along +X");
     detail::write_double(f, key("CDELT2").c_str(), g.spaxel_arcsec / 3600.0, "[deg] spaxel side");
   } else {
     detail::write_string(f, key("WCSNAME").c_str(), "OFFSET", "arcsec from the galaxy centre");
@@ -84,7 +85,8 @@ void write_wcs_axes(const FitsHandle& f, const MapSet& m, const LosvdCube* cube,
     detail::write_string(f, key("CTYPE3").c_str(), "VELO", "line-of-sight velocity, channel centres");
     detail::write_string(f, key("CUNIT3").c_str(), "km/s", "");
     detail::write_double(f, key("CRPIX3").c_str(), 1.0, "first channel");
-    detail::write_double(f, key("CRVAL3").c_str(), cube->channel_centre_kms(0), "[km/s] centre of the first channel");
+    detail::write_double(f, key("CRVAL3").c_str(), cube->channel_centre_kms(0),
+                         "[km/s] centre of the first channel");
     detail::write_double(f, key("CDELT3").c_str(), cube->channel_kms, "[km/s] channel width");
   }
 }
@@ -123,8 +125,8 @@ FitsUnit fits_unit(const std::string& text) {
 }
 
 template <class T>
-void write_image(const FitsHandle& f, const MapSet& m, const FitsWriteOptions& o, const char* extname, int bitpix,
-                 int datatype, const T* data, const std::string& bunit, bool flux_like = false,
+void write_image(const FitsHandle& f, const MapSet& m, const FitsWriteOptions& o, const char* extname,
+                 int bitpix, int datatype, const T* data, const std::string& bunit, bool flux_like = false,
                  const LosvdCube* cube = nullptr) {
   const std::string what = std::string("HDU ") + extname;
   long naxes[3] = {m.nx(), m.ny(), cube != nullptr ? cube->nchan : 1};
@@ -184,7 +186,8 @@ void write_all(const FitsHandle& f, const MapSet& m, const FitsWriteOptions& o) 
   write_image(f, m, o, "FLUX", DOUBLE_IMG, TDOUBLE, m.flux.data(), m.flux_unit, true);
   write_image(f, m, o, "VEL", DOUBLE_IMG, TDOUBLE, m.velocity.data(), kms);
   if (m.dispersion) write_image(f, m, o, "SIGMA", DOUBLE_IMG, TDOUBLE, m.dispersion->data(), kms);
-  if (m.flux_err) write_image(f, m, o, "FLUX_ERR", DOUBLE_IMG, TDOUBLE, m.flux_err->data(), m.flux_unit, true);
+  if (m.flux_err)
+    write_image(f, m, o, "FLUX_ERR", DOUBLE_IMG, TDOUBLE, m.flux_err->data(), m.flux_unit, true);
   if (m.velocity_err) write_image(f, m, o, "VEL_ERR", DOUBLE_IMG, TDOUBLE, m.velocity_err->data(), kms);
   if (m.bin_id) {
     static_assert(sizeof(int) == 4, "BINID is written as 32-bit integers");

@@ -96,7 +96,8 @@ double parse_slit_width_arcsec(const std::string& text, const SkyGeometry& g, co
                       "': expected a number of arcsec (1.2), spaxels (3spx) or kpc / pc (0.6kpc)");
   }
   if (!(std::isfinite(arcsec) && arcsec > 0.0)) {
-    throw ConfigError(what + " " + text + ": expected a width > 0 in arcsec (1.2), spaxels (3spx) or kpc (0.6kpc)");
+    throw ConfigError(what + " " + text +
+                      ": expected a width > 0 in arcsec (1.2), spaxels (3spx) or kpc (0.6kpc)");
   }
   return arcsec;
 }
@@ -120,9 +121,10 @@ std::vector<SlitSpec> slit_layout(const MapSet& maps, const TwOptions& options) 
   std::vector<SlitSpec> out;
 
   if (options.footprint == SlitFootprint::aligned && !major_axis_on_x(g.pa_disk_deg)) {
-    throw ConfigError("tw.footprint = aligned: PA_disk = " + std::to_string(g.pa_disk_deg) +
-                      " deg: aligned slits need the major axis on X_grid (PA_disk = +/-90 deg); use footprint "
-                      "irregular or exact, or recast the grid");
+    throw ConfigError(
+        "tw.footprint = aligned: PA_disk = " + std::to_string(g.pa_disk_deg) +
+        " deg: aligned slits need the major axis on X_grid (PA_disk = +/-90 deg); use footprint "
+        "irregular or exact, or recast the grid");
   }
 
   if (options.slits == SlitSelection::list) {

@@ -40,8 +40,7 @@ class CelestialWcs {
   static std::optional<CelestialWcs> from_header(const std::string& header, const std::string& where);
 
   // A gnomonic (TAN) WCS: reference pixel (0-based), the sky position there,
-  // and the CD matrix in degrees per pixel (cd[i][j] = CDi+1_j+1). For tests
-  // and for writing twmock's own maps.
+  // and the CD matrix in degrees per pixel (cd[i][j] = CDi+1_j+1).
   static CelestialWcs tangent(PixelPoint reference, SkyCoord at, const double (&cd_deg)[2][2]);
 
   CelestialWcs(const CelestialWcs& other);

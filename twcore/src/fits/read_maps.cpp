@@ -16,6 +16,7 @@
 #include "fits/fits_handle.hpp"
 #include "fits/fits_probe.hpp"
 #include "fits/map_planes.hpp"
+#include "fits/survey_internal.hpp"
 #include "twcore/error.hpp"
 #include "twcore/fits_io.hpp"
 #include "twcore/units.hpp"
@@ -39,25 +40,6 @@ void move_to(const FitsHandle& f, int number) {
   int status = 0;
   fits_movabs_hdu(f.get(), number, nullptr, &status);
   f.check(status, "moving to HDU " + std::to_string(number));
-}
-
-// "FLUX, VEL, #4 (no EXTNAME)" for messages about a missing extension.
-std::string list_extensions(const FitsHandle& f) {
-  int status = 0;
-  int n = 0;
-  fits_get_num_hdus(f.get(), &n, &status);
-  if (status != 0) return "(unknown)";
-  std::string out;
-  for (int k = 2; k <= n; ++k) {
-    move_to(f, k);
-    const auto name = detail::read_string(f, card::extname, "#" + std::to_string(k));
-    int type = IMAGE_HDU;
-    fits_get_hdu_type(f.get(), &type, &status);
-    if (!out.empty()) out += ", ";
-    out += name ? *name : "#" + std::to_string(k) + " (no EXTNAME)";
-    if (type != IMAGE_HDU) out += " (table)";
-  }
-  return out.empty() ? "none" : out;
 }
 
 // Finds the image extension `name`; nullopt if absent, InputError if it is
@@ -94,13 +76,6 @@ std::optional<ImageHdu> find_image(const FitsHandle& f, const std::string& name)
   return hdu;
 }
 
-bool has_table(const FitsHandle& f, const std::string& name) {
-  int status = 0;
-  fits_movnam_hdu(f.get(), BINARY_TBL, const_cast<char*>(name.c_str()), 0, &status);
-  if (status != 0) fits_clear_errmsg();
-  return status == 0;
-}
-
 ImageHdu require_image(const FitsHandle& f, const std::string& name, const char* role,
                        const std::string& option) {
   if (name.empty()) {
@@ -108,13 +83,13 @@ ImageHdu require_image(const FitsHandle& f, const std::string& name, const char*
   }
   auto hdu = find_image(f, name);
   if (!hdu) {
-    if (has_table(f, name)) {
+    if (detail::has_hdu(f, name, BINARY_TBL)) {
       throw InputError(f.name() + ": extension '" + name + "' (the " + role + " map, " + option +
                        ") is a binary table, not an image: a table of bins (e.g. an nGIST/GIST *_kin.fits) " +
                        "is read through its *_table.fits (layout gist), not as a map");
     }
     throw InputError(f.name() + ": no image extension EXTNAME = '" + name + "' (the " + role + " map, " +
-                     option + "); the file has: " + list_extensions(f));
+                     option + "); the file has: " + detail::list_hdus(f));
   }
   return *hdu;
 }

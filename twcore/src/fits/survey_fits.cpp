@@ -139,13 +139,14 @@ TableColumns table_columns(const FitsHandle& f, int number, const std::string& l
   f.check(status, "table " + label + ": reading NAXIS2 / TFIELDS");
   const auto row_bytes = read_long(f, "NAXIS1", label).value_or(0);
   // The rows a table claims must fit in the file (a damaged or hostile NAXIS2
-  // would otherwise size the allocations below). Compressed files are
-  // inflated by CFITSIO, whose own checks apply; they get a generous cap.
+  // would otherwise size the allocations below). A compressed file's size
+  // says nothing of its inflated content: there the cap is 2e7 rows, more
+  // spaxels than any IFS map (a 4500 x 4500 mosaic).
   std::error_code ec;
   const auto size = std::filesystem::file_size(f.name(), ec);
   const bool compressed = f.name().size() > 3 && f.name().compare(f.name().size() - 3, 3, ".gz") == 0;
   const double claimed = static_cast<double>(rows) * static_cast<double>(std::max<long long>(row_bytes, 1));
-  if (rows < 0 || (!ec && !compressed && claimed > static_cast<double>(size)) || rows > 100000000LL) {
+  if (rows < 0 || (!ec && !compressed && claimed > static_cast<double>(size)) || rows > 20000000LL) {
     throw InputError(f.name() + ": table " + label + " claims " + std::to_string(rows) + " rows of " +
                      std::to_string(row_bytes) + " bytes, more than the file holds: the file is damaged");
   }

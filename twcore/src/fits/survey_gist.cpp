@@ -154,7 +154,7 @@ std::vector<double> require_column(const FitsHandle& f, int hdu, const std::stri
   return std::move(*v);
 }
 
-LayoutRead read_tables(const RunFiles& run, const SurveyReadOptions& options) {
+LayoutRead read_tables(const RunFiles& run) {
   fs::path table_path = run.prefix, kin_path = run.prefix, mask_path = run.prefix;
   table_path += "_table.fits";
   kin_path += "_kin.fits";
@@ -265,7 +265,6 @@ LayoutRead read_tables(const RunFiles& run, const SurveyReadOptions& options) {
                   " (V, " + err_name + ") mapped to spaxels through BIN_ID of " +
                   table_path.filename().string() + ", flux FLUX of the table";
   r.n_masked = count_masked(m);
-  (void)options;
   return r;
 }
 
@@ -344,7 +343,7 @@ LayoutRead read_images(const RunFiles& run, const SurveyReadOptions& options) {
 
 LayoutRead read_gist(const std::filesystem::path& path, const SurveyReadOptions& options) {
   const RunFiles run = run_files(path);
-  return run.images ? read_images(run, options) : read_tables(run, options);
+  return run.images ? read_images(run, options) : read_tables(run);
 }
 
 }  // namespace twcore::detail

@@ -280,8 +280,9 @@ LayoutRead read_images(const RunFiles& run, const SurveyReadOptions& options) {
   FitsHandle f = FitsHandle::open_read(kin);
   FitsReadOptions fo;
   fo.option_names = options.fits.option_names;
-  fo.flux_ext = "V";
-  fo.velocity_ext = "V";
+  // The flux comes from the spatial-binning file below; V stands in for it here.
+  fo.velocity_ext.assign(1, 'V');  // assign(): GCC 12 warns falsely (-Wrestrict) on = "V"
+  fo.flux_ext = fo.velocity_ext;
   fo.velocity_err_ext = has_hdu(f, "ERR_V", IMAGE_HDU) ? "ERR_V" : "FORM_ERR_V";
   fo.dispersion_ext = "SIGMA";
   fo.flux_err_ext = fo.mask_ext = fo.binid_ext = fo.cube_ext = "";

@@ -161,3 +161,15 @@ TEST_CASE("bad map files give one clear line, exit 1 and no output", "[measure][
     CHECK(twmock("measure " + path.string() + " --incl 45 --out " + (dir / "out").string(), dir).code == 0);
   }
 }
+
+TEST_CASE("--pa-scan on a mock whose rows tile: auto takes the exact footprint the trial axes need",
+          "[measure][pa_scan]") {
+  twmock_test::ScratchDir dir("measure-pa-scan");
+  twcore::write_maps(model_maps(), dir / "maps.fits");
+  const Run r =
+      twmock("measure " + (dir / "maps.fits").string() + " --pa-scan --out " + (dir / "out").string(), dir);
+  INFO(r.out << r.err);
+  REQUIRE(r.code == 0);
+  CHECK(r.out.find("footprint exact (auto: the PA scan turns the slits off the rows)") != std::string::npos);
+  CHECK(read_csv(dir / "out" / "pa_scan.csv").size() == 21);  // dPA = -10..10 step 1
+}

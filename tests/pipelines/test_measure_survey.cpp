@@ -354,7 +354,8 @@ TEST_CASE("nGIST run: bin tables through BIN_ID, or the maps; integer centre and
     CHECK(m.tw_average.at("layout") == "gist");
     // Default slits: 6 whole spaxels (1.2"), which cannot tile rows about an
     // integer centre: auto takes the exact footprint instead of an error.
-    CHECK(m.out.find("width 1.2\" (6 spaxels), footprint exact") != std::string::npos);
+    CHECK(m.out.find("width 1.2\" (6 spaxels)") != std::string::npos);
+    CHECK(m.out.find("footprint exact (auto: whole rows do not tile these slits)") != std::string::npos);
   }
   const auto aligned = measure(rundir.string(), flags + " --footprint aligned", dir);
   CHECK(aligned.code == 1);
@@ -418,10 +419,11 @@ TEST_CASE("--config FILE takes the tw: section; flags override it; messages name
   const auto m = measure(maps, one_liner + " --pa 30 --config " + (dir / "tw.yaml").string(), dir);
   check_recovered(m);
   CHECK(m.out.find("width 1.5\"") != std::string::npos);
-  const auto over =
-      measure(maps, one_liner + " --pa 30 --slit-width 2spx --config " + (dir / "tw.yaml").string(), dir);
+  const auto over = measure(
+      maps, one_liner + " --pa 30 --slit-width 2spx --pa-scan --config " + (dir / "tw.yaml").string(), dir);
   check_recovered(over);
   CHECK(over.out.find("width 1\" (2 spaxels)") != std::string::npos);
+  CHECK(std::filesystem::exists(dir / "out" / "pa_scan.csv"));
   {
     std::ofstream y(dir / "bad.yaml");
     y << "tw:\n  convergence:\n    tolerance: 0\n";

@@ -299,7 +299,7 @@ twcore::CsvTable pa_table(const twcore::PaDiagnostic& d) {
 }
 
 void print_geometry(const std::string& name, const twcore::SurveyMaps& s, const twcore::TwOptions& o,
-                    const std::string& footprint_note) {
+                    const std::string& width_note, const std::string& footprint_note) {
   const auto& g = s.maps.geometry;
   std::printf("%s: layout %s: %s\n", name.c_str(), twcore::to_string(s.layout), s.description.c_str());
   std::printf("centre: pixel (%.3f, %.3f)", g.centre_x_pix, g.centre_y_pix);
@@ -313,8 +313,9 @@ void print_geometry(const std::string& name, const twcore::SurveyMaps& s, const 
   std::printf("Vsys subtracted: %.3f km/s (%s)\n", s.vsys_kms, s.vsys_source.c_str());
   std::printf("masked spaxels: %d of %zu\n", s.n_masked, s.maps.flux.size());
   for (const auto& n : s.notes) std::printf("note: %s\n", n.c_str());
-  std::printf("slits: width %.4g\" (%.3g spaxels), footprint %s%s\n", o.slit_width_arcsec,
-              o.slit_width_arcsec / g.spaxel_arcsec, twcore::to_string(o.footprint), footprint_note.c_str());
+  std::printf("slits: width %.4g\" (%.3g spaxels)%s, footprint %s%s\n", o.slit_width_arcsec,
+              o.slit_width_arcsec / g.spaxel_arcsec, width_note.c_str(), twcore::to_string(o.footprint),
+              footprint_note.c_str());
 }
 
 void print_result(const twcore::TwResult& r) {
@@ -385,21 +386,23 @@ void run_measure(const MeasureArgs& a) {
         "; give --incl DEG");
   }
   twcore::TwOptions& o = setup.options;
-  std::string footprint_note;
+  std::string width_note, footprint_note;
   try {
     if (setup.slit_width_text) {
       o.slit_width_arcsec =
           twcore::parse_slit_width_arcsec(*setup.slit_width_text, maps.geometry, "--slit-width");
     } else if (!setup.slit_width_from_config) {
       o.slit_width_arcsec = twcore::default_slit_width_arcsec(maps.geometry.spaxel_arcsec);
-      footprint_note = "; default width: the whole number of spaxels nearest 1.2\"";
+      width_note = " (default: the whole number of spaxels nearest 1.2\")";
     }
     if (setup.footprint_auto) {
       // Whole rows only where they tile exactly; exact fractions otherwise.
+      // The PA scan's trial axes leave the rows: exact there too.
       const bool tiles = twcore::aligned_footprint_tiles(maps, o.slit_width_arcsec);
-      o.footprint = tiles ? twcore::SlitFootprint::aligned : twcore::SlitFootprint::exact;
-      footprint_note +=
-          tiles ? " (auto: whole spaxel rows tile)" : " (auto: whole rows do not tile these slits)";
+      o.footprint = tiles && !setup.pa_scan ? twcore::SlitFootprint::aligned : twcore::SlitFootprint::exact;
+      footprint_note += !tiles          ? " (auto: whole rows do not tile these slits)"
+                        : setup.pa_scan ? " (auto: the PA scan turns the slits off the rows)"
+                                        : " (auto: whole spaxel rows tile)";
     }
     o.validate("tw");
   } catch (const twcore::ConfigError& e) {
@@ -423,7 +426,7 @@ void run_measure(const MeasureArgs& a) {
   std::error_code ec;
   std::filesystem::create_directories(dir, ec);
   if (ec) throw twcore::InputError(a.out + ": cannot create the output directory: " + ec.message());
-  print_geometry(a.maps, survey, o, footprint_note);
+  print_geometry(a.maps, survey, o, width_note, footprint_note);
   print_result(result);
   slits.write(dir / "slits.csv");
   if (pa) twcore::write_text_atomically(dir / "pa_scan.csv", pa_text);

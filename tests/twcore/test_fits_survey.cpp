@@ -354,3 +354,29 @@ TEST_CASE("slit widths in arcsec, spaxels or kpc; the default near 1.2\" in whol
   CHECK_THAT(twcore::default_slit_width_arcsec(0.2), WithinRel(1.2, 1e-15));  // MUSE: 6 spaxels
   CHECK(twcore::default_slit_width_arcsec(2.0) == 2.0);                       // at least one spaxel
 }
+
+TEST_CASE("the systemic velocity from point-symmetric pairs, on and off the pixel grid", "[fits][survey][vsys]") {
+  // V = 10 (x - cx) - 7 (y - cy) + 42 is odd about (cx, cy) up to 42, and
+  // bilinear interpolation is exact on a linear field: the estimate is 42 to
+  // round-off for an integer, a half-integer and an arbitrary centre.
+  for (const auto& c : {std::pair{6.0, 5.0}, std::pair{6.5, 4.5}, std::pair{5.3, 4.8}}) {
+    twcore::MapSet m;
+    m.flux = twcore::Image(13, 11, 1.0);
+    m.velocity = twcore::Image(13, 11);
+    m.geometry.centre_x_pix = c.first;
+    m.geometry.centre_y_pix = c.second;
+    for (int iy = 0; iy < 11; ++iy)
+      for (int ix = 0; ix < 13; ++ix) m.velocity(ix, iy) = 10.0 * (ix - c.first) - 7.0 * (iy - c.second) + 42.0;
+    m.mask.assign(m.flux.size(), 1);
+    m.mask[m.flux.index(2, 3)] = 0;  // a masked spaxel and its partner drop out
+    m.velocity(2, 3) = 1.0e4;
+    const auto v = twcore::estimate_systemic_velocity(m);
+    REQUIRE(v);
+    CHECK_THAT(*v, WithinAbs(42.0, 1e-9));
+  }
+  twcore::MapSet none;
+  none.flux = twcore::Image(3, 3, 0.0);  // no positive flux: no pair
+  none.velocity = twcore::Image(3, 3, 5.0);
+  none.geometry.centre_x_pix = none.geometry.centre_y_pix = 1.0;
+  CHECK_FALSE(twcore::estimate_systemic_velocity(none).has_value());
+}

@@ -78,7 +78,7 @@ const std::map<std::string, std::string> option_flags = {{"flux_ext", "--flux-ex
                                                          {"flux_plane", "--flux-plane"},
                                                          {"velocity_plane", "--vel-plane"},
                                                          {"mask_plane", "--vel-plane"},
-                                                         {"binid_plane", "--layout"},
+                                                         {"binid_plane", "the layout's BINID channel"},
                                                          {"errors_are_ivar", "--ivar"},
                                                          {"spaxel_arcsec", "--spaxel"},
                                                          {"distance_mpc", "--distance"},

@@ -152,6 +152,10 @@ TwSetup tw_setup(const MeasureArgs& a) {
   const TwFlags& f = a.tw;
   twcore::TwOptions& o = s.options;
   auto mark = [&](const char* key) { s.from_flag[key] = tw_key_flags.at(key); };
+  auto set = [&](auto& field, const auto& value, const char* key) {
+    field = value;
+    mark(key);
+  };
   if (!f.methods.empty()) {
     o.methods.clear();
     for (const auto& m : f.methods) {
@@ -170,7 +174,7 @@ TwSetup tw_setup(const MeasureArgs& a) {
     s.slit_width_text = f.slit_width;
     mark("slit_width_arcsec");
   }
-  if (f.half_length_kpc) o.half_length_kpc = *f.half_length_kpc, mark("half_length_kpc");
+  if (f.half_length_kpc) set(o.half_length_kpc, *f.half_length_kpc, "half_length_kpc");
   if (!f.offsets_arcsec.empty()) {
     o.slits = twcore::SlitSelection::list;
     o.slit_offsets_arcsec = f.offsets_arcsec;
@@ -184,9 +188,9 @@ TwSetup tw_setup(const MeasureArgs& a) {
       throw twcore::ConfigError("--slits " + *f.slits + ": expected inner or all");
     mark("slits");
   }
-  if (f.n_pairs) o.n_slit_pairs = *f.n_pairs, mark("n_slit_pairs");
-  if (f.bar_half_length_kpc) o.bar_half_length_kpc = *f.bar_half_length_kpc, mark("bar_half_length_kpc");
-  if (f.phi_bar_deg) o.phi_bar_deg = f.phi_bar_deg, mark("phi_bar_deg");
+  if (f.n_pairs) set(o.n_slit_pairs, *f.n_pairs, "n_slit_pairs");
+  if (f.bar_half_length_kpc) set(o.bar_half_length_kpc, *f.bar_half_length_kpc, "bar_half_length_kpc");
+  if (f.phi_bar_deg) set(o.phi_bar_deg, f.phi_bar_deg, "phi_bar_deg");
   if (f.footprint) {
     mark("footprint");
     s.footprint_auto = *f.footprint == "auto";
@@ -200,14 +204,14 @@ TwSetup tw_setup(const MeasureArgs& a) {
       throw twcore::ConfigError("--footprint " + *f.footprint +
                                 ": expected auto, aligned, irregular or exact");
   }
-  if (f.no_xc_vsys_fit) o.xc_vsys.fit = false, mark("xc_vsys.fit");
-  if (f.n_bootstrap) o.uncertainty.n_bootstrap = *f.n_bootstrap, mark("uncertainty.n_bootstrap");
-  if (f.n_monte_carlo) o.uncertainty.n_monte_carlo = *f.n_monte_carlo, mark("uncertainty.n_monte_carlo");
-  if (f.sigma_pa_deg) o.uncertainty.sigma_pa_deg = *f.sigma_pa_deg, mark("uncertainty.sigma_pa_deg");
+  if (f.no_xc_vsys_fit) set(o.xc_vsys.fit, false, "xc_vsys.fit");
+  if (f.n_bootstrap) set(o.uncertainty.n_bootstrap, *f.n_bootstrap, "uncertainty.n_bootstrap");
+  if (f.n_monte_carlo) set(o.uncertainty.n_monte_carlo, *f.n_monte_carlo, "uncertainty.n_monte_carlo");
+  if (f.sigma_pa_deg) set(o.uncertainty.sigma_pa_deg, *f.sigma_pa_deg, "uncertainty.sigma_pa_deg");
   if (f.sigma_centre_arcsec)
-    o.uncertainty.sigma_centre_arcsec = *f.sigma_centre_arcsec, mark("uncertainty.sigma_centre_arcsec");
-  if (f.sigma_incl_deg) o.uncertainty.sigma_incl_deg = *f.sigma_incl_deg, mark("uncertainty.sigma_incl_deg");
-  if (f.seed) o.uncertainty.seed = *f.seed, mark("uncertainty.seed");
+    set(o.uncertainty.sigma_centre_arcsec, *f.sigma_centre_arcsec, "uncertainty.sigma_centre_arcsec");
+  if (f.sigma_incl_deg) set(o.uncertainty.sigma_incl_deg, *f.sigma_incl_deg, "uncertainty.sigma_incl_deg");
+  if (f.seed) set(o.uncertainty.seed, *f.seed, "uncertainty.seed");
   if (f.pa_scan) s.pa_scan = true;
   return s;
 }

@@ -555,9 +555,11 @@ MapSet read_maps(const std::filesystem::path& path, const FitsReadOptions& optio
   const auto crpix1 = wcs.number("CRPIX1");
   const auto crpix2 = wcs.number("CRPIX2");
   if ((!options.centre_x_pix && !crpix1) || (!options.centre_y_pix && !crpix2)) {
-    throw InputError(path.string() + ": no galaxy centre: no CRPIX1/CRPIX2 (HDUs " + wcs.labels() +
-                     ") and no " + opt("centre_x_pix") + "/" + opt("centre_y_pix") +
-                     ": give the 0-based centre pixel");
+    throw InputError(
+        path.string() + ": no galaxy centre: no CRPIX1/CRPIX2 (HDUs " + wcs.labels() + ") and no " +
+        (opt("centre_x_pix") == opt("centre_y_pix") ? opt("centre_x_pix")
+                                                    : opt("centre_x_pix") + "/" + opt("centre_y_pix")) +
+        ": give the 0-based centre pixel");
   }
   // FITS pixels count from 1 (conventions.hpp).
   g.centre_x_pix = options.centre_x_pix ? *options.centre_x_pix : *crpix1 - 1.0;

@@ -287,3 +287,48 @@ TEST_CASE("edge-on and invalid grids are refused with a clear message", "[input]
   // Nearly edge-on still works (the razor-thin projection is defined).
   CHECK_NOTHROW(m.analytic_maps(mock::ViewParams{45.0, 89.0, 90.0, 0.0}, mock::AnalyticGrid{}));
 }
+
+TEST_CASE("i > 90 deg sees the disk from below: the mirror image of 180 - i with dPA reversed", "[analytic]") {
+  // view.hpp: (phi_bar, i, dPA) observes the Y-mirror of (phi_bar, 180 - i,
+  // -dPA) of the z-mirrored disk; the razor-thin model is its own z-mirror.
+  const mock::GalaxyModel m{mock::GalaxyModelParams{}};
+  mock::AnalyticGrid grid;
+  grid.nx = 41;
+  grid.ny = 41;
+  const double dpa = GENERATE(0.0, 3.0);
+  const auto below = m.analytic_maps(mock::ViewParams{30.0, 130.0, 90.0, dpa}, grid);
+  const auto above = m.analytic_maps(mock::ViewParams{30.0, 50.0, 90.0, -dpa}, grid);
+  CAPTURE(dpa);
+  // The analysis sees the observer's inclination; the provenance keeps the view.
+  CHECK(below.geometry.incl_deg.value() == 50.0);
+  CHECK(below.provenance.incl_deg.value() == 130.0);
+  // 1e-12: cos(130 deg) = -cos(50 deg) up to rounding; the sub-pixel
+  // positions mirror exactly about the grid centre.
+  for (int iy = 0; iy < 41; iy += 2)
+    for (int ix = 0; ix < 41; ix += 2) {
+      CHECK_THAT(below.flux(ix, 40 - iy), WithinRel(above.flux(ix, iy), 1.0e-12));
+      CHECK_THAT(below.velocity(ix, 40 - iy), WithinAbs(above.velocity(ix, iy), 1.0e-9));
+    }
+  // Seen from below the disk turns clockwise on the sky, yet the receding
+  // side stays at X > 0, so TW still gives a prograde Omega_p.
+  CHECK(below.velocity(35, 20) > 100.0);
+}
+
+TEST_CASE("TW on a disk seen from below gives Omega_b with the folded inclination", "[analytic][property]") {
+  const mock::GalaxyModel m{mock::GalaxyModelParams{}};
+  mock::AnalyticGrid grid;
+  grid.supersample = 1;  // point-sampled: every slit exact to rounding (first test above)
+  const auto maps = m.analytic_maps(mock::ViewParams{45.0, 135.0, 90.0, 0.0}, grid);
+  const double sin_i = std::sin(twcore::units::deg_to_rad(*maps.geometry.incl_deg));
+  double max_xf = 0.0;
+  for (int iy = 0; iy < maps.ny(); ++iy) max_xf = std::max(max_xf, std::fabs(slit_sums(maps, iy).xf));
+  int n_slits = 0;
+  for (int iy = 0; iy < maps.ny(); ++iy) {
+    const auto s = slit_sums(maps, iy);
+    if (std::fabs(s.xf) < 0.05 * max_xf) continue;
+    ++n_slits;
+    // 1e-12 as for i = 45 deg: the identity is exact on point samples.
+    CHECK_THAT(s.vf / s.xf / sin_i, WithinRel(m.params().omega_bar_kms_kpc, 1.0e-12));
+  }
+  CHECK(n_slits >= 10);
+}

@@ -35,37 +35,7 @@ Run twmock(const std::string& args, const twmock_test::ScratchDir& dir) {
   return r;
 }
 
-// Rows of a CSV file (no quoted commas in the columns we read), keyed by column name.
-std::vector<std::map<std::string, std::string>> read_csv(const std::filesystem::path& p) {
-  std::ifstream in(p);
-  std::string line;
-  std::vector<std::string> head;
-  std::vector<std::map<std::string, std::string>> rows;
-  auto split = [](const std::string& s) {
-    std::vector<std::string> f;
-    std::string cur;
-    bool quoted = false;
-    for (const char c : s) {
-      if (c == '"')
-        quoted = !quoted;
-      else if (c == ',' && !quoted) {
-        f.push_back(cur);
-        cur.clear();
-      } else
-        cur += c;
-    }
-    f.push_back(cur);
-    return f;
-  };
-  if (std::getline(in, line)) head = split(line);
-  while (std::getline(in, line)) {
-    const auto f = split(line);
-    std::map<std::string, std::string> row;
-    for (std::size_t k = 0; k < head.size() && k < f.size(); ++k) row[head[k]] = f[k];
-    rows.push_back(row);
-  }
-  return rows;
-}
+using twmock_test::read_csv;
 
 twcore::MapSet model_maps() {
   mock::GalaxyModelParams p;

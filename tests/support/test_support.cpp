@@ -30,6 +30,38 @@ std::string slurp(const std::filesystem::path& path) {
   return ss.str();
 }
 
+std::vector<std::map<std::string, std::string>> read_csv(const std::filesystem::path& path) {
+  std::ifstream in(path);
+  std::string line;
+  auto split = [](const std::string& s) {
+    std::vector<std::string> f;
+    std::string cur;
+    bool quoted = false;
+    for (const char c : s) {
+      if (c == '"') {
+        quoted = !quoted;
+      } else if (c == ',' && !quoted) {
+        f.push_back(cur);
+        cur.clear();
+      } else {
+        cur += c;
+      }
+    }
+    f.push_back(cur);
+    return f;
+  };
+  std::vector<std::string> head;
+  std::vector<std::map<std::string, std::string>> rows;
+  if (std::getline(in, line)) head = split(line);
+  while (std::getline(in, line)) {
+    const auto f = split(line);
+    std::map<std::string, std::string> row;
+    for (std::size_t k = 0; k < head.size() && k < f.size(); ++k) row[head[k]] = f[k];
+    rows.push_back(row);
+  }
+  return rows;
+}
+
 std::filesystem::path twmock_executable() {
   return std::filesystem::path(TWMOCK_BINARY_DIR) / "pipelines" / "twmock";
 }

@@ -1,7 +1,9 @@
 #pragma once
 // Small helpers shared by the tests: scratch directories and paths.
 #include <filesystem>
+#include <map>
 #include <string>
+#include <vector>
 
 namespace twmock_test {
 
@@ -23,6 +25,10 @@ class ScratchDir {
 std::filesystem::path source_path(const std::string& relative);
 // The whole content of a file (binary), or "" if it cannot be read.
 std::string slurp(const std::filesystem::path& path);
+
+// Rows of a CSV file keyed by column name (quoted cells may hold commas,
+// not line breaks).
+std::vector<std::map<std::string, std::string>> read_csv(const std::filesystem::path& path);
 
 // Path of the built twmock executable.
 std::filesystem::path twmock_executable();

@@ -113,7 +113,7 @@ twcore::MapSet GalaxyModel::analytic_maps(const ViewParams& view, const Analytic
   maps.geometry.centre_x_pix = cx;
   maps.geometry.centre_y_pix = cy;
   maps.geometry.pa_disk_deg = view.pa_disk_deg;
-  maps.geometry.incl_deg = view.incl_deg;
+  maps.geometry.incl_deg = observed_incl_deg(view.incl_deg);  // i > 90: seen from below (view.hpp)
   maps.provenance.phi_bar_deg = view.phi_bar_deg;
   maps.provenance.incl_deg = view.incl_deg;
   maps.provenance.pa_disk_deg = view.pa_disk_deg;

@@ -51,7 +51,7 @@ twcore::MapSet assemble_maps(const SpaxelSums& sums, const FineGrid& grid, const
   m.geometry.centre_x_pix = grid.centre_spaxel();
   m.geometry.centre_y_pix = grid.centre_spaxel();
   m.geometry.pa_disk_deg = view.pa_disk_deg;  // the assumed PA: dPA is the unknown error
-  m.geometry.incl_deg = view.incl_deg;
+  m.geometry.incl_deg = observed_incl_deg(view.incl_deg);  // i > 90: seen from below (view.hpp)
   m.provenance.phi_bar_deg = view.phi_bar_deg;
   m.provenance.incl_deg = view.incl_deg;
   m.provenance.pa_disk_deg = view.pa_disk_deg;

@@ -296,7 +296,9 @@ class PipelineExecutor : public TaskExecutor {
 
     t0 = Clock::now();
     twcore::TwOptions tw = c.tw;
-    tw.phi_bar_deg = c.view.phi_bar_deg;  // known for a mock: sets the projected bar extent
+    // Known for a mock: sets the projected bar extent. A bar is the same bar
+    // after a half turn, so view.phi_bar (any angle) is passed modulo 180.
+    tw.phi_bar_deg = c.view.phi_bar_deg - 180.0 * std::floor(c.view.phi_bar_deg / 180.0);
     try {
       const twcore::TwResult r = twcore::measure_tw(maps, tw);
       fill(result, r, c);

@@ -104,7 +104,7 @@ TEST_CASE("bad configs name the key, the line and what was expected", "[config][
              Contains("c.yaml:2: view.incl") && Contains("expected a number, got 'abc'"));
   CHECK_THAT(error_of(dir, "view:\n  incl: 195\n"), Contains("view.incl = 195: must be in [0, 180]"));
   CHECK_THAT(error_of(dir, "observation:\n  psf:\n    fwhm_arcsec: -1\n"),
-             Contains("c.yaml:3: observation.psf.fwhm_arcsec = -1: must be >= 0"));
+             Contains("c.yaml:3: observation.psf.fwhm_arcsec = -1: must be in [0, 30]"));
   CHECK_THAT(error_of(dir, "view:\n  incl: {from: 0, to: 90, step: 0}\n"),
              Contains("view.incl") && Contains("step = 0"));
   CHECK_THAT(error_of(dir, "view:\n  incl: {from: 90, to: 0, step: 5}\n"), Contains("inverted range"));

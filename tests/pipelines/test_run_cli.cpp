@@ -105,7 +105,7 @@ TEST_CASE("bad configs exit non-zero with their message and write no output dire
       {"view:\n  incl: forty\n", "bad.yaml:2: view.incl: expected a number, got 'forty'"},
       {"view:\n  incl: {from: 0, to: 90, step: 0}\n", "step = 0"},
       {"view:\n  incl: {from: 90, to: 0, step: 15}\n", "inverted range"},
-      {"observation:\n  psf: {fwhm_arcsec: -2}\n", "observation.psf.fwhm_arcsec = -2: must be >= 0"},
+      {"observation:\n  psf: {fwhm_arcsec: -2}\n", "observation.psf.fwhm_arcsec = -2: must be in [0, 30]"},
       {"observation:\n  distance_mpc: 0\n", "observation.distance_mpc = 0: must be > 0"},
   };
   for (const auto& [yaml, message] : cases) {

@@ -38,7 +38,9 @@ void SpiralParams::validate(const std::string& path) const {
 }
 
 void GalaxyModelParams::validate(const std::string& path) const {
-  check_option(n_particles >= 1, path, "n_particles", n_particles, "must be >= 1");
+  // 1e10 particles are 280 GB of positions and velocities: a typo, not a model.
+  check_option(n_particles >= 1 && n_particles <= 10000000000LL, path, "n_particles", n_particles,
+               "must be in [1, 1e10]");
   check_option(finite_positive(disk_mass_msun), path, "disk_mass_msun", disk_mass_msun, "must be > 0");
   check_option(finite_positive(scale_length_kpc), path, "scale_length_kpc", scale_length_kpc, "must be > 0");
   check_option(finite_non_negative(scale_height_kpc), path, "scale_height_kpc", scale_height_kpc,

@@ -2,6 +2,7 @@
 
 #include <algorithm>
 
+#include "mock/fine_grid.hpp"
 #include "pipelines/config_schema.hpp"
 #include "twcore/error.hpp"
 
@@ -70,6 +71,7 @@ CampaignPlan plan_campaign(const CampaignConfig& config) {
     try {
       if (t.config.uses_model()) t.config.model.validate("model");
       t.config.observation.validate("observation");
+      (void)mock::make_fine_grid(t.config.observation);  // the grid's size, before any output exists
       t.config.tw.validate("tw");
       if (t.config.pa_scan.enabled) {
         t.config.pa_scan.range.validate("tw.pa_scan");

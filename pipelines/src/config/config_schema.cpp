@@ -1,7 +1,9 @@
 // The key list of a twmock config (docs/CONFIG.md): one entry per key with
-// its type, unit, bounds and the RunConfig member it sets. Bounds here are
-// the physical ranges (a negative FWHM, i > 90 deg); the libraries' own
-// validate() functions add cross-checks between keys.
+// its type, unit, bounds and the RunConfig member it sets. The bounds of a
+// key that a library option struct holds are that struct's validate() bounds
+// (the authority; tests/pipelines/test_config_keys.cpp probes every key), so
+// a value the loader accepts is never rejected later; validate() adds the
+// cross-checks between keys when the campaign is planned.
 #include "pipelines/config_schema.hpp"
 
 #include <algorithm>
@@ -30,13 +32,17 @@ struct Bounds {
   double hi = inf;
   bool lo_open = false;
   bool hi_open = false;
+  bool nonzero = false;  // 0 excluded (model.spiral.pitch_deg)
 
-  bool contains(double v) const { return (lo_open ? v > lo : v >= lo) && (hi_open ? v < hi : v <= hi); }
+  bool contains(double v) const {
+    return (lo_open ? v > lo : v >= lo) && (hi_open ? v < hi : v <= hi) && !(nonzero && v == 0.0);
+  }
   std::string text() const {
-    if (hi == inf) return std::string(lo_open ? "> " : ">= ") + format_number(lo);
-    if (lo == -inf) return std::string(hi_open ? "< " : "<= ") + format_number(hi);
+    const std::string nz = nonzero ? ", not 0" : "";
+    if (hi == inf) return std::string(lo_open ? "> " : ">= ") + format_number(lo) + nz;
+    if (lo == -inf) return std::string(hi_open ? "< " : "<= ") + format_number(hi) + nz;
     return std::string("in ") + (lo_open ? "(" : "[") + format_number(lo) + ", " + format_number(hi) +
-           (hi_open ? ")" : "]");
+           (hi_open ? ")" : "]") + nz;
   }
 };
 const Bounds any{};
@@ -336,8 +342,8 @@ std::vector<Field> build_schema() {
       "model.scale_length_kpc", [](auto& c) -> auto& { return c.model.scale_length_kpc; }, positive, "kpc",
       "exponential scale length", src);
   s.number(
-      "model.scale_height_kpc", [](auto& c) -> auto& { return c.model.scale_height_kpc; }, positive, "kpc",
-      "sech^2 scale height z0", src);
+      "model.scale_height_kpc", [](auto& c) -> auto& { return c.model.scale_height_kpc; }, non_negative,
+      "kpc", "sech^2 scale height z0; 0 = razor-thin", src);
   s.number(
       "model.r_max_kpc", [](auto& c) -> auto& { return c.model.r_max_kpc; }, positive, "kpc",
       "disk truncation radius", src);
@@ -359,6 +365,9 @@ std::vector<Field> build_schema() {
   s.number(
       "model.dispersion_kms", [](auto& c) -> auto& { return c.model.dispersion_kms; }, non_negative, "km/s",
       "isotropic velocity dispersion", src);
+  s.number(
+      "model.bar_streaming", [](auto& c) -> auto& { return c.model.bar_streaming; }, any, "",
+      "radial streaming eps along the bar; 0 = circular streamlines (docs/MODEL.md)", src);
   s.boolean(
       "model.spiral.enabled", [](auto& c) -> auto& { return c.model.spiral.enabled; },
       "add the spiral population", src);
@@ -373,7 +382,7 @@ std::vector<Field> build_schema() {
       Bounds{0.0, 1.0, false, true}, "", "peak relative density contrast of the arms", src);
   s.number(
       "model.spiral.pitch_deg", [](auto& c) -> auto& { return c.model.spiral.pitch_deg; },
-      Bounds{0.0, 90.0, true, true}, "deg", "pitch angle", src);
+      Bounds{-90.0, 90.0, true, true, true}, "deg", "pitch angle; > 0 trailing, < 0 leading", src);
   s.number(
       "model.spiral.r0_kpc", [](auto& c) -> auto& { return c.model.spiral.r0_kpc; }, positive, "kpc",
       "reference radius of the arm phase", src);
@@ -383,6 +392,9 @@ std::vector<Field> build_schema() {
   s.number(
       "model.spiral.r_outer_kpc", [](auto& c) -> auto& { return c.model.spiral.r_outer_kpc; }, positive,
       "kpc", "outer radius of the arms", src);
+  s.number(
+      "model.spiral.streaming", [](auto& c) -> auto& { return c.model.spiral.streaming; }, any, "",
+      "radial streaming eps along the arms, as model.bar_streaming", src);
 
   // view:
   s.number(
@@ -419,10 +431,10 @@ std::vector<Field> build_schema() {
       "PSF shape", psf);
   s.number(
       "observation.psf.fwhm_arcsec", [](auto& c) -> auto& { return c.observation.psf.fwhm_arcsec; },
-      non_negative, "arcsec", "seeing FWHM; 0 = no convolution", psf);
+      Bounds{0.0, 30.0}, "arcsec", "seeing FWHM; 0 = no convolution", psf);
   s.number(
       "observation.psf.beta", [](auto& c) -> auto& { return c.observation.psf.beta; },
-      Bounds{1.0, inf, true, false}, "", "Moffat index", psf);
+      Bounds{2.0, 1000.0}, "", "Moffat index", psf);
   s.boolean(
       "observation.noise.enabled", [](auto& c) -> auto& { return c.observation.noise.enabled; },
       "add sky and photon noise", ana);
@@ -525,7 +537,7 @@ std::vector<Field> build_schema() {
         if (n.size() == 0) throw ConfigError(w + ": expected inner, all or a non-empty list of offsets");
         std::vector<double> offsets;
         for (std::size_t k = 0; k < n.size(); ++k)
-          offsets.push_back(parse_number(n[k], w + "[" + std::to_string(k) + "]"));
+          offsets.push_back(checked_number(n[k], w + "[" + std::to_string(k) + "]", Bounds{-inf, inf, false, false, true}));
         c.tw.slits = twcore::SlitSelection::list;
         c.tw.slit_offsets_arcsec = offsets;
         return;
@@ -546,7 +558,7 @@ std::vector<Field> build_schema() {
     s.add(f);
   }
   s.integer<int>(
-      "tw.n_slit_pairs", [](auto& c) -> auto& { return c.tw.n_slit_pairs; }, Bounds{0.0, 1.0e6},
+      "tw.n_slit_pairs", [](auto& c) -> auto& { return c.tw.n_slit_pairs; }, Bounds{0.0, 1.0e4},
       "slit pairs; 0 = as many as fit in the field of view", ana);
   s.number(
       "tw.bar_half_length_kpc", [](auto& c) -> auto& { return c.tw.bar_half_length_kpc; }, non_negative,
@@ -580,7 +592,7 @@ std::vector<Field> build_schema() {
       "km/s", "search range of the systemic velocity Vsys"));
   s.number(
       "tw.convergence.tolerance", [](auto& c) -> auto& { return c.tw.convergence.tolerance; },
-      Bounds{0.0, 1.0, true, false}, "", "relative band about the value at the longest slit", ana);
+      Bounds{0.0, 1.0, true, true}, "", "relative band about the value at the longest slit", ana);
   s.integer<int>(
       "tw.convergence.n_lengths", [](auto& c) -> auto& { return c.tw.convergence.n_lengths; },
       Bounds{2.0, 1.0e5}, "half-lengths sampled for the convergence profile", ana);

@@ -44,10 +44,11 @@ void TwOptions::validate(const std::string& path) const {
   check_option(convergence.n_lengths >= 2 && convergence.n_lengths <= 100000, path, "convergence.n_lengths",
                std::to_string(convergence.n_lengths), "must be in [2, 100000]");
   const auto& u = uncertainty;
-  check_option(u.n_bootstrap >= 0, path, "uncertainty.n_bootstrap", std::to_string(u.n_bootstrap),
-               "must be >= 0");
-  check_option(u.n_monte_carlo >= 0, path, "uncertainty.n_monte_carlo", std::to_string(u.n_monte_carlo),
-               "must be >= 0");
+  // 1e6 resamples: far beyond any useful error bar, and a bound on the run time.
+  check_option(u.n_bootstrap >= 0 && u.n_bootstrap <= 1000000, path, "uncertainty.n_bootstrap",
+               std::to_string(u.n_bootstrap), "must be in [0, 1000000]");
+  check_option(u.n_monte_carlo >= 0 && u.n_monte_carlo <= 1000000, path, "uncertainty.n_monte_carlo",
+               std::to_string(u.n_monte_carlo), "must be in [0, 1000000]");
   check_option(std::isfinite(u.sigma_pa_deg) && u.sigma_pa_deg >= 0.0, path, "uncertainty.sigma_pa_deg",
                u.sigma_pa_deg, "must be >= 0");
   check_option(std::isfinite(u.sigma_centre_arcsec) && u.sigma_centre_arcsec >= 0.0, path,

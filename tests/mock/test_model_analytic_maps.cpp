@@ -288,7 +288,8 @@ TEST_CASE("edge-on and invalid grids are refused with a clear message", "[input]
   CHECK_NOTHROW(m.analytic_maps(mock::ViewParams{45.0, 89.0, 90.0, 0.0}, mock::AnalyticGrid{}));
 }
 
-TEST_CASE("i > 90 deg sees the disk from below: the mirror image of 180 - i with dPA reversed", "[analytic]") {
+TEST_CASE("i > 90 deg sees the disk from below: the mirror image of 180 - i with dPA reversed",
+          "[analytic]") {
   // view.hpp: (phi_bar, i, dPA) observes the Y-mirror of (phi_bar, 180 - i,
   // -dPA) of the z-mirrored disk; the razor-thin model is its own z-mirror.
   const mock::GalaxyModel m{mock::GalaxyModelParams{}};

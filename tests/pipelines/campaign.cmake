@@ -1,4 +1,4 @@
 twmock_test(test_pipelines_campaign
   SOURCES ${CMAKE_CURRENT_LIST_DIR}/test_campaign.cpp ${CMAKE_CURRENT_LIST_DIR}/test_pa_scan.cpp
-  ${CMAKE_CURRENT_LIST_DIR}/test_progress.cpp
+  ${CMAKE_CURRENT_LIST_DIR}/test_progress.cpp ${CMAKE_CURRENT_LIST_DIR}/test_campaign_noise.cpp
   LIBS pipelines_campaign)

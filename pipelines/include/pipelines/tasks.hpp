@@ -53,6 +53,13 @@ std::uint64_t mix64(std::uint64_t x);
 // order runs it.
 std::uint64_t task_seed(std::uint64_t base_seed, const std::vector<std::string>& parameters);
 
+// True if a swept key enters the noise seed: the keys that make the observed
+// map (snapshot or model, view, projection, seeing) and observation.noise.*.
+// The analysis keys (binning, recasting, slits, TW) do not, so the tasks of
+// one view at S/N 0, 200, 400 or with and without recasting observe one noise
+// realisation and their differences are paired.
+bool shapes_noise(const std::string& path);
+
 // Keys that decide a task's fine-grid projection, as one string.
 std::string projection_key(const RunConfig& config);
 

@@ -30,6 +30,13 @@ std::uint64_t task_seed(std::uint64_t base_seed, const std::vector<std::string>&
   return mix64(h) >> 1;
 }
 
+bool shapes_noise(const std::string& path) {
+  const Field* f = find_field(path);
+  if (!f) return true;
+  return f->stage == Stage::source || f->stage == Stage::view || f->stage == Stage::projection ||
+         f->stage == Stage::psf || path.rfind("observation.noise.", 0) == 0;
+}
+
 std::string projection_key(const RunConfig& config) {
   std::string key;
   for (const auto& f : config_schema()) {
@@ -53,14 +60,15 @@ CampaignPlan plan_campaign(const CampaignConfig& config) {
     t.id = id;
     t.point = point;
     t.config = config.base;
-    std::vector<std::string> params;
+    std::vector<std::string> params, noise_params;
     std::string label;
     for (std::size_t a = 0; a < n_axes; ++a) {
       config.apply_axis_value(t.config, a, point[a]);
       params.push_back(config.axes[a].path + "=" + config.axes[a].labels[point[a]]);
+      if (shapes_noise(config.axes[a].path)) noise_params.push_back(params.back());
       label += (label.empty() ? "" : ", ") + params.back();
     }
-    t.config.observation.noise.seed = task_seed(config.base.observation.noise.seed, params);
+    t.config.observation.noise.seed = task_seed(config.base.observation.noise.seed, noise_params);
     t.config.tw.uncertainty.seed = task_seed(config.base.tw.uncertainty.seed, params);
     if (t.config.uses_model()) {
       t.omega_true = t.config.model.omega_bar_kms_kpc;

@@ -433,14 +433,15 @@ std::vector<Field> build_schema() {
       "observation.psf.fwhm_arcsec", [](auto& c) -> auto& { return c.observation.psf.fwhm_arcsec; },
       Bounds{0.0, 30.0}, "arcsec", "seeing FWHM; 0 = no convolution", psf);
   s.number(
-      "observation.psf.beta", [](auto& c) -> auto& { return c.observation.psf.beta; },
-      Bounds{2.0, 1000.0}, "", "Moffat index", psf);
+      "observation.psf.beta", [](auto& c) -> auto& { return c.observation.psf.beta; }, Bounds{2.0, 1000.0},
+      "", "Moffat index", psf);
   s.boolean(
       "observation.noise.enabled", [](auto& c) -> auto& { return c.observation.noise.enabled; },
       "add sky and photon noise", ana);
   s.integer<unsigned long long>(
       "observation.noise.seed", [](auto& c) -> auto& { return c.observation.noise.seed; },
-      Bounds{0.0, 9.0e18}, "base seed; each task's seed is a hash of it and the task's parameters", ana);
+      Bounds{0.0, 9.0e18}, "base seed; each task's seed is a hash of it and the task's map-making parameters",
+      ana);
   s.number(
       "observation.noise.mass_to_light", [](auto& c) -> auto& { return c.observation.noise.mass_to_light; },
       positive, "Msun/Lsun", "r-band mass-to-light ratio", ana);
@@ -537,7 +538,8 @@ std::vector<Field> build_schema() {
         if (n.size() == 0) throw ConfigError(w + ": expected inner, all or a non-empty list of offsets");
         std::vector<double> offsets;
         for (std::size_t k = 0; k < n.size(); ++k)
-          offsets.push_back(checked_number(n[k], w + "[" + std::to_string(k) + "]", Bounds{-inf, inf, false, false, true}));
+          offsets.push_back(
+              checked_number(n[k], w + "[" + std::to_string(k) + "]", Bounds{-inf, inf, false, false, true}));
         c.tw.slits = twcore::SlitSelection::list;
         c.tw.slit_offsets_arcsec = offsets;
         return;

@@ -4,6 +4,7 @@
 # With a snapshot, give snapshot.omega_true (--set snapshot.omega_true=...) for rel_error.
 view: {phi_bar: 45, incl: 45}
 observation:
+  fov_kpc: 20  # the paper's 20 x 20 kpc field (Sect. 4.3): 105 x 105 spaxels of 0.194 kpc
   psf: {fwhm_arcsec: 2.0}
 tw:
   methods: [tw_average, tw_fit]

@@ -8,6 +8,7 @@ view:
   incl: {from: 15, to: 165, step: 15}
   dpa: {from: -10, to: 10, step: 1}
 observation:
+  fov_kpc: 20  # the paper's 20 x 20 kpc field (Sect. 4.3): 105 x 105 spaxels of 0.194 kpc
   psf: {fwhm_arcsec: 2.0}
 tw:
   methods: [tw_average, tw_fit]

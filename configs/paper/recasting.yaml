@@ -7,6 +7,7 @@ view:
   incl: 45
   pa_disk: {from: 0, to: 90, step: 5}
 observation:
+  fov_kpc: 20  # the paper's 20 x 20 kpc field (Sect. 4.3): 105 x 105 spaxels of 0.194 kpc
   psf: {fwhm_arcsec: 2.0}
   recast: [false, true]
 tw:

@@ -6,6 +6,7 @@ view:
   phi_bar: {from: 15, to: 165, step: 15}
   incl: {from: 15, to: 75, step: 15}
 observation:
+  fov_kpc: 20  # the paper's 20 x 20 kpc field (Sect. 4.3): 105 x 105 spaxels of 0.194 kpc
   psf: {fwhm_arcsec: 2.0}
 tw:
   methods: [tw_average, tw_fit]

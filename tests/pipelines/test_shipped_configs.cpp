@@ -4,11 +4,13 @@
 #include <catch2/catch.hpp>
 #include <filesystem>
 
+#include "mock/galaxy_model.hpp"
 #include "pipelines/campaign.hpp"
 #include "pipelines/config_loader.hpp"
 #include "pipelines/executor.hpp"
 #include "pipelines/tasks.hpp"
 #include "test_support.hpp"
+#include "twcore/tw_method.hpp"
 
 namespace {
 
@@ -85,4 +87,33 @@ TEST_CASE("the orientation grid has the paper's 703 views", "[config]") {
   const auto c =
       pipelines::load_campaign_config(twmock_test::source_path("configs/paper/orientation_grid.yaml"), {});
   CHECK(c.task_count() == 37 * 19);
+}
+
+TEST_CASE("slit_selection.yaml's galaxy has the spiral that biases the outer slits (Sect. 4.2)", "[config]") {
+  // Analytic (noise-free) maps of the config's own model at phi_bar 45, i 45:
+  // inner slits give Omega_b, and adding the outer slits pulls the mean
+  // toward Omega_s = 20.7 (paper Fig. 8: all slits > 5% low).
+  const auto c =
+      pipelines::load_campaign_config(twmock_test::source_path("configs/paper/slit_selection.yaml"), {});
+  REQUIRE(c.base.model.spiral.enabled);
+  const mock::GalaxyModel model(c.base.model);
+  mock::AnalyticGrid grid;
+  grid.nx = grid.ny = 105;  // the config's 20 kpc field
+  const twcore::MapSet maps = model.analytic_maps(mock::ViewParams{45.0, 45.0, 90.0, 0.0}, grid);
+  auto omega = [&](twcore::SlitSelection which) {
+    twcore::TwOptions tw = c.base.tw;
+    tw.slits = which;
+    tw.methods = {twcore::TwMethod::tw_average};
+    tw.phi_bar_deg = 45.0;
+    return twcore::measure_tw(maps, tw).method("tw_average")->omega_p.value();
+  };
+  const double inner = omega(twcore::SlitSelection::inner);
+  const double all = omega(twcore::SlitSelection::all);
+  CAPTURE(inner, all);
+  const double omega_b = c.base.model.omega_bar_kms_kpc;
+  // The arms (5-12 kpc) also reach the ends of the inner slits, so even the
+  // inner mean is a TW-weighted mix (docs/MODEL.md, Eq. 4): measured -0.4%;
+  // 5% is the paper's own inner-slit bias. All slits: measured -31%.
+  CHECK_THAT(inner, Catch::Matchers::WithinRel(omega_b, 0.05));
+  CHECK(all < 0.95 * omega_b);
 }

@@ -60,11 +60,12 @@ double continuity_residual(const mock::GalaxyModel& m, int population, double x,
 }
 
 // Worst relative residual over a polar grid of points through the bar, the
-// arms and the outer disk (radii kept 0.01 kpc away from the kinks of the
-// amplitude tapers and the truncation, where the second derivative jumps).
+// arms and the outer disk (radii 0.25 + 0.37 k kept 0.02 kpc or more away
+// from the kinks of the amplitude tapers at 4, 4.6, 5, 8 and 12 kpc, and
+// from the truncation, where the second derivative jumps).
 double worst_residual(const mock::GalaxyModel& m, int population, double omega_shift = 0.0) {
   double worst = 0.0;
-  for (double r = 0.23; r < 19.0; r += 0.37) {
+  for (double r = 0.25; r < 19.0; r += 0.37) {
     for (int k = 0; k < 17; ++k) {
       const double t = 2.0 * pi * (k + 0.31) / 17.0;
       worst =
@@ -121,6 +122,33 @@ TEST_CASE("with radial streaming the continuity equation still holds", "[analyti
   const mock::GalaxyModel circular{spiral_params()};
   circular.mean_velocity(r * std::cos(t), r * std::sin(t), vx, vy, 0);
   CHECK_THAT(vx * std::cos(t) + vy * std::sin(t), Catch::Matchers::WithinAbs(0.0, 1.0e-12));
+}
+
+TEST_CASE("the outer m = 2 co-rotates with the bar: continuity at Omega_b, with and without streaming",
+          "[analytic][property]") {
+  for (const double eps : {0.0, 1.0}) {
+    mock::GalaxyModelParams p = spiral_params();
+    p.outer_m2.amplitude = 0.35;  // configs/paper/convergence.yaml
+    p.bar_streaming = eps;
+    const mock::GalaxyModel m{p};
+    CAPTURE(eps);
+    // Same 1e-6 bound as above: finite-difference error only.
+    CHECK(worst_residual(m, 0) < 1.0e-6);
+    CHECK(worst_residual(m, -1) < 1.0e-6);
+    CHECK(worst_residual(m, 0, 5.0) > 1.0e-3);
+  }
+  // The m = 2 now reaches 8 kpc, aligned with the bar: at 6 kpc the density
+  // along the bar axis over that across it is (1 + A)/(1 - A), A = 0.35
+  // sin^2(pi (6 - 4)/4) = 0.35, and beyond 8 kpc the disk is axisymmetric.
+  mock::GalaxyModelParams p;
+  p.outer_m2.amplitude = 0.35;
+  const mock::GalaxyModel m{p};
+  CHECK_THAT(m.surface_density(6.0, 0.0) / m.surface_density(0.0, 6.0), WithinRel(1.35 / 0.65, 1e-12));
+  CHECK_THAT(m.surface_density(8.5, 0.0) / m.surface_density(0.0, 8.5), WithinRel(1.0, 1e-12));
+  // Mass is unchanged: the m = 2 term integrates to zero over theta.
+  const mock::GalaxyModel plain{mock::GalaxyModelParams{}};
+  CHECK_THAT(m.surface_density(6.0, 0.0) + m.surface_density(0.0, 6.0),
+             WithinRel(plain.surface_density(6.0, 0.0) + plain.surface_density(0.0, 6.0), 1e-12));
 }
 
 TEST_CASE("surface density integrates to the disk mass, split by population", "[analytic]") {
@@ -235,6 +263,22 @@ TEST_CASE("invalid parameters are rejected with the key, the value and the rule"
         p.r_max_kpc = 10.0;
       },
       "model.spiral.r_outer_kpc = 12: must be <= model.r_max_kpc = 10");
+  expect_error([](auto& p) { p.outer_m2.amplitude = 0.5; },
+               "model.outer_m2.amplitude = 0.5: must be < 1 - bar_amplitude = 0.4 where it overlaps the bar");
+  expect_error([](auto& p) { p.outer_m2.r_outer_kpc = 3.0; },
+               "model.outer_m2.r_outer_kpc = 3: must be > r_inner_kpc = 4");
+  expect_error(
+      [](auto& p) {
+        p.outer_m2.amplitude = 0.3;
+        p.bar_streaming = 1.0;
+        p.r_max_kpc = 7.0;
+      },
+      "model.outer_m2.r_outer_kpc = 8: must be <= model.r_max_kpc = 7 when bar_streaming != 0");
+  // Beyond the bar the outer m = 2 alone bounds A(R).
+  mock::GalaxyModelParams outer;
+  outer.outer_m2.amplitude = 0.9;
+  outer.outer_m2.r_inner_kpc = 4.6;
+  CHECK_NOTHROW(mock::GalaxyModel{outer});
   // A scale height of 0 (razor-thin) is allowed.
   mock::GalaxyModelParams thin;
   thin.scale_height_kpc = 0.0;

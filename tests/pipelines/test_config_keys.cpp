@@ -42,6 +42,9 @@ TEST_CASE("every number the loader accepts passes the libraries' validate() when
   const std::vector<std::pair<std::string, std::string>> cross = {
       {"model.spiral.r_inner_kpc", "r_outer_kpc"},        // r_outer > r_inner
       {"model.spiral.r_outer_kpc", "r_inner_kpc"},        //
+      {"model.outer_m2.amplitude", "1 - bar_amplitude"},  // bar + outer m = 2 < 1 where they overlap
+      {"model.outer_m2.r_inner_kpc", "r_outer_kpc"},      // r_outer > r_inner
+      {"model.outer_m2.r_outer_kpc", "r_inner_kpc"},      //
       {"observation.fov_kpc", "fine grid"},               // the grid must fit in memory
       {"observation.spaxel_arcsec", "fine grid"},         //   (16384 fine pixels per side)
       {"observation.distance_mpc", "fine grid"},          //

@@ -21,6 +21,19 @@ struct SpiralParams {
   void validate(const std::string& path) const;  // path: "model.spiral"
 };
 
+// Optional co-rotating m = 2 response beyond the bar (Zou et al., Sect. 4.1:
+// in their N-body disk a feature turning at the bar's pattern speed extends
+// to ~8 kpc, so the TW integrals converge there). It adds
+// amplitude sin^2(pi (R - r_inner) / (r_outer - r_inner)) to the bar
+// population's A(R) on (r_inner, r_outer), aligned with the bar, so the bar
+// population's pattern, and continuity at Omega_b, are unchanged in kind.
+struct OuterM2Params {
+  double amplitude = 0.0;    // peak of the added A(R); 0 = off
+  double r_inner_kpc = 4.0;  // from inside the bar end (4.6 kpc), so A(R) has no gap there,
+  double r_outer_kpc = 8.0;  // to the paper's ~8 kpc
+  void validate(const std::string& path) const;  // path: "model.outer_m2"
+};
+
 struct GalaxyModelParams {
   long long n_particles = 1000000;
   unsigned long long seed = 1;
@@ -43,6 +56,7 @@ struct GalaxyModelParams {
   double r_turn_kpc = 2.5;
   double dispersion_kms = 20.0;  // isotropic random velocity dispersion on top of the mean field
   SpiralParams spiral;
+  OuterM2Params outer_m2;
   void validate(const std::string& path) const;  // path: "model"
 };
 

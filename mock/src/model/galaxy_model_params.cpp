@@ -37,6 +37,13 @@ void SpiralParams::validate(const std::string& path) const {
   check_option(std::isfinite(streaming), path, "streaming", streaming, "must be finite");
 }
 
+void OuterM2Params::validate(const std::string& path) const {
+  check_option(unit_interval_open_top(amplitude), path, "amplitude", amplitude, "must be in [0, 1)");
+  check_option(finite_non_negative(r_inner_kpc), path, "r_inner_kpc", r_inner_kpc, "must be >= 0");
+  check_option(std::isfinite(r_outer_kpc) && r_outer_kpc > r_inner_kpc, path, "r_outer_kpc", r_outer_kpc,
+               ("must be > r_inner_kpc = " + format_option_value(r_inner_kpc)));
+}
+
 void GalaxyModelParams::validate(const std::string& path) const {
   // 1e10 particles are 280 GB of positions and velocities: a typo, not a model.
   check_option(n_particles >= 1 && n_particles <= 10000000000LL, path, "n_particles", n_particles,
@@ -58,11 +65,24 @@ void GalaxyModelParams::validate(const std::string& path) const {
   check_option(finite_non_negative(dispersion_kms), path, "dispersion_kms", dispersion_kms, "must be >= 0");
   check_option(std::isfinite(bar_streaming), path, "bar_streaming", bar_streaming, "must be finite");
   spiral.validate(path + ".spiral");
+  outer_m2.validate(path + ".outer_m2");
+  // Where the bar and the outer m = 2 overlap their A(R) add up, and
+  // 1 + A cos 2 theta > 0 needs A < 1 (a sufficient bound on the sum).
+  if (outer_m2.r_inner_kpc < bar_half_length_kpc)
+    check_option(bar_amplitude + outer_m2.amplitude < 1.0, path + ".outer_m2", "amplitude",
+                 outer_m2.amplitude,
+                 ("must be < 1 - bar_amplitude = " + format_option_value(1.0 - bar_amplitude) +
+                  " where it overlaps the bar (r_inner_kpc < bar_half_length_kpc), so that the surface "
+                  "density stays positive"));
   // Streaming carries mass radially; the m = 2 stream function must vanish
   // before the truncation edge, or continuity breaks there.
   if (bar_streaming != 0.0) {
     check_option(bar_half_length_kpc <= r_max_kpc, path, "bar_half_length_kpc", bar_half_length_kpc,
                  ("must be <= r_max_kpc = " + format_option_value(r_max_kpc) + " when bar_streaming != 0"));
+    if (outer_m2.amplitude > 0.0)
+      check_option(
+          outer_m2.r_outer_kpc <= r_max_kpc, path + ".outer_m2", "r_outer_kpc", outer_m2.r_outer_kpc,
+          ("must be <= model.r_max_kpc = " + format_option_value(r_max_kpc) + " when bar_streaming != 0"));
   }
   if (spiral.enabled) {
     check_option(n_particles >= 2, path, "n_particles", n_particles,

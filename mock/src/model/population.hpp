@@ -49,6 +49,9 @@ class Population {
       streaming_ = p.bar_streaming;
       r_in_ = 0.0;
       r_out_ = p.bar_half_length_kpc;
+      amp2_ = p.outer_m2.amplitude;
+      r2_in_ = p.outer_m2.r_inner_kpc;
+      r2_out_ = p.outer_m2.r_outer_kpc;
     } else {
       omega_p_ = p.spiral.omega_kms_kpc;
       amp_ = p.spiral.amplitude;
@@ -59,6 +62,7 @@ class Population {
       inv_tan_pitch_ = 1.0 / std::tan(twcore::units::deg_to_rad(p.spiral.pitch_deg));
     }
     k_taper_ = twcore::units::pi / (r_out_ - r_in_);
+    k2_taper_ = twcore::units::pi / (r2_out_ - r2_in_);
   }
 
   Kind kind() const { return kind_; }
@@ -70,11 +74,14 @@ class Population {
   // Circular angular velocity of the rotation curve (km/s/kpc); finite at R = 0.
   double omega_c(double r) const { return v_flat_ / std::sqrt(r * r + r_turn2_); }
   // A(R): a sin^2 bump vanishing (with its slope) at r_in and r_out, so the
-  // m = 2 term is smooth everywhere (~R^2 near the centre for the bar).
+  // m = 2 term is smooth everywhere (~R^2 near the centre for the bar); for
+  // the bar, plus the optional outer m = 2 bump (model.outer_m2).
   double amplitude(double r) const {
-    if (r <= r_in_ || r >= r_out_) return 0.0;
-    const double s = std::sin(k_taper_ * (r - r_in_));
-    return amp_ * s * s;
+    return bump(r, amp_, r_in_, r_out_, k_taper_) + bump(r, amp2_, r2_in_, r2_out_, k2_taper_);
+  }
+  // dA/dR (the streaming term needs it).
+  double amplitude_slope(double r) const {
+    return bump_slope(r, amp_, r_in_, r_out_, k_taper_) + bump_slope(r, amp2_, r2_in_, r2_out_, k2_taper_);
   }
   // phi(R): the azimuth of the density maximum. Bar: along +x. Spiral: a
   // logarithmic spiral, phi = -ln(R/R0) / tan p (trailing for p > 0 and
@@ -106,8 +113,7 @@ class Population {
     v_r = 0.0;
     if (streaming_ != 0.0) {
       // q = eps A R^2 dw / 2 and its derivative; Sigma0'/Sigma0 = -1/h.
-      const double sk = std::sin(2.0 * k_taper_ * (r - r_in_));
-      const double da = amp_ * k_taper_ * sk;  // d/dR of amp sin^2(k (R - r_in))
+      const double da = amplitude_slope(r);
       const double domega_c = -omega_c(r) * r / (r * r + r_turn2_);
       const double q = 0.5 * streaming_ * a * r * r * dw;
       const double dq = 0.5 * streaming_ * (da * r * r * dw + 2.0 * a * r * dw + a * r * r * domega_c);
@@ -132,6 +138,16 @@ class Population {
   }
 
  private:
+  static double bump(double r, double amp, double r_in, double r_out, double k) {
+    if (amp == 0.0 || r <= r_in || r >= r_out) return 0.0;
+    const double s = std::sin(k * (r - r_in));
+    return amp * s * s;
+  }
+  static double bump_slope(double r, double amp, double r_in, double r_out, double k) {
+    if (amp == 0.0 || r <= r_in || r >= r_out) return 0.0;
+    return amp * k * std::sin(2.0 * k * (r - r_in));  // d/dR of amp sin^2(k (R - r_in))
+  }
+
   Kind kind_;
   double mass_ = 0.0;
   double sigma_c_ = 0.0;
@@ -145,6 +161,10 @@ class Population {
   double r_in_ = 0.0;
   double r_out_ = 1.0;
   double k_taper_ = 1.0;
+  double amp2_ = 0.0;  // outer m = 2 of the bar population (model.outer_m2)
+  double r2_in_ = 0.0;
+  double r2_out_ = 1.0;
+  double k2_taper_ = 1.0;
   double r0_ = 1.0;
   double inv_tan_pitch_ = 0.0;
 };

@@ -395,6 +395,15 @@ std::vector<Field> build_schema() {
   s.number(
       "model.spiral.streaming", [](auto& c) -> auto& { return c.model.spiral.streaming; }, any, "",
       "radial streaming eps along the arms, as model.bar_streaming", src);
+  s.number(
+      "model.outer_m2.amplitude", [](auto& c) -> auto& { return c.model.outer_m2.amplitude; },
+      Bounds{0.0, 1.0, false, true}, "", "peak A(R) of a co-rotating m = 2 beyond the bar; 0 = off", src);
+  s.number(
+      "model.outer_m2.r_inner_kpc", [](auto& c) -> auto& { return c.model.outer_m2.r_inner_kpc; },
+      non_negative, "kpc", "inner end of the outer m = 2", src);
+  s.number(
+      "model.outer_m2.r_outer_kpc", [](auto& c) -> auto& { return c.model.outer_m2.r_outer_kpc; }, positive,
+      "kpc", "outer end of the outer m = 2", src);
 
   // view:
   s.number(

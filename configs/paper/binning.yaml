@@ -10,7 +10,10 @@ observation:
   psf: {fwhm_arcsec: 2.0}
   noise: {enabled: true}
   # 0 = no binning; the paper's maps: 50 (516 bins), 100 (142), 150 (64), 200 (36).
-  binning: {target_sn: [0, 10, 25, 50, 100, 150, 200]}
+  # S/N of Poisson counts in ADU: the scale of the paper's bin counts (twmock
+  # gives 501, 118, 50, 27 at phi 45, i 45; in electrons ~3.5x as many bins,
+  # docs/BINNING.md "S/N scale"). Bins average flux and velocity, as the paper's.
+  binning: {target_sn: [0, 10, 25, 50, 100, 150, 200], counts: adu, average: both}
 tw:
   methods: [tw_average, tw_fit]
   slit_width_arcsec: 1.2

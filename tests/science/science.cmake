@@ -10,5 +10,6 @@ twmock_test(test_science
     ${CMAKE_CURRENT_LIST_DIR}/test_paper_spiral.cpp
     ${CMAKE_CURRENT_LIST_DIR}/test_paper_mk.cpp
     ${CMAKE_CURRENT_LIST_DIR}/test_paper_maps.cpp
+    ${CMAKE_CURRENT_LIST_DIR}/test_paper_binning.cpp
     ${CMAKE_CURRENT_LIST_DIR}/test_paper_units.cpp
   LIBS mock_observe mock_model mock_maps mock_snapshot twcore_tw pipelines_config)

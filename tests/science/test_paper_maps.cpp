@@ -1,62 +1,12 @@
-// Paper Sects. 4.3 (spatial binning) and 4.4 (grid recasting) on noisy and
-// rotated mocks of the built-in galaxy.
+// Paper Sect. 4.4 (grid recasting) on rotated mocks of the built-in galaxy
+// (Sect. 4.3, binning, is in test_paper_binning.cpp).
 #include <catch2/catch.hpp>
 #include <cmath>
 
-#include "mock/photometry.hpp"
 #include "mock/recast.hpp"
-#include "mock/voronoi.hpp"
 #include "science_support.hpp"
 
 using namespace science;
-
-TEST_CASE("binning: mild Voronoi binning leaves Omega_p unchanged, severe binning moves it",
-          "[.][science][binning]") {
-  for (const auto& [phi, incl] : std::vector<std::pair<double, double>>{{45.0, 45.0}, {135.0, 60.0}}) {
-    for (const double target : {50.0, 100.0, 200.0, 400.0, 600.0}) {
-      for (const std::string method : {"tw_average", "tw_fit"}) {
-        std::vector<double> change;
-        int bins = 0;
-        for (const auto seed : noise_seeds()) {
-          SampleKey k;
-          k.seed = seed;
-          mock::ObservationOptions o = paper_observation();
-          o.noise.enabled = true;
-          o.noise.seed = 1000 + seed;
-          twcore::MapSet maps = view_maps(particles(k), view(phi, incl), o);
-          mock::apply_photometry(maps, o.noise);
-          const auto w0 = omega(twcore::measure_tw_core(maps, paper_tw(phi)), method);
-          o.binning.target_sn = target;
-          bins = mock::voronoi_bin_maps(maps, o.binning, o.noise).n_bins();
-          const auto w1 = omega(twcore::measure_tw_core(maps, paper_tw(phi)), method);
-          REQUIRE(w0);
-          REQUIRE(w1);
-          change.push_back((*w1 - *w0) / *w0);
-        }
-        const double m = mean(change), se = stddev(change) / std::sqrt(static_cast<double>(change.size()));
-        report(
-            "binning %s phi %.0f i %.0f target S/N %.0f (%d bins): mean relative change %+.4f, standard "
-            "error "
-            "%.4f",
-            method.c_str(), phi, incl, target, bins, m, se);
-        if (target == 50.0) {
-          // Mild binning (~500 bins, the paper's least binned map): within
-          // the paper's "few percent" (3%) plus 3 standard errors.
-          CHECK(bins > 300);
-          CHECK(std::fabs(m) < 0.03 + 3.0 * se);
-        }
-        if (target == 400.0 && method == "tw_fit") {
-          // Severe binning (tens of bins): Omega_p departs by more than 3
-          // standard errors. The paper finds underestimates of up to 15%;
-          // twmock finds overestimates of 9-14% (docs/VALIDATION.md), so only
-          // the departure is tested.
-          CHECK(bins < 100);
-          CHECK(std::fabs(m) > 3.0 * se);
-        }
-      }
-    }
-  }
-}
 
 namespace {
 

@@ -30,10 +30,22 @@ struct NoiseOptions {
   void validate(const std::string& path) const;  // path: "observation.noise"
 };
 
+// What a Voronoi bin averages (docs/BINNING.md, "Bin averages"): both the
+// flux and the velocity (the paper's Sect. 4.3), only the flux (velocities
+// kept per spaxel), or only the velocity (fluxes kept per spaxel, as in IFS
+// data whose kinematics come from binned spectra).
+enum class BinAverage { both, flux, velocity };
+// The counts whose Poisson noise is the bin's S/N: detected electrons, or
+// ADU (electrons / gain_e_per_adu), the scale of the paper's bin counts
+// (docs/BINNING.md, "S/N scale").
+enum class PoissonCounts { electrons, adu };
+
 struct BinningOptions {
   double target_sn = 0.0;          // 0 = no Voronoi binning
   bool weighted = false;           // Diehl & Statler (2006) weighted Voronoi tessellation
   bool sn_from_noise_map = false;  // S/N from FLUX_ERR instead of Poisson counts
+  BinAverage average = BinAverage::both;
+  PoissonCounts counts = PoissonCounts::electrons;
   void validate(const std::string& path) const;
 };
 

@@ -69,18 +69,22 @@ VoronoiResult voronoi_bin(int nx, int ny, const SignalNoise& sn, std::span<const
                           const VoronoiOptions& options);
 
 // Replaces each bin's FLUX by the bin's total flux / n spaxels and VEL by the
-// flux-weighted mean (so sum FLUX and sum FLUX*VEL per bin are conserved);
-// SIGMA by the flux-weighted second moment, FLUX_ERR by sqrt(sum err^2) / n,
-// the LOSVD by the bin mean; sets bin_id and n_bins. Unbinned spaxels keep
-// their values.
-void apply_voronoi_bins(twcore::MapSet& maps, const VoronoiResult& result);
+// mean weighted by max(FLUX, 0) (so with non-negative fluxes sum FLUX and sum
+// FLUX*VEL per bin are conserved); SIGMA by the weighted second moment,
+// FLUX_ERR by sqrt(sum err^2) / n, the LOSVD by the bin mean; sets bin_id and
+// n_bins. `average` = flux keeps VEL, SIGMA, VEL_ERR and the LOSVD per
+// spaxel; velocity keeps FLUX and FLUX_ERR. Unbinned spaxels keep their values.
+void apply_voronoi_bins(twcore::MapSet& maps, const VoronoiResult& result,
+                        BinAverage average = BinAverage::both);
 
 // voronoi_bin on the maps' grid and mask, then apply_voronoi_bins.
-VoronoiResult voronoi_bin_maps(twcore::MapSet& maps, const SignalNoise& sn, const VoronoiOptions& options);
+VoronoiResult voronoi_bin_maps(twcore::MapSet& maps, const SignalNoise& sn, const VoronoiOptions& options,
+                               BinAverage average = BinAverage::both);
 
 // The observation's binning step: S/N from FLUX_ERR if binning.sn_from_noise_map,
-// else Poisson of the source counts (PoissonTerms::source, the paper's);
-// WVT if binning.weighted, else CVT. Does nothing (n_bins unset) if
+// else Poisson of the source counts (PoissonTerms::source, the paper's) in
+// electrons or ADU (binning.counts); WVT if binning.weighted, else CVT; bin
+// averages as binning.average. Does nothing (n_bins unset) if
 // binning.target_sn == 0.
 VoronoiResult voronoi_bin_maps(twcore::MapSet& maps, const BinningOptions& binning,
                                const NoiseOptions& noise);

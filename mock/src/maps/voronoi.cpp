@@ -91,10 +91,11 @@ VoronoiResult voronoi_bin(int nx, int ny, const SignalNoise& sn, std::span<const
   return result;
 }
 
-VoronoiResult voronoi_bin_maps(twcore::MapSet& maps, const SignalNoise& sn, const VoronoiOptions& options) {
+VoronoiResult voronoi_bin_maps(twcore::MapSet& maps, const SignalNoise& sn, const VoronoiOptions& options,
+                               BinAverage average) {
   maps.validate("voronoi_bin_maps");
   VoronoiResult result = voronoi_bin(maps.nx(), maps.ny(), sn, maps.mask, options);
-  apply_voronoi_bins(maps, result);
+  apply_voronoi_bins(maps, result, average);
   return result;
 }
 
@@ -104,9 +105,13 @@ VoronoiResult voronoi_bin_maps(twcore::MapSet& maps, const BinningOptions& binni
   VoronoiOptions options;
   options.target_sn = binning.target_sn;
   options.method = binning.weighted ? VoronoiMethod::wvt : VoronoiMethod::cvt;
-  const SignalNoise sn = binning.sn_from_noise_map ? noise_map_signal_noise(maps)
-                                                   : poisson_signal_noise(maps, noise, PoissonTerms::source);
-  return voronoi_bin_maps(maps, sn, options);
+  // Counts in ADU are electrons / gain: the same conversion with a gain of 1.
+  NoiseOptions counting = noise;
+  if (binning.counts == PoissonCounts::adu) counting.gain_e_per_adu = 1.0;
+  const SignalNoise sn = binning.sn_from_noise_map
+                             ? noise_map_signal_noise(maps)
+                             : poisson_signal_noise(maps, counting, PoissonTerms::source);
+  return voronoi_bin_maps(maps, sn, options, binning.average);
 }
 
 }  // namespace mock

@@ -52,6 +52,11 @@ void NoiseOptions::validate(const std::string& path) const {
 void BinningOptions::validate(const std::string& path) const {
   check_option(finite_non_negative(target_sn), path, "target_sn", target_sn,
                "must be >= 0 (0 = no Voronoi binning)");
+  const int a = static_cast<int>(average);
+  check_option(a >= 0 && a <= static_cast<int>(BinAverage::velocity), path, "average", a,
+               "must be both, flux or velocity");
+  const int c = static_cast<int>(counts);
+  check_option(c == 0 || c == 1, path, "counts", c, "must be electrons or adu");
 }
 
 int CubeOptions::n_channels() const {

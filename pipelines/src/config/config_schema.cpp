@@ -141,6 +141,11 @@ const Choices<twcore::TwMethod> method_choices = {{"tw_average", twcore::TwMetho
 const Choices<twcore::SlitFootprint> footprint_choices = {{"aligned", twcore::SlitFootprint::aligned},
                                                           {"irregular", twcore::SlitFootprint::irregular},
                                                           {"exact", twcore::SlitFootprint::exact}};
+const Choices<mock::BinAverage> bin_average_choices = {{"both", mock::BinAverage::both},
+                                                       {"flux", mock::BinAverage::flux},
+                                                       {"velocity", mock::BinAverage::velocity}};
+const Choices<mock::PoissonCounts> poisson_counts_choices = {{"electrons", mock::PoissonCounts::electrons},
+                                                             {"adu", mock::PoissonCounts::adu}};
 const Choices<std::string> format_choices = {
     {"auto", "auto"}, {"hdf5", "hdf5"}, {"gadget", "gadget"}, {"ascii", "ascii"}};
 
@@ -484,6 +489,14 @@ std::vector<Field> build_schema() {
       "observation.binning.sn_from_noise_map",
       [](auto& c) -> auto& { return c.observation.binning.sn_from_noise_map; },
       "S/N from FLUX_ERR instead of Poisson counts", ana);
+  s.choice(
+      "observation.binning.average", [](auto& c) -> auto& { return c.observation.binning.average; },
+      bin_average_choices, "what a bin averages: flux and velocity, only the flux, or only the velocity",
+      ana);
+  s.choice(
+      "observation.binning.counts", [](auto& c) -> auto& { return c.observation.binning.counts; },
+      poisson_counts_choices, "Poisson counts of the S/N: electrons, or ADU (the paper's bin-count scale)",
+      ana);
   s.boolean(
       "observation.cube.enabled", [](auto& c) -> auto& { return c.observation.cube.enabled; },
       "build a LOSVD cube", proj);

@@ -1,6 +1,6 @@
 // Times GalaxyModel::sample() for the default 1e6-particle model (and with
 // the spiral population) on 1 and 2 OpenMP threads, and analytic_maps() on
-// the default grid; best of 5 runs.
+// the default grid; best of 5 runs. And ResponseModel::sample() (1e5).
 #include <omp.h>
 
 #include <algorithm>
@@ -9,6 +9,7 @@
 #include <ctime>
 
 #include "mock/galaxy_model.hpp"
+#include "mock/response_model.hpp"
 
 namespace {
 
@@ -61,6 +62,27 @@ int main() {
       best = std::min(best, std::chrono::duration<double>(t1 - t0).count());
     }
     std::printf("  analytic_maps 101x101 x16, bar+spiral, threads=%d  %.4f s\n", threads, best);
+  }
+  // The response galaxy (orbit integration, 2 Gyr): 1e5 particles, best of
+  // 2; the cost is linear in the particle count (1e6: x10).
+  mock::GalaxyModelParams response;
+  response.kind = mock::ModelKind::response;
+  response.n_particles = 100000;
+  const mock::ResponseModel orbits{response};
+  for (const int threads : {1, 2}) {
+    omp_set_num_threads(threads);
+    Timing best;
+    for (int r = 0; r < 2; ++r) {
+      const std::clock_t c0 = std::clock();
+      const auto t0 = std::chrono::steady_clock::now();
+      const auto particles = orbits.sample();
+      const auto t1 = std::chrono::steady_clock::now();
+      if (particles.size() != 100000) return 1;
+      const double wall = std::chrono::duration<double>(t1 - t0).count();
+      if (wall < best.wall) best = {wall, static_cast<double>(std::clock() - c0) / CLOCKS_PER_SEC};
+    }
+    std::printf("  response    threads=%d  1e5 particles: wall %.2f s (%.1f us/particle)  cpu %.2f s\n",
+                threads, best.wall, best.wall * 1.0e6 / 1.0e5, best.cpu);
   }
   return 0;
 }

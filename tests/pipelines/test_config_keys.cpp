@@ -151,3 +151,26 @@ TEST_CASE("views the loader accepts run: any phi_bar, i up to 180", "[config][ca
     }
   }
 }
+
+TEST_CASE("model.kind response runs through the pipeline", "[config][campaign]") {
+  twmock_test::ScratchDir dir("config-response");
+  ConfigOverrides o;
+  o.sets = {"model.kind=response", "model.n_particles=20000", "view.phi_bar=45", "view.incl=45",
+            "tw.methods=[tw_average]"};
+  const CampaignPlan plan = plan_campaign(load_campaign_config(std::nullopt, o));
+  REQUIRE(plan.tasks.size() == 1);
+  CHECK(plan.tasks[0].omega_true == 36.3);  // the bar potential's pattern speed
+  RunOptions run;
+  run.quiet = true;
+  run.out_dir = dir / "out";
+  ExecutorSettings settings;
+  settings.out_dir = run.out_dir;
+  settings.measure_fft = false;
+  REQUIRE_NOTHROW(run_campaign(plan, make_pipeline_executor_factory(settings), run));
+  const auto rows = twmock_test::read_csv(run.out_dir / "results.csv");
+  REQUIRE(rows.size() == 1);
+  CHECK(rows[0].at("status") != "undefined");
+  // The kinematic model's keys that do not apply are refused, not ignored.
+  CHECK_THROWS_WITH(plan_campaign(load({"model.kind=response", "model.spiral.enabled=true"})),
+                    Contains("must be false when model.kind = response"));
+}

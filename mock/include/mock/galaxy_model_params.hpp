@@ -34,7 +34,28 @@ struct OuterM2Params {
   void validate(const std::string& path) const;  // path: "model.outer_m2"
 };
 
+// Which built-in galaxy: the kinematic model (its mean field constructed to
+// satisfy continuity at Omega_b, mock/galaxy_model.hpp) or the response
+// galaxy (test particles on orbits in a rotating bar potential,
+// mock/response_model.hpp; docs/MODEL.md).
+enum class ModelKind { kinematic, response };
+
+// The response galaxy's bar potential and integration (model.response.*).
+// The axisymmetric potential is the cored logarithmic one whose circular
+// speed is the kinematic model's rotation curve (v_flat_kms, r_turn_kpc).
+struct ResponseParams {
+  // Bar potential Phi_b = -bar_strength v_flat^2 (x^2 - y^2) r_b^2 / (r_b^2 + r^2)^2
+  // in the bar frame (x along the bar), r_b = bar_radius_kpc.
+  double bar_strength = 0.25;
+  double bar_radius_kpc = 3.0;
+  double grow_gyr = 1.0;     // the bar grows smoothly from 0 over this time (Dehnen 2000)
+  double settle_gyr = 1.0;   // then the particles phase-mix in the steady bar
+  int steps_per_orbit = 64;  // leapfrog steps per circular period at the particle's radius
+  void validate(const std::string& path) const;  // path: "model.response"
+};
+
 struct GalaxyModelParams {
+  ModelKind kind = ModelKind::kinematic;
   long long n_particles = 1000000;
   unsigned long long seed = 1;
   double disk_mass_msun = 4.25e10;
@@ -57,6 +78,7 @@ struct GalaxyModelParams {
   double dispersion_kms = 20.0;  // isotropic random velocity dispersion on top of the mean field
   SpiralParams spiral;
   OuterM2Params outer_m2;
+  ResponseParams response;
   void validate(const std::string& path) const;  // path: "model"
 };
 

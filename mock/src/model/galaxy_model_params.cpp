@@ -44,7 +44,25 @@ void OuterM2Params::validate(const std::string& path) const {
                ("must be > r_inner_kpc = " + format_option_value(r_inner_kpc)));
 }
 
+void ResponseParams::validate(const std::string& path) const {
+  // Beyond ~1 the bar potential's well is deeper than the disk's: no longer
+  // a perturbation, and orbits leave the disk.
+  check_option(std::isfinite(bar_strength) && bar_strength >= 0.0 && bar_strength <= 1.0, path,
+               "bar_strength", bar_strength, "must be in [0, 1]");
+  check_option(finite_positive(bar_radius_kpc), path, "bar_radius_kpc", bar_radius_kpc, "must be > 0");
+  check_option(std::isfinite(grow_gyr) && grow_gyr >= 0.0 && grow_gyr <= 100.0, path, "grow_gyr", grow_gyr,
+               "must be in [0, 100] Gyr");
+  check_option(std::isfinite(settle_gyr) && settle_gyr >= 0.0 && settle_gyr <= 100.0, path, "settle_gyr",
+               settle_gyr, "must be in [0, 100] Gyr");
+  // 16 steps per orbit keep leapfrog stable on the innermost orbits; 1e4 is
+  // far beyond any need (a bound on the run time).
+  check_option(steps_per_orbit >= 16 && steps_per_orbit <= 10000, path, "steps_per_orbit", steps_per_orbit,
+               "must be in [16, 10000]");
+}
+
 void GalaxyModelParams::validate(const std::string& path) const {
+  const int k = static_cast<int>(kind);
+  check_option(k == 0 || k == 1, path, "kind", k, "must be kinematic or response");
   // 1e10 particles are 280 GB of positions and velocities: a typo, not a model.
   check_option(n_particles >= 1 && n_particles <= 10000000000LL, path, "n_particles", n_particles,
                "must be in [1, 1e10]");
@@ -64,6 +82,15 @@ void GalaxyModelParams::validate(const std::string& path) const {
                "must be > 0 (Omega_c = v_flat / sqrt(R^2 + r_turn^2) must stay finite at R = 0)");
   check_option(finite_non_negative(dispersion_kms), path, "dispersion_kms", dispersion_kms, "must be >= 0");
   check_option(std::isfinite(bar_streaming), path, "bar_streaming", bar_streaming, "must be finite");
+  response.validate(path + ".response");
+  // The response galaxy is one population of test particles in the bar
+  // potential: the kinematic model's spiral and outer m = 2 do not apply.
+  if (kind == ModelKind::response) {
+    check_option(!spiral.enabled, path + ".spiral", "enabled", "true",
+                 "must be false when model.kind = response");
+    check_option(outer_m2.amplitude == 0.0, path + ".outer_m2", "amplitude", outer_m2.amplitude,
+                 "must be 0 when model.kind = response");
+  }
   spiral.validate(path + ".spiral");
   outer_m2.validate(path + ".outer_m2");
   // Where the bar and the outer m = 2 overlap their A(R) add up, and

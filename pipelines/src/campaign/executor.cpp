@@ -15,6 +15,7 @@
 #include "mock/observe.hpp"
 #include "mock/photometry.hpp"
 #include "mock/recast.hpp"
+#include "mock/response_model.hpp"
 #include "mock/snapshot_io.hpp"
 #include "mock/snapshot_tools.hpp"
 #include "mock/voronoi.hpp"
@@ -111,7 +112,7 @@ class ParticleCache {
   }
 
   static mock::ParticleSet load(const RunConfig& c) {
-    if (c.uses_model()) return mock::GalaxyModel(c.model).sample();  // already in the disk frame
+    if (c.uses_model()) return mock::sample_builtin_galaxy(c.model);  // already in the disk frame
     mock::SnapshotReadOptions read;
     read.format = mock::parse_snapshot_format(c.snapshot.format);
     read.types = c.snapshot.types;

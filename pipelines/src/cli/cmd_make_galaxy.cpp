@@ -1,5 +1,6 @@
 // twmock make-galaxy [CONFIG] --out FILE: the built-in barred galaxy of the
-// config's `model:` section (or the defaults) as a Gadget-style HDF5 snapshot.
+// config's `model:` section (or the defaults; model.kind kinematic or
+// response) as a Gadget-style HDF5 snapshot.
 #include <chrono>
 #include <cstdio>
 #include <memory>
@@ -8,7 +9,7 @@
 #include <vector>
 
 #include "cli/commands.hpp"
-#include "mock/galaxy_model.hpp"
+#include "mock/response_model.hpp"
 #include "mock/snapshot_io.hpp"
 #include "pipelines/config_loader.hpp"
 #include "pipelines/config_schema.hpp"
@@ -39,15 +40,14 @@ void make_galaxy(const MakeGalaxyArgs& args) {
       throw twcore::ConfigError(config.source + ": " + axis.path +
                                 " is a sweep; make-galaxy makes one galaxy (give a single value)");
   const auto t0 = std::chrono::steady_clock::now();
-  const mock::GalaxyModel model(config.base.model);
-  const mock::ParticleSet particles = model.sample();
+  const mock::ParticleSet particles = mock::sample_builtin_galaxy(config.base.model);
   const auto t1 = std::chrono::steady_clock::now();
   mock::write_snapshot_hdf5(particles, args.out);
   const auto t2 = std::chrono::steady_clock::now();
   if (!args.quiet)
     std::printf(
         "twmock make-galaxy: %zu particles (Omega_b = %.4g km/s/kpc) -> %s (sample %.2f s, write %.2f s)\n",
-        particles.size(), model.pattern_speed(0), args.out.c_str(),
+        particles.size(), config.base.model.omega_bar_kms_kpc, args.out.c_str(),
         std::chrono::duration<double>(t1 - t0).count(), std::chrono::duration<double>(t2 - t1).count());
 }
 

@@ -146,6 +146,8 @@ const Choices<mock::BinAverage> bin_average_choices = {{"both", mock::BinAverage
                                                        {"velocity", mock::BinAverage::velocity}};
 const Choices<mock::PoissonCounts> poisson_counts_choices = {{"electrons", mock::PoissonCounts::electrons},
                                                              {"adu", mock::PoissonCounts::adu}};
+const Choices<mock::ModelKind> model_kind_choices = {{"kinematic", mock::ModelKind::kinematic},
+                                                     {"response", mock::ModelKind::response}};
 const Choices<std::string> format_choices = {
     {"auto", "auto"}, {"hdf5", "hdf5"}, {"gadget", "gadget"}, {"ascii", "ascii"}};
 
@@ -334,6 +336,10 @@ std::vector<Field> build_schema() {
       "true pattern speed, when known (for rel_error); the model's is known", src);
 
   // model: (mock::GalaxyModelParams; member names are the keys)
+  s.choice(
+      "model.kind", [](auto& c) -> auto& { return c.model.kind; }, model_kind_choices,
+      "kinematic (continuity-exact fields) or response (test-particle orbits in a rotating bar potential)",
+      src);
   s.integer<long long>(
       "model.n_particles", [](auto& c) -> auto& { return c.model.n_particles; }, Bounds{1.0, 1.0e10},
       "number of particles", src);
@@ -409,6 +415,21 @@ std::vector<Field> build_schema() {
   s.number(
       "model.outer_m2.r_outer_kpc", [](auto& c) -> auto& { return c.model.outer_m2.r_outer_kpc; }, positive,
       "kpc", "outer end of the outer m = 2", src);
+  s.number(
+      "model.response.bar_strength", [](auto& c) -> auto& { return c.model.response.bar_strength; },
+      Bounds{0.0, 1.0}, "", "bar potential amplitude A, in units of v_flat^2 (model.kind response)", src);
+  s.number(
+      "model.response.bar_radius_kpc", [](auto& c) -> auto& { return c.model.response.bar_radius_kpc; },
+      positive, "kpc", "scale r_b of the bar potential (its m = 2 peaks at R = r_b)", src);
+  s.number(
+      "model.response.grow_gyr", [](auto& c) -> auto& { return c.model.response.grow_gyr; },
+      Bounds{0.0, 100.0}, "Gyr", "time over which the bar grows from zero", src);
+  s.number(
+      "model.response.settle_gyr", [](auto& c) -> auto& { return c.model.response.settle_gyr; },
+      Bounds{0.0, 100.0}, "Gyr", "integration in the steady bar after it has grown", src);
+  s.integer<int>(
+      "model.response.steps_per_orbit", [](auto& c) -> auto& { return c.model.response.steps_per_orbit; },
+      Bounds{16.0, 10000.0}, "leapfrog steps per circular period", src);
 
   // view:
   s.number(

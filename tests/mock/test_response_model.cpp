@@ -11,6 +11,7 @@
 #include <cmath>
 #include <complex>
 
+#include "mock/galaxy_model.hpp"
 #include "mock/response_model.hpp"
 #include "twcore/error.hpp"
 #include "twcore/units.hpp"
@@ -198,7 +199,9 @@ TEST_CASE("response galaxy: bad parameters and times are refused with the key", 
   expect_error([](auto& p) { p.response.settle_gyr = -1.0; }, "model.response.settle_gyr = -1");
   expect_error([](auto& p) { p.spiral.enabled = true; }, "model.spiral.enabled = true: must be false when");
   expect_error([](auto& p) { p.kind = mock::ModelKind::kinematic; }, "model.kind must be response");
+  CHECK_THROWS_WITH(mock::GalaxyModel{response_params(10)}, Contains("use mock::ResponseModel"));
   const mock::ResponseModel m(response_params(10));
   CHECK_THROWS_WITH(m.sample_at({0.1, 0.05}), Contains("ascending"));
-  CHECK_THROWS_WITH(m.sample_at({-1.0}), Contains(">= 0"));
+  CHECK_THROWS_WITH(m.sample_at({-1.0}), Contains("in [0, 100] Gyr"));
+  CHECK_THROWS_WITH(m.sample_at({1.0e9}), Contains("in [0, 100] Gyr"));
 }

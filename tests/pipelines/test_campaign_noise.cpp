@@ -8,8 +8,8 @@
 
 #include "pipelines/campaign.hpp"
 #include "pipelines/config_loader.hpp"
-#include "pipelines/executor.hpp"
 #include "pipelines/tasks.hpp"
+#include "run_support.hpp"
 #include "test_support.hpp"
 #include "twcore/fits_io.hpp"
 
@@ -53,18 +53,12 @@ TEST_CASE("S/N 0, 200 and 400 tasks of one view observe identical noise", "[camp
       plan_of({"model.n_particles=200000", "view.phi_bar=45", "view.incl=45",
                "observation.binning.target_sn=[0, 200, 400]", "output.maps=true", "tw.methods=[tw_average]"});
   REQUIRE(plan.tasks.size() == 3);
-  RunOptions run;
-  run.quiet = true;
-  run.out_dir = dir / "out";
-  ExecutorSettings settings;
-  settings.out_dir = run.out_dir;
-  settings.measure_fft = false;
-  run_campaign(plan, make_pipeline_executor_factory(settings), run);
-  const twcore::MapSet raw = twcore::read_maps(run.out_dir / "maps" / "task_000000.fits");
+  twmock_test::run_plan(plan, dir / "out");
+  const twcore::MapSet raw = twcore::read_maps(dir / "out" / "maps" / "task_000000.fits");
   for (const std::size_t t : {1, 2}) {
     char name[32];
     std::snprintf(name, sizeof name, "task_%06zu.fits", t);
-    const twcore::MapSet binned = twcore::read_maps(run.out_dir / "maps" / name);
+    const twcore::MapSet binned = twcore::read_maps(dir / "out" / "maps" / name);
     REQUIRE(binned.bin_id.has_value());
     REQUIRE(binned.n_bins.value() > 10);
     // A bin's flux is its spaxels' total (docs/BINNING.md), so with the same

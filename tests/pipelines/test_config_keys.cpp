@@ -7,8 +7,8 @@
 #include "pipelines/campaign.hpp"
 #include "pipelines/config_loader.hpp"
 #include "pipelines/config_schema.hpp"
-#include "pipelines/executor.hpp"
 #include "pipelines/tasks.hpp"
+#include "run_support.hpp"
 #include "test_support.hpp"
 #include "twcore/error.hpp"
 
@@ -131,14 +131,8 @@ TEST_CASE("views the loader accepts run: any phi_bar, i up to 180", "[config][ca
   ConfigOverrides o;
   o.sets = {"model.n_particles=20000", "view.phi_bar=[-30, 200]", "view.incl=[135, 180]"};
   const CampaignPlan plan = plan_campaign(load_campaign_config(std::nullopt, o));
-  RunOptions run;
-  run.quiet = true;
-  run.out_dir = dir / "out";
-  ExecutorSettings settings;
-  settings.out_dir = run.out_dir;
-  settings.measure_fft = false;
-  REQUIRE_NOTHROW(run_campaign(plan, make_pipeline_executor_factory(settings), run));
-  const auto rows = twmock_test::read_csv(run.out_dir / "results.csv");
+  REQUIRE_NOTHROW(twmock_test::run_plan(plan, dir / "out"));
+  const auto rows = twmock_test::read_csv(dir / "out" / "results.csv");
   REQUIRE(rows.size() == 8);  // 4 views x 2 methods
   for (const auto& r : rows) {
     INFO(r.at("phi_bar") << " " << r.at("incl") << " " << r.at("reason"));
@@ -160,14 +154,8 @@ TEST_CASE("model.kind response runs through the pipeline", "[config][campaign]")
   const CampaignPlan plan = plan_campaign(load_campaign_config(std::nullopt, o));
   REQUIRE(plan.tasks.size() == 1);
   CHECK(plan.tasks[0].omega_true == 36.3);  // the bar potential's pattern speed
-  RunOptions run;
-  run.quiet = true;
-  run.out_dir = dir / "out";
-  ExecutorSettings settings;
-  settings.out_dir = run.out_dir;
-  settings.measure_fft = false;
-  REQUIRE_NOTHROW(run_campaign(plan, make_pipeline_executor_factory(settings), run));
-  const auto rows = twmock_test::read_csv(run.out_dir / "results.csv");
+  REQUIRE_NOTHROW(twmock_test::run_plan(plan, dir / "out"));
+  const auto rows = twmock_test::read_csv(dir / "out" / "results.csv");
   REQUIRE(rows.size() == 1);
   CHECK(rows[0].at("status") != "undefined");
   // The kinematic model's keys that do not apply are refused, not ignored.

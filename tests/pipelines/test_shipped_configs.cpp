@@ -7,8 +7,8 @@
 #include "mock/galaxy_model.hpp"
 #include "pipelines/campaign.hpp"
 #include "pipelines/config_loader.hpp"
-#include "pipelines/executor.hpp"
 #include "pipelines/tasks.hpp"
+#include "run_support.hpp"
 #include "test_support.hpp"
 #include "twcore/tw_method.hpp"
 
@@ -59,15 +59,9 @@ TEST_CASE("every shipped config runs end to end: its two corner tasks on a small
       c.base.model.n_particles = 20000;
       const pipelines::CampaignPlan plan = pipelines::plan_campaign(c);
       REQUIRE(plan.tasks.size() == 1);
-      pipelines::RunOptions run;
-      run.quiet = true;
-      run.out_dir = dir / (f.stem().string() + "-" + std::to_string(which));
-      pipelines::ExecutorSettings settings;
-      settings.out_dir = run.out_dir;
-      settings.measure_fft = false;  // FFTW_ESTIMATE: no planning time in a unit test
-      REQUIRE_NOTHROW(
-          pipelines::run_campaign(plan, pipelines::make_pipeline_executor_factory(settings), run));
-      const auto rows = twmock_test::read_csv(run.out_dir / "results.csv");
+      const auto out = dir / (f.stem().string() + "-" + std::to_string(which));
+      REQUIRE_NOTHROW(twmock_test::run_plan(plan, out));
+      const auto rows = twmock_test::read_csv(out / "results.csv");
       REQUIRE(rows.size() == c.base.tw.methods.size());
       for (const auto& r : rows) {
         // Defined or not, every row says what it is; an undefined or flagged
@@ -78,7 +72,7 @@ TEST_CASE("every shipped config runs end to end: its two corner tasks on a small
         if (status != "ok") CHECK_FALSE(r.at("reason").empty());
         if (status != "undefined") CHECK_FALSE(r.at("omega_p").empty());
       }
-      CHECK(std::filesystem::exists(run.out_dir / "manifest.json"));
+      CHECK(std::filesystem::exists(out / "manifest.json"));
     }
   }
 }

@@ -21,7 +21,8 @@ struct AnalyticGrid {
 
 class GalaxyModel {
  public:
-  explicit GalaxyModel(const GalaxyModelParams& params);  // validates params
+  // Validates params; params.kind must be kinematic (ResponseModel otherwise).
+  explicit GalaxyModel(const GalaxyModelParams& params);
   const GalaxyModelParams& params() const { return params_; }
 
   // Number of populations: 1 (bar disk) or 2 (with the spiral).

@@ -9,7 +9,13 @@
 
 namespace mock {
 
-GalaxyModel::GalaxyModel(const GalaxyModelParams& params) : params_(params) { params_.validate("model"); }
+GalaxyModel::GalaxyModel(const GalaxyModelParams& params) : params_(params) {
+  params_.validate("model");
+  // The response galaxy has no kinematic fields to evaluate (response_model.hpp).
+  if (params_.kind != ModelKind::kinematic)
+    throw twcore::ConfigError(
+        "GalaxyModel: model.kind is response: use mock::ResponseModel or mock::sample_builtin_galaxy");
+}
 
 int GalaxyModel::n_populations() const { return params_.spiral.enabled ? 2 : 1; }
 

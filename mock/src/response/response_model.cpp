@@ -107,9 +107,11 @@ ParticleSet ResponseModel::sample() const { return std::move(sample_at({0.0}).fr
 
 std::vector<ParticleSet> ResponseModel::sample_at(const std::vector<double>& later_gyr) const {
   for (std::size_t k = 0; k < later_gyr.size(); ++k) {
-    if (!(std::isfinite(later_gyr[k]) && later_gyr[k] >= 0.0 && (k == 0 || later_gyr[k] >= later_gyr[k - 1])))
+    // <= 100 Gyr, as grow_gyr and settle_gyr: the step counts stay small integers.
+    if (!(std::isfinite(later_gyr[k]) && later_gyr[k] >= 0.0 && later_gyr[k] <= 100.0 &&
+          (k == 0 || later_gyr[k] >= later_gyr[k - 1])))
       throw twcore::ConfigError(
-          "ResponseModel::sample_at: times after the end must be finite, >= 0 and "
+          "ResponseModel::sample_at: times after the end must be in [0, 100] Gyr and "
           "ascending; got " +
           std::to_string(later_gyr[k]) + " Gyr at index " + std::to_string(k));
   }

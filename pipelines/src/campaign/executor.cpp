@@ -15,6 +15,7 @@
 #include "mock/observe.hpp"
 #include "mock/photometry.hpp"
 #include "mock/recast.hpp"
+#include "mock/response_model.hpp"
 #include "mock/snapshot_io.hpp"
 #include "mock/snapshot_tools.hpp"
 #include "mock/voronoi.hpp"
@@ -111,7 +112,7 @@ class ParticleCache {
   }
 
   static mock::ParticleSet load(const RunConfig& c) {
-    if (c.uses_model()) return mock::GalaxyModel(c.model).sample();  // already in the disk frame
+    if (c.uses_model()) return mock::sample_builtin_galaxy(c.model);  // already in the disk frame
     mock::SnapshotReadOptions read;
     read.format = mock::parse_snapshot_format(c.snapshot.format);
     read.types = c.snapshot.types;
@@ -299,7 +300,9 @@ class PipelineExecutor : public TaskExecutor {
 
     t0 = Clock::now();
     twcore::TwOptions tw = c.tw;
-    tw.phi_bar_deg = c.view.phi_bar_deg;  // known for a mock: sets the projected bar extent
+    // Known for a mock: sets the projected bar extent. A bar is the same bar
+    // after a half turn, so view.phi_bar (any angle) is passed modulo 180.
+    tw.phi_bar_deg = c.view.phi_bar_deg - 180.0 * std::floor(c.view.phi_bar_deg / 180.0);
     try {
       const twcore::TwResult r = twcore::measure_tw(maps, tw);
       fill(result, r, c);

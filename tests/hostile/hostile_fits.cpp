@@ -128,7 +128,7 @@ TEST_CASE("hostile FITS map sets are refused with one line naming the file and t
          h[2].cards.push_back(card("DATASUM", str("0")));
          return block_padded(fits(h) + std::string(200000, '\0'), '\0');
        },
-       {"m.fits: HDU 3 (VEL): its header claims 8000000000640 bytes of data but the file has"}},
+       {"m.fits: HDU 3 (VEL): its header claims 8000000000640 bytes of data, more than the file holds"}},
       {"FLUX and VEL claiming 20000^2 with an extension after them (once 3 GB allocated)",
        [] {
          std::vector<Hdu> h = valid_maps();
@@ -169,7 +169,7 @@ TEST_CASE("hostile FITS map sets are refused with one line naming the file and t
        {"HDU VEL is 7x6 but HDU FLUX is 7x7"}},
       {"no VEL extension",
        [] { return edited([](std::vector<Hdu>& h) { h.pop_back(); }); },
-       {"no image extension EXTNAME = 'VEL'", "the file has"}},
+       {"m.fits: cannot tell the layout", "the file has: FLUX"}},
       {"PA = 1e300 (once accepted)",
        [] { return edited([](std::vector<Hdu>& h) { h[0].cards[0] = card("PA", "1E300"); }); },
        {"m.fits: PA (card or pa_disk_deg) = 1e+300: expected a value in [-360, 360] deg"}},
@@ -228,7 +228,7 @@ TEST_CASE("hostile FITS map sets are refused with one line naming the file and t
        {"furlong/fortnight"}},
       {"a file cut after VEL's header",
        [] { return fits(valid_maps()).substr(0, 4 * 2880); },
-       {"m.fits: HDU 3 (VEL): its header claims 2880 bytes of data but the file has 0"}},
+       {"m.fits: HDU 3 (VEL): its header claims 2880 bytes of data, more than the file holds (0 bytes"}},
       {"a file cut off the block size",
        [] { return fits(valid_maps()).substr(0, 3 * 2880 + 100); },
        {"m.fits: truncated FITS file"}},
@@ -243,7 +243,7 @@ TEST_CASE("hostile FITS map sets are refused with one line naming the file and t
        {"m.fits: cannot open as FITS", "error uncompressing"}},
       {"--offsets 1e308 (once an overflowing double -> int conversion)",
        [] { return fits(valid_maps()); },
-       {"slit_offsets_arcsec = 1e+308: offsets must be non-zero and within 1e6 arcsec"},
+       {"--offsets 1e+308: offsets must be non-zero and within 1e6 arcsec"},
        {"--offsets", "1e308"}},
   };
   twmock_test::ScratchDir dir("hostile-fits");

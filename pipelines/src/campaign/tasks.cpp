@@ -7,6 +7,7 @@
 #include <fstream>
 #include <numbers>
 
+#include "mock/fine_grid.hpp"
 #include "pipelines/config_schema.hpp"
 #include "twcore/error.hpp"
 
@@ -34,6 +35,13 @@ std::uint64_t task_seed(std::uint64_t base_seed, const std::vector<std::string>&
   return mix64(h) >> 1;
 }
 
+bool shapes_noise(const std::string& path) {
+  const Field* f = find_field(path);
+  if (!f) return true;
+  return f->stage == Stage::source || f->stage == Stage::view || f->stage == Stage::projection ||
+         f->stage == Stage::psf || path.rfind("observation.noise.", 0) == 0;
+}
+
 std::string projection_key(const RunConfig& config) {
   std::string key;
   for (const auto& f : config_schema()) {
@@ -56,9 +64,11 @@ double task_row_bytes(const Task& t, std::size_t n_param_cells) {
   const RunConfig& c = t.config;
   const double kpc_per_arcsec = c.observation.distance_mpc * 1.0e3 * std::numbers::pi / 648000.0;
   const double fov_arcsec = c.observation.fov_kpc / kpc_per_arcsec;
-  const double n_slits = c.tw.slits == twcore::SlitSelection::list
-                             ? 2.0 * static_cast<double>(c.tw.slit_offsets_arcsec.size())
-                             : std::ceil(fov_arcsec / c.tw.slit_width_arcsec) + 2.0;
+  // As many as fit across the field of view, at most the layout's 1e5 pairs
+  // (twcore slit_layout), or the pairs or offsets asked for.
+  double n_slits = std::min(std::ceil(fov_arcsec / c.tw.slit_width_arcsec) + 2.0, 2.0e5);
+  if (c.tw.n_slit_pairs > 0) n_slits = 2.0 * c.tw.n_slit_pairs;
+  if (c.tw.slits == twcore::SlitSelection::list) n_slits = 2.0 * static_cast<double>(c.tw.slit_offsets_arcsec.size());
   const double p = static_cast<double>(n_param_cells);
   double cells = static_cast<double>(c.tw.methods.size()) * (p + 14.0) + n_slits * (p + 26.0);
   if (c.output.profiles) cells += n_slits * c.tw.convergence.n_lengths * (p + 7.0);
@@ -115,14 +125,15 @@ CampaignPlan plan_campaign(const CampaignConfig& config) {
     t.id = id;
     t.point = point;
     t.config = config.base;
-    std::vector<std::string> params;
+    std::vector<std::string> params, noise_params;
     std::string label;
     for (std::size_t a = 0; a < n_axes; ++a) {
       config.apply_axis_value(t.config, a, point[a]);
       params.push_back(config.axes[a].path + "=" + config.axes[a].labels[point[a]]);
+      if (shapes_noise(config.axes[a].path)) noise_params.push_back(params.back());
       label += (label.empty() ? "" : ", ") + params.back();
     }
-    t.config.observation.noise.seed = task_seed(config.base.observation.noise.seed, params);
+    t.config.observation.noise.seed = task_seed(config.base.observation.noise.seed, noise_params);
     t.config.tw.uncertainty.seed = task_seed(config.base.tw.uncertainty.seed, params);
     if (t.config.uses_model()) {
       t.omega_true = t.config.model.omega_bar_kms_kpc;
@@ -133,6 +144,7 @@ CampaignPlan plan_campaign(const CampaignConfig& config) {
     try {
       if (t.config.uses_model()) t.config.model.validate("model");
       t.config.observation.validate("observation");
+      (void)mock::make_fine_grid(t.config.observation);  // the grid's size, before any output exists
       t.config.tw.validate("tw");
       if (t.config.pa_scan.enabled) {
         t.config.pa_scan.range.validate("tw.pa_scan");
@@ -147,6 +159,8 @@ CampaignPlan plan_campaign(const CampaignConfig& config) {
           !t.config.observation.cube.enabled)
         throw twcore::ConfigError(
             "tw.methods includes mk, which needs the LOSVD cube: set observation.cube.enabled");
+      if (t.config.output.ra_deg.has_value() != t.config.output.dec_deg.has_value())
+        throw twcore::ConfigError("output.ra_deg and output.dec_deg: give both (the sky centre), or neither");
     } catch (const twcore::Error& e) {
       throw twcore::ConfigError(config.source + (label.empty() ? "" : " (task " + label + ")") + ": " +
                                 e.what());

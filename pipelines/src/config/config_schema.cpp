@@ -1,7 +1,9 @@
 // The key list of a twmock config (docs/CONFIG.md): one entry per key with
-// its type, unit, bounds and the RunConfig member it sets. Bounds here are
-// the physical ranges (a negative FWHM, i > 90 deg); the libraries' own
-// validate() functions add cross-checks between keys.
+// its type, unit, bounds and the RunConfig member it sets. The bounds of a
+// key that a library option struct holds are that struct's validate() bounds
+// (the authority; tests/pipelines/test_config_keys.cpp probes every key), so
+// a value the loader accepts is never rejected later; validate() adds the
+// cross-checks between keys when the campaign is planned.
 #include "pipelines/config_schema.hpp"
 
 #include <algorithm>
@@ -32,13 +34,17 @@ struct Bounds {
   double hi = inf;
   bool lo_open = false;
   bool hi_open = false;
+  bool nonzero = false;  // 0 excluded (model.spiral.pitch_deg)
 
-  bool contains(double v) const { return (lo_open ? v > lo : v >= lo) && (hi_open ? v < hi : v <= hi); }
+  bool contains(double v) const {
+    return (lo_open ? v > lo : v >= lo) && (hi_open ? v < hi : v <= hi) && !(nonzero && v == 0.0);
+  }
   std::string text() const {
-    if (hi == inf) return std::string(lo_open ? "> " : ">= ") + format_number(lo);
-    if (lo == -inf) return std::string(hi_open ? "< " : "<= ") + format_number(hi);
+    const std::string nz = nonzero ? ", not 0" : "";
+    if (hi == inf) return std::string(lo_open ? "> " : ">= ") + format_number(lo) + nz;
+    if (lo == -inf) return std::string(hi_open ? "< " : "<= ") + format_number(hi) + nz;
     return std::string("in ") + (lo_open ? "(" : "[") + format_number(lo) + ", " + format_number(hi) +
-           (hi_open ? ")" : "]");
+           (hi_open ? ")" : "]") + nz;
   }
 };
 const Bounds any{};
@@ -148,6 +154,13 @@ const Choices<twcore::TwMethod> method_choices = {{"tw_average", twcore::TwMetho
 const Choices<twcore::SlitFootprint> footprint_choices = {{"aligned", twcore::SlitFootprint::aligned},
                                                           {"irregular", twcore::SlitFootprint::irregular},
                                                           {"exact", twcore::SlitFootprint::exact}};
+const Choices<mock::BinAverage> bin_average_choices = {{"both", mock::BinAverage::both},
+                                                       {"flux", mock::BinAverage::flux},
+                                                       {"velocity", mock::BinAverage::velocity}};
+const Choices<mock::PoissonCounts> poisson_counts_choices = {{"electrons", mock::PoissonCounts::electrons},
+                                                             {"adu", mock::PoissonCounts::adu}};
+const Choices<mock::ModelKind> model_kind_choices = {{"kinematic", mock::ModelKind::kinematic},
+                                                     {"response", mock::ModelKind::response}};
 const Choices<std::string> format_choices = {
     {"auto", "auto"}, {"hdf5", "hdf5"}, {"gadget", "gadget"}, {"ascii", "ascii"}};
 
@@ -336,6 +349,10 @@ std::vector<Field> build_schema() {
       "true pattern speed, when known (for rel_error); the model's is known", src);
 
   // model: (mock::GalaxyModelParams; member names are the keys)
+  s.choice(
+      "model.kind", [](auto& c) -> auto& { return c.model.kind; }, model_kind_choices,
+      "kinematic (continuity-exact fields) or response (test-particle orbits in a rotating bar potential)",
+      src);
   s.integer<long long>(
       "model.n_particles", [](auto& c) -> auto& { return c.model.n_particles; }, Bounds{1.0, 1.0e10},
       "number of particles", src);
@@ -349,8 +366,8 @@ std::vector<Field> build_schema() {
       "model.scale_length_kpc", [](auto& c) -> auto& { return c.model.scale_length_kpc; }, positive, "kpc",
       "exponential scale length", src);
   s.number(
-      "model.scale_height_kpc", [](auto& c) -> auto& { return c.model.scale_height_kpc; }, positive, "kpc",
-      "sech^2 scale height z0", src);
+      "model.scale_height_kpc", [](auto& c) -> auto& { return c.model.scale_height_kpc; }, non_negative,
+      "kpc", "sech^2 scale height z0; 0 = razor-thin", src);
   s.number(
       "model.r_max_kpc", [](auto& c) -> auto& { return c.model.r_max_kpc; }, positive, "kpc",
       "disk truncation radius", src);
@@ -372,6 +389,9 @@ std::vector<Field> build_schema() {
   s.number(
       "model.dispersion_kms", [](auto& c) -> auto& { return c.model.dispersion_kms; }, non_negative, "km/s",
       "isotropic velocity dispersion", src);
+  s.number(
+      "model.bar_streaming", [](auto& c) -> auto& { return c.model.bar_streaming; }, any, "",
+      "radial streaming eps along the bar; 0 = circular streamlines (docs/MODEL.md)", src);
   s.boolean(
       "model.spiral.enabled", [](auto& c) -> auto& { return c.model.spiral.enabled; },
       "add the spiral population", src);
@@ -386,7 +406,7 @@ std::vector<Field> build_schema() {
       Bounds{0.0, 1.0, false, true}, "", "peak relative density contrast of the arms", src);
   s.number(
       "model.spiral.pitch_deg", [](auto& c) -> auto& { return c.model.spiral.pitch_deg; },
-      Bounds{0.0, 90.0, true, true}, "deg", "pitch angle", src);
+      Bounds{-90.0, 90.0, true, true, true}, "deg", "pitch angle; > 0 trailing, < 0 leading", src);
   s.number(
       "model.spiral.r0_kpc", [](auto& c) -> auto& { return c.model.spiral.r0_kpc; }, positive, "kpc",
       "reference radius of the arm phase", src);
@@ -396,6 +416,33 @@ std::vector<Field> build_schema() {
   s.number(
       "model.spiral.r_outer_kpc", [](auto& c) -> auto& { return c.model.spiral.r_outer_kpc; }, positive,
       "kpc", "outer radius of the arms", src);
+  s.number(
+      "model.spiral.streaming", [](auto& c) -> auto& { return c.model.spiral.streaming; }, any, "",
+      "radial streaming eps along the arms, as model.bar_streaming", src);
+  s.number(
+      "model.outer_m2.amplitude", [](auto& c) -> auto& { return c.model.outer_m2.amplitude; },
+      Bounds{0.0, 1.0, false, true}, "", "peak A(R) of a co-rotating m = 2 beyond the bar; 0 = off", src);
+  s.number(
+      "model.outer_m2.r_inner_kpc", [](auto& c) -> auto& { return c.model.outer_m2.r_inner_kpc; },
+      non_negative, "kpc", "inner end of the outer m = 2", src);
+  s.number(
+      "model.outer_m2.r_outer_kpc", [](auto& c) -> auto& { return c.model.outer_m2.r_outer_kpc; }, positive,
+      "kpc", "outer end of the outer m = 2", src);
+  s.number(
+      "model.response.bar_strength", [](auto& c) -> auto& { return c.model.response.bar_strength; },
+      Bounds{0.0, 1.0}, "", "bar potential amplitude A, in units of v_flat^2 (model.kind response)", src);
+  s.number(
+      "model.response.bar_radius_kpc", [](auto& c) -> auto& { return c.model.response.bar_radius_kpc; },
+      positive, "kpc", "scale r_b of the bar potential (its m = 2 peaks at R = r_b)", src);
+  s.number(
+      "model.response.grow_gyr", [](auto& c) -> auto& { return c.model.response.grow_gyr; },
+      Bounds{0.0, 100.0}, "Gyr", "time over which the bar grows from zero", src);
+  s.number(
+      "model.response.settle_gyr", [](auto& c) -> auto& { return c.model.response.settle_gyr; },
+      Bounds{0.0, 100.0}, "Gyr", "integration in the steady bar after it has grown", src);
+  s.integer<int>(
+      "model.response.steps_per_orbit", [](auto& c) -> auto& { return c.model.response.steps_per_orbit; },
+      Bounds{16.0, 10000.0}, "leapfrog steps per circular period", src);
 
   // view:
   s.number(
@@ -432,16 +479,17 @@ std::vector<Field> build_schema() {
       "PSF shape", psf);
   s.number(
       "observation.psf.fwhm_arcsec", [](auto& c) -> auto& { return c.observation.psf.fwhm_arcsec; },
-      non_negative, "arcsec", "seeing FWHM; 0 = no convolution", psf);
+      Bounds{0.0, 30.0}, "arcsec", "seeing FWHM; 0 = no convolution", psf);
   s.number(
-      "observation.psf.beta", [](auto& c) -> auto& { return c.observation.psf.beta; },
-      Bounds{1.0, inf, true, false}, "", "Moffat index", psf);
+      "observation.psf.beta", [](auto& c) -> auto& { return c.observation.psf.beta; }, Bounds{2.0, 1000.0},
+      "", "Moffat index", psf);
   s.boolean(
       "observation.noise.enabled", [](auto& c) -> auto& { return c.observation.noise.enabled; },
       "add sky and photon noise", ana);
   s.integer<unsigned long long>(
       "observation.noise.seed", [](auto& c) -> auto& { return c.observation.noise.seed; },
-      Bounds{0.0, 9.0e18}, "base seed; each task's seed is a hash of it and the task's parameters", ana);
+      Bounds{0.0, 9.0e18}, "base seed; each task's seed is a hash of it and the task's map-making parameters",
+      ana);
   s.number(
       "observation.noise.mass_to_light", [](auto& c) -> auto& { return c.observation.noise.mass_to_light; },
       positive, "Msun/Lsun", "r-band mass-to-light ratio", ana);
@@ -475,6 +523,14 @@ std::vector<Field> build_schema() {
       "observation.binning.sn_from_noise_map",
       [](auto& c) -> auto& { return c.observation.binning.sn_from_noise_map; },
       "S/N from FLUX_ERR instead of Poisson counts", ana);
+  s.choice(
+      "observation.binning.average", [](auto& c) -> auto& { return c.observation.binning.average; },
+      bin_average_choices, "what a bin averages: flux and velocity, only the flux, or only the velocity",
+      ana);
+  s.choice(
+      "observation.binning.counts", [](auto& c) -> auto& { return c.observation.binning.counts; },
+      poisson_counts_choices, "Poisson counts of the S/N: electrons, or ADU (the paper's bin-count scale)",
+      ana);
   s.boolean(
       "observation.cube.enabled", [](auto& c) -> auto& { return c.observation.cube.enabled; },
       "build a LOSVD cube", proj);
@@ -538,7 +594,8 @@ std::vector<Field> build_schema() {
         if (n.size() == 0) throw ConfigError(w + ": expected inner, all or a non-empty list of offsets");
         std::vector<double> offsets;
         for (std::size_t k = 0; k < n.size(); ++k)
-          offsets.push_back(parse_number(n[k], w + "[" + std::to_string(k) + "]"));
+          offsets.push_back(
+              checked_number(n[k], w + "[" + std::to_string(k) + "]", Bounds{-inf, inf, false, false, true}));
         c.tw.slits = twcore::SlitSelection::list;
         c.tw.slit_offsets_arcsec = offsets;
         return;
@@ -559,7 +616,7 @@ std::vector<Field> build_schema() {
     s.add(f);
   }
   s.integer<int>(
-      "tw.n_slit_pairs", [](auto& c) -> auto& { return c.tw.n_slit_pairs; }, Bounds{0.0, 1.0e6},
+      "tw.n_slit_pairs", [](auto& c) -> auto& { return c.tw.n_slit_pairs; }, Bounds{0.0, 1.0e4},
       "slit pairs; 0 = as many as fit in the field of view", ana);
   s.number(
       "tw.bar_half_length_kpc", [](auto& c) -> auto& { return c.tw.bar_half_length_kpc; }, non_negative,
@@ -593,7 +650,7 @@ std::vector<Field> build_schema() {
       "km/s", "search range of the systemic velocity Vsys"));
   s.number(
       "tw.convergence.tolerance", [](auto& c) -> auto& { return c.tw.convergence.tolerance; },
-      Bounds{0.0, 1.0, true, false}, "", "relative band about the value at the longest slit", ana);
+      Bounds{0.0, 1.0, true, true}, "", "relative band about the value at the longest slit", ana);
   s.integer<int>(
       "tw.convergence.n_lengths", [](auto& c) -> auto& { return c.tw.convergence.n_lengths; },
       // A slit spans at most a few hundred spaxels, so more samples repeat
@@ -640,6 +697,12 @@ std::vector<Field> build_schema() {
   s.boolean(
       "output.profiles", [](auto& c) -> auto& { return c.output.profiles; },
       "write profiles.csv (convergence profiles)", out);
+  s.optional_number(
+      "output.ra_deg", [](auto& c) -> auto& { return c.output.ra_deg; }, Bounds{0.0, 360.0}, "deg",
+      "RA of the galaxy centre: maps/*.fits get a celestial WCS (with output.dec_deg); null = none", out);
+  s.optional_number(
+      "output.dec_deg", [](auto& c) -> auto& { return c.output.dec_deg; }, Bounds{-90.0, 90.0}, "deg",
+      "Dec of the galaxy centre (with output.ra_deg); null = none", out);
   return s.fields;
 }
 

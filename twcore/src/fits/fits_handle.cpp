@@ -51,9 +51,10 @@ void check_hdu_extents(const FitsHandle& f) {
       fits_read_key(f.get(), TSTRING, "EXTNAME", extname, nullptr, &s2);
       if (s2 != 0) fits_clear_errmsg();
       throw InputError(f.name() + ": HDU " + std::to_string(k) + (extname[0] ? std::string(" (") + extname + ")" : "") +
-                       ": its header claims " + std::to_string(end - data) + " bytes of data but the file has " +
+                       ": its header claims " + std::to_string(end - data) +
+                       " bytes of data, more than the file holds (" +
                        std::to_string(std::max<LONGLONG>(0, size - data)) +
-                       " after the header: truncated, or a damaged NAXISn/BITPIX");
+                       " bytes after the header): truncated, or a damaged NAXISn/BITPIX");
     }
   }
   int status = 0;

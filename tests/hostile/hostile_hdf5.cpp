@@ -6,6 +6,7 @@
 // file does not hold.
 #include <hdf5.h>
 
+#include <array>
 #include <catch2/catch.hpp>
 #include <cmath>
 #include <functional>
@@ -156,7 +157,7 @@ TEST_CASE("hostile HDF5 snapshots are refused with one line naming the file and 
          H5Adelete(o.header, "NumPart_ThisFile");
          const hid_t t = H5Tcopy(H5T_C_S1);
          H5Tset_size(t, 8);
-         set_attr(o.header, "NumPart_ThisFile", t, std::vector<char>{'3', '0', '0', 0, 0, 0, 0, 0});
+         set_attr(o.header, "NumPart_ThisFile", t, std::vector<std::array<char, 8>>{{'3', '0', '0', 0, 0, 0, 0, 0}});
          H5Tclose(t);
        },
        {"Header/NumPart_ThisFile: not a numeric attribute"}},

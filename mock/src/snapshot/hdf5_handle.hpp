@@ -57,6 +57,12 @@ class Handle {
 class ErrorSilencer {
  public:
   ErrorSilencer() {
+    // No library shutdown at exit: after a damaged file, libhdf5's shutdown
+    // may find objects it cannot close and print "HDF5: infinite loop
+    // closing library" after our one-line error. Must come before the first
+    // HDF5 call of the process (ours always come after an ErrorSilencer).
+    static const bool no_atexit = H5dont_atexit() >= 0;
+    (void)no_atexit;
     H5Eget_auto2(H5E_DEFAULT, &func_, &data_);
     H5Eset_auto2(H5E_DEFAULT, nullptr, nullptr);
   }

@@ -89,6 +89,21 @@ RunDirectory::RunDirectory(const fs::path& dir, bool resume, bool maps)
                                "to finish or choose another --out");
     throw twcore::InputError(d + ": cannot lock the output directory: " + std::strerror(e));
   }
+  try {
+    check_contents(resume);
+  } catch (...) {
+    // A refused directory keeps no lock (and, if this run made it, goes).
+    ::close(fd_);
+    fd_ = -1;
+    if (created_) fs::remove(dir, ec);
+    throw;
+  }
+}
+
+void RunDirectory::check_contents(bool resume) {
+  const fs::path& dir = dir_;
+  const std::string d = dir.string();
+  std::error_code ec;
   if (::access(dir.c_str(), W_OK) != 0)
     throw twcore::InputError(d + ": cannot write in the output directory: " + errno_text());
   // A symbolic link among the names written here would send the writes

@@ -44,6 +44,9 @@ class RunDirectory {
   void commit(const std::vector<std::string>& outputs);
 
  private:
+  // The checks of the constructor after the lock is taken.
+  void check_contents(bool resume);
+
   std::filesystem::path dir_;
   int fd_ = -1;  // the directory, flock'ed
   bool created_ = false;

@@ -153,11 +153,12 @@ TEST_CASE("HDF5: missing datasets, wrong shapes, truncation, NaN/Inf, negative m
     CHECK_THROWS_WITH(read_snapshot(file),
                       Contains("snap.hdf5") && (Contains("cannot open as HDF5") || Contains("read failed")));
   }
-  SECTION("zero particles of the default types") {
-    const ParticleSet dm = twmock_test::make_particles({0, 20}, 4);
-    write_snapshot_hdf5(dm, file);
+  SECTION("zero particles of the default types, and more than one other type") {
+    // A single non-default type is used (test_snapshot_type_rule.cpp); two are ambiguous.
+    const ParticleSet gas_dm = twmock_test::make_particles({5, 20}, 4);
+    write_snapshot_hdf5(gas_dm, file);
     CHECK_THROWS_WITH(read_snapshot(file), Contains("no particles of the default types 2, 3, 4") &&
-                                               Contains("the file has type 1: 20"));
+                                               Contains("the file has type 0: 5, type 1: 20"));
   }
   SECTION("bad values: NaN, Inf, negative mass (with their index)") {
     ParticleSet bad = p;

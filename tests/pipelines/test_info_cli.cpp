@@ -122,3 +122,35 @@ TEST_CASE("twmock info on a missing or non-snapshot file exits 1 with one line n
     CHECK(std::count(err.begin(), err.end(), '\n') == 1);
   }
 }
+
+TEST_CASE("twmock info lists every type in the file, selected or not, and uses a lone non-default type",
+          "[cli][info][types]") {
+  twmock_test::ScratchDir dir("info-types");
+  mock::GalaxyModelParams params;
+  params.n_particles = 20000;
+  mock::ParticleSet p = mock::GalaxyModel(params).sample();
+  SECTION("halo (type 1) and disk (type 2): the halo is listed, not selected") {
+    mock::ParticleSet both = p;
+    for (std::size_t i = 0; i < 5000; ++i)
+      both.push_back(p.x[i] * 3.0f, p.y[i] * 3.0f, p.z[i] * 10.0f, 0.0f, 0.0f, 0.0f, 1.0e6f, 1);
+    const fs::path snap = dir / "both.hdf5";
+    mock::write_snapshot_hdf5(both, snap);
+    std::string out, err;
+    REQUIRE(twmock("info " + snap.string(), dir, out, err) == 0);
+    INFO(out);
+    CHECK_THAT(out, Contains("type 1 (dark matter): 5000  [not selected]") &&
+                        Contains("type 2 (disk): 20000  [selected]"));
+    CHECK_THAT(out, !Contains("note "));
+  }
+  SECTION("a disk stored as type 1 only is used, with a note") {
+    for (auto& t : p.type) t = 1;
+    const fs::path snap = dir / "disk1.hdf5";
+    mock::write_snapshot_hdf5(p, snap);
+    std::string out, err;
+    REQUIRE(twmock("info " + snap.string(), dir, out, err) == 0);
+    INFO(out);
+    CHECK_THAT(out, Contains("type 1 (dark matter): 20000  [selected]") && Contains("selected types    1") &&
+                        Contains("note ") && Contains("so that type is used"));
+    CHECK(out.find("\ntype 1 (dark matter)") != std::string::npos);  // its summary block
+  }
+}

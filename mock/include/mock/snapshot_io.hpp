@@ -31,7 +31,8 @@ std::string to_string(SnapshotFormat format);
 
 // The particle types read when SnapshotReadOptions::types is empty: those of
 // 2 (disk), 3 (bulge) and 4 (stars) that the file has. Gas (0), dark matter
-// (1) and black holes (5) are read only when asked for.
+// (1) and black holes (5) are read only when asked for, or when the file
+// holds that one type and nothing else (SnapshotInfo::selection_note says so).
 inline constexpr int default_snapshot_types[] = {2, 3, 4};
 
 // One code unit expressed in internal units, before any h or a scaling.
@@ -77,6 +78,9 @@ struct SnapshotInfo {
   double mass_to_msun = 1.0;
   std::string units_source;  // where those factors came from
   std::vector<int> types;    // the selected types
+  // Non-empty when the default rule picked a type outside 2, 3, 4 because it
+  // is the only one in the file: one line for the user.
+  std::string selection_note;
 };
 
 // The format of a file from its first bytes; InputError when the path does

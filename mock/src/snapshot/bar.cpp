@@ -4,6 +4,7 @@
 #include <cmath>
 #include <vector>
 
+#include "intrinsic/fourier_sum.hpp"
 #include "mock/snapshot_tools.hpp"
 #include "snapshot/snapshot_detail.hpp"
 #include "twcore/error.hpp"
@@ -12,41 +13,17 @@ namespace mock {
 
 using detail::cat;
 
-namespace {
-
-struct M2Sum {
-  double re = 0.0, im = 0.0, mass = 0.0;
-  std::size_t n = 0;
-  void add(double m, double x, double y, double r2) {
-    // exp(2i theta) = (x^2 - y^2 + 2i x y) / R^2
-    re += m * (x * x - y * y) / r2;
-    im += m * 2.0 * x * y / r2;
-    mass += m;
-    ++n;
-  }
-  double a2() const { return mass > 0.0 ? std::hypot(re, im) / mass : 0.0; }
-  double phase() const { return 0.5 * std::atan2(im, re); }
-};
-
-}  // namespace
-
 BarPhase bar_phase(const ParticleSet& p, double r_max_kpc, double r_min_kpc) {
   twcore::require<twcore::ConfigError>(
       r_max_kpc > r_min_kpc && r_min_kpc >= 0.0,
       cat("bar_phase: radii [", r_min_kpc, ", ", r_max_kpc, ") kpc: expected 0 <= r_min < r_max"));
-  M2Sum s;
-  const double lo2 = r_min_kpc * r_min_kpc, hi2 = r_max_kpc * r_max_kpc;
-  for (std::size_t i = 0; i < p.size(); ++i) {
-    const double x = p.x[i], y = p.y[i];
-    const double r2 = x * x + y * y;
-    if (r2 <= 0.0 || r2 < lo2 || r2 >= hi2) continue;  // R = 0 has no angle
-    s.add(p.mass[i], x, y, r2);
-  }
+  const double edges[2] = {r_min_kpc, r_max_kpc};
+  const detail::FourierSum s = detail::annulus_sums(p, edges, 2).front();
   BarPhase b;
-  b.a2 = s.a2();
-  b.phase_rad = s.mass > 0.0 ? s.phase() : 0.0;
+  b.a2 = s.amplitude(2);
+  b.phase_rad = 0.5 * s.phase(2);
   b.n = s.n;
-  b.mass = s.mass;
+  b.mass = s.mass();
   return b;
 }
 
@@ -66,26 +43,15 @@ std::vector<A2Annulus> a2_profile(const ParticleSet& p, std::span<const double> 
     twcore::require<twcore::ConfigError>(
         edges[k] >= 0.0 && edges[k + 1] > edges[k],
         cat("a2_profile: edges[", k + 1, "] = ", edges[k + 1], ": edges must be >= 0 and increasing"));
-  std::vector<M2Sum> sums(edges.size() - 1);
-  const double lo2 = edges.front() * edges.front(), hi2 = edges.back() * edges.back();
-  for (std::size_t i = 0; i < p.size(); ++i) {
-    const double x = p.x[i], y = p.y[i];
-    const double r2 = x * x + y * y;
-    if (r2 <= 0.0 || r2 < lo2 || r2 >= hi2) continue;
-    const double r = std::sqrt(r2);
-    auto it = std::upper_bound(edges.begin(), edges.end(), r);
-    const auto k = static_cast<std::size_t>(it - edges.begin()) - 1;
-    if (k >= sums.size()) continue;  // rounding at the outer edge
-    sums[k].add(p.mass[i], x, y, r2);
-  }
+  const std::vector<detail::FourierSum> sums = detail::annulus_sums(p, edges, 2);
   std::vector<A2Annulus> out(sums.size());
   for (std::size_t k = 0; k < sums.size(); ++k) {
     out[k].r_inner_kpc = edges[k];
     out[k].r_outer_kpc = edges[k + 1];
     out[k].n = sums[k].n;
-    out[k].mass = sums[k].mass;
-    out[k].a2 = sums[k].a2();
-    out[k].phase_rad = sums[k].mass > 0.0 ? sums[k].phase() : 0.0;
+    out[k].mass = sums[k].mass();
+    out[k].a2 = sums[k].amplitude(2);
+    out[k].phase_rad = 0.5 * sums[k].phase(2);
   }
   return out;
 }

@@ -132,23 +132,46 @@ SnapshotFormat detect_resolved(const fs::path& path) {
                                "): expected HDF5, Gadget-2 binary (format 1 or 2) or ASCII columns"));
 }
 
+// True when every selected type is one of the default ones (2, 3, 4).
+bool is_default_selection(const std::vector<int>& types) {
+  return std::all_of(types.begin(), types.end(), [](int t) {
+    return std::find(std::begin(default_snapshot_types), std::end(default_snapshot_types), t) !=
+           std::end(default_snapshot_types);
+  });
+}
+
 SnapshotInfo dispatch(const fs::path& given, const SnapshotReadOptions& options,
                       const ParticleChunkSink* sink) {
   options.validate();
   const fs::path path = resolve_path(given);
   const SnapshotFormat format =
       options.format == SnapshotFormat::automatic ? detect_resolved(path) : options.format;
+  SnapshotInfo info;
   switch (format) {
     case SnapshotFormat::hdf5:
-      return detail::read_hdf5(path, options, sink);
-    case SnapshotFormat::gadget2:
-      return detail::read_gadget2(path, options, sink);
-    case SnapshotFormat::ascii:
-      return detail::read_ascii(path, options, sink);
-    case SnapshotFormat::automatic:
+      info = detail::read_hdf5(path, options, sink);
       break;
+    case SnapshotFormat::gadget2:
+      info = detail::read_gadget2(path, options, sink);
+      break;
+    case SnapshotFormat::ascii:
+      info = detail::read_ascii(path, options, sink);
+      // The ASCII reader filters while it streams, before it has counted the
+      // types; when the counts then pick the file's single non-default type
+      // (and so nothing was streamed), read again asking for that type.
+      if (sink != nullptr && options.types.empty() && !is_default_selection(info.types)) {
+        SnapshotReadOptions again = options;
+        again.types = info.types;
+        info = detail::read_ascii(path, again, sink);
+      }
+      break;
+    case SnapshotFormat::automatic:
+      throw twcore::InputError(cat(path.string(), ": unknown snapshot format"));
   }
-  throw twcore::InputError(cat(path.string(), ": unknown snapshot format"));
+  if (options.types.empty() && !is_default_selection(info.types))
+    info.selection_note = cat(path.string(), ": no particles of the default types 2, 3, 4; the file holds only ",
+                              detail::types_summary(info.npart), ", so that type is used");
+  return info;
 }
 
 }  // namespace

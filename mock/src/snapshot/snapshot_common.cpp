@@ -34,7 +34,12 @@ std::vector<int> select_types(const std::filesystem::path& file, const std::vect
   if (asked.empty()) {
     for (const int t : default_snapshot_types)
       if (static_cast<std::size_t>(t) < npart.size() && npart[t] > 0) chosen.push_back(t);
-    if (chosen.empty())
+    if (!chosen.empty()) return chosen;
+    // A file holding a single type (a disk in a rigid halo stored as
+    // PartType1, say) can only mean that type: use it (read_snapshot says so).
+    for (std::size_t t = 0; t < npart.size(); ++t)
+      if (npart[t] > 0) chosen.push_back(static_cast<int>(t));
+    if (chosen.size() != 1)
       throw twcore::InputError(cat(
           file.string(), ": no particles of the default types 2, 3, 4 (disk, bulge, stars); the file has ",
           types_summary(npart), ": choose the types explicitly"));

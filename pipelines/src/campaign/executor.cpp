@@ -5,6 +5,7 @@
 
 #include <algorithm>
 #include <chrono>
+#include <cstdio>
 #include <cmath>
 #include <list>
 #include <mutex>
@@ -119,7 +120,9 @@ class ParticleCache {
     read.units.velocity_kms = c.snapshot.units_velocity_kms;
     read.units.mass_msun = c.snapshot.units_mass_msun;
     read.divide_by_h = c.snapshot.divide_by_h;
-    mock::ParticleSet p = mock::read_snapshot(c.snapshot.path, read);
+    mock::SnapshotInfo info;
+    mock::ParticleSet p = mock::read_snapshot(c.snapshot.path, read, &info);
+    if (!info.selection_note.empty()) std::fprintf(stderr, "twmock: note: %s\n", info.selection_note.c_str());
     if (c.snapshot.centre && c.snapshot.align_bar) {
       mock::to_disk_frame(p);
     } else if (c.snapshot.centre) {

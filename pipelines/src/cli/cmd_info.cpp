@@ -132,12 +132,7 @@ void run_info(const InfoArgs& a) {
   mock::SnapshotInfo info;
   const mock::ParticleSet all = mock::read_snapshot(a.snapshot, o, &info);
 
-  std::string in_file, selected;
-  for (std::size_t t = 0; t < info.npart.size(); ++t) {
-    if (info.npart[t] == 0) continue;
-    in_file += fmt::format("{}type {} ({}): {}", in_file.empty() ? "" : ", ", t,
-                           type_name(static_cast<int>(t)), info.npart[t]);
-  }
+  std::string selected;
   for (const int t : info.types) selected += fmt::format("{}{}", selected.empty() ? "" : ", ", t);
   std::printf("%s\n", info.path.string().c_str());
   std::printf("  format            %s, %d file(s)\n", info.flavour.c_str(), info.num_files);
@@ -145,8 +140,18 @@ void run_info(const InfoArgs& a) {
               info.hubble_param, o.divide_by_h ? "" : " (h-scaling off)");
   std::printf("  units             %s: 1 code length = %.6g kpc, velocity = %.6g km/s, mass = %.6g Msun\n",
               info.units_source.c_str(), info.length_to_kpc, info.velocity_to_kms, info.mass_to_msun);
-  std::printf("  particles         %s\n", in_file.c_str());
-  std::printf("  selected types    %s\n\n", selected.c_str());
+  // Every type the file holds, selected or not.
+  bool first = true;
+  for (std::size_t t = 0; t < info.npart.size(); ++t) {
+    if (info.npart[t] == 0) continue;
+    const bool used = std::find(info.types.begin(), info.types.end(), static_cast<int>(t)) != info.types.end();
+    std::printf("  %-17s type %zu (%s): %llu%s\n", first ? "particles" : "", t, type_name(static_cast<int>(t)),
+                static_cast<unsigned long long>(info.npart[t]), used ? "  [selected]" : "  [not selected]");
+    first = false;
+  }
+  std::printf("  selected types    %s\n", selected.c_str());
+  if (!info.selection_note.empty()) std::printf("  note              %s\n", info.selection_note.c_str());
+  std::printf("\n");
   for (const int t : info.types)
     print_summary(fmt::format("type {} ({})", t, type_name(t)), subset(all, {t}), a.velocity_radius_kpc);
   if (info.types.size() > 1)

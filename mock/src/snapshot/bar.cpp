@@ -20,9 +20,9 @@ BarPhase bar_phase(const ParticleSet& p, double r_max_kpc, double r_min_kpc) {
   const double edges[2] = {r_min_kpc, r_max_kpc};
   const detail::FourierSum s = detail::annulus_sums(p, edges, 2).front();
   BarPhase b;
-  b.a2 = s.amplitude(2);
-  b.phase_rad = 0.5 * s.phase(2);
-  b.n = s.n;
+  b.a2 = s.m2.a2();
+  b.phase_rad = 0.5 * s.m2.phi2();
+  b.n = s.n();
   b.mass = s.mass();
   return b;
 }
@@ -48,10 +48,10 @@ std::vector<A2Annulus> a2_profile(const ParticleSet& p, std::span<const double> 
   for (std::size_t k = 0; k < sums.size(); ++k) {
     out[k].r_inner_kpc = edges[k];
     out[k].r_outer_kpc = edges[k + 1];
-    out[k].n = sums[k].n;
+    out[k].n = sums[k].n();
     out[k].mass = sums[k].mass();
-    out[k].a2 = sums[k].amplitude(2);
-    out[k].phase_rad = 0.5 * sums[k].phase(2);
+    out[k].a2 = sums[k].m2.a2();
+    out[k].phase_rad = 0.5 * sums[k].m2.phi2();
   }
   return out;
 }

@@ -2,7 +2,6 @@
 #include <algorithm>
 #include <cmath>
 #include <limits>
-#include <numeric>
 #include <vector>
 
 #include "mock/snapshot_tools.hpp"
@@ -26,21 +25,6 @@ void ShrinkingSphereOptions::validate() const {
 
 namespace {
 
-// Mass-weighted centre of the listed particles; false when their mass is 0.
-bool centre_of_mass(const ParticleSet& p, const std::vector<std::size_t>& idx, Vec3& c) {
-  double m = 0.0, sx = 0.0, sy = 0.0, sz = 0.0;
-  for (const std::size_t i : idx) {
-    const double mi = p.mass[i];
-    m += mi;
-    sx += mi * p.x[i];
-    sy += mi * p.y[i];
-    sz += mi * p.z[i];
-  }
-  if (!(m > 0.0)) return false;
-  c = {sx / m, sy / m, sz / m};
-  return true;
-}
-
 double distance2(const ParticleSet& p, std::size_t i, const Vec3& c) {
   const double dx = p.x[i] - c.x, dy = p.y[i] - c.y, dz = p.z[i] - c.z;
   return dx * dx + dy * dy + dz * dz;
@@ -57,11 +41,19 @@ Vec3 find_centre(const ParticleSet& particles, const ShrinkingSphereOptions& opt
   options.validate();
   const std::size_t n = particles.size();
   twcore::require<twcore::InputError>(n > 0, "find_centre: no particles");
-  std::vector<std::size_t> all(n);
-  std::iota(all.begin(), all.end(), std::size_t{0});
   Vec3 c;
-  twcore::require<twcore::InputError>(centre_of_mass(particles, all, c),
-                                      cat("find_centre: the ", n, " particles have zero total mass"));
+  {
+    double m = 0.0, sx = 0.0, sy = 0.0, sz = 0.0;
+    for (std::size_t i = 0; i < n; ++i) {
+      const double mi = particles.mass[i];
+      m += mi;
+      sx += mi * particles.x[i];
+      sy += mi * particles.y[i];
+      sz += mi * particles.z[i];
+    }
+    twcore::require<twcore::InputError>(m > 0.0, cat("find_centre: the ", n, " particles have zero total mass"));
+    c = {sx / m, sy / m, sz / m};
+  }
   double r = options.initial_radius_kpc;
   if (r <= 0.0) {
     double r2max = 0.0;
@@ -72,46 +64,83 @@ Vec3 find_centre(const ParticleSet& particles, const ShrinkingSphereOptions& opt
   // sphere (not only of those inside the previous one, which lets the centre
   // drift as particles leave for good). To keep a step cheap, the particles
   // are looked up in a candidate list: those within radius rc of an anchor
-  // point, valid while the sphere lies inside that ball.
-  std::vector<std::size_t> cand = all, inside, next;
+  // point, valid while the sphere lies inside that ball. The candidates are
+  // a packed copy of their positions and masses, in index order (so the sums
+  // are those over the particles in index order), read sequentially.
+  struct Packed {
+    std::vector<float> x, y, z, m;
+  };
+  Packed everyone{particles.x, particles.y, particles.z, particles.mass};
+  Packed cand = everyone;
   Vec3 anchor = c;
   double rc = std::numeric_limits<double>::infinity();
   constexpr double ball = 1.5;  // candidate-ball radius in sphere radii
-  const auto gather = [&](const Vec3& centre, double radius, std::vector<std::size_t>& out) {
+  struct Inside {
+    std::size_t n = 0;
+    double m = 0.0, sx = 0.0, sy = 0.0, sz = 0.0;
+    // The centre of mass; false when the mass is 0.
+    bool centre(Vec3& out) const {
+      if (!(m > 0.0)) return false;
+      out = {sx / m, sy / m, sz / m};
+      return true;
+    }
+  };
+  const auto gather = [&](const Vec3& centre, double radius) {
     const double d = std::sqrt(distance2_points(centre, anchor));
+    const auto d2 = [&](std::size_t k) {
+      const double dx = cand.x[k] - centre.x, dy = cand.y[k] - centre.y, dz = cand.z[k] - centre.z;
+      return dx * dx + dy * dy + dz * dz;
+    };
     if (d + radius > rc) {  // the sphere leaves the candidate ball: start again from every particle
-      cand = all;
+      cand = everyone;
       rc = std::numeric_limits<double>::infinity();
     } else if (d + ball * radius <= rc && 1.3 * ball * radius < rc) {
       // Shrink the ball to `ball` radii about the centre once the sphere has
       // shrunk by 1.3 (every ~10 steps): it then holds at most ~(1.3 ball)^3
       // times the sphere's particles, and a refilter is rare.
       const double r2 = ball * ball * radius * radius;
-      std::erase_if(cand, [&](std::size_t i) { return distance2(particles, i, centre) > r2; });
+      std::size_t kept = 0;
+      for (std::size_t k = 0; k < cand.x.size(); ++k) {
+        if (d2(k) > r2) continue;
+        cand.x[kept] = cand.x[k];
+        cand.y[kept] = cand.y[k];
+        cand.z[kept] = cand.z[k];
+        cand.m[kept] = cand.m[k];
+        ++kept;
+      }
+      for (auto* v : {&cand.x, &cand.y, &cand.z, &cand.m}) v->resize(kept);
       anchor = centre;
       rc = ball * radius;
     }
-    out.clear();
-    for (const std::size_t i : cand)
-      if (distance2(particles, i, centre) <= radius * radius) out.push_back(i);
+    Inside in;
+    const double r2 = radius * radius;
+    for (std::size_t k = 0; k < cand.x.size(); ++k) {
+      if (d2(k) > r2) continue;
+      const double mi = cand.m[k];
+      ++in.n;
+      in.m += mi;
+      in.sx += mi * cand.x[k];
+      in.sy += mi * cand.y[k];
+      in.sz += mi * cand.z[k];
+    }
+    return in;
   };
-  gather(c, r, inside);
+  const Inside inside = gather(c, r);
   twcore::require<twcore::InputError>(
-      centre_of_mass(particles, inside, c),
-      cat("find_centre: no mass within the initial radius ", r, " kpc of the centre of mass"));
+      inside.centre(c), cat("find_centre: no mass within the initial radius ", r, " kpc of the centre of mass"));
   // max(min_particles, min_fraction N), never more than N/10 (small sets
   // still shrink) nor fewer than 1.
-  const auto n_in = static_cast<double>(inside.size());
+  const auto n_in = static_cast<double>(inside.n);
   const std::size_t n_stop = static_cast<std::size_t>(std::max(
       1.0, std::min(n_in / 10.0,
                     std::max(static_cast<double>(options.min_particles), options.min_fraction * n_in))));
   // 0.975^2000 ~ 1e-22: a bound for sets piled at one point.
   for (int step = 0; step < 2000 && r > 0.0; ++step) {
     r *= options.shrink_factor;
-    gather(c, r, next);
-    if (next.size() < n_stop) break;
+    const Inside next = gather(c, r);
+    if (next.n < n_stop) break;
     Vec3 cn;
-    if (!centre_of_mass(particles, next, cn)) break;
+    if (!next.centre(cn)) break;
     c = cn;
   }
   return c;

@@ -1,0 +1,144 @@
+#pragma once
+// The simulation's own truth (docs/INTRINSIC.md): from the particles of one
+// snapshot or of a series, the bar's pattern speed, angle, strength,
+// half-length (by every criterion), ellipticity, Re, the rotation curve,
+// corotation and the rotation rate R = R_CR / a_bar. `twmock intrinsic` and
+// campaigns with `snapshot.omega_true: intrinsic` call this.
+#include <cstddef>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "mock/intrinsic_profiles.hpp"
+#include "mock/particles.hpp"
+#include "mock/pattern_speed.hpp"
+#include "mock/snapshot_tools.hpp"
+
+namespace mock {
+
+enum class PatternSpeedMethod {
+  automatic,  // the series (1) with two snapshots or more, else the single snapshot (2)
+  series,     // (1): InputError with fewer than two snapshots
+  single,     // (2): InputError without velocities
+};
+// "auto", "series", "single"; ConfigError otherwise.
+PatternSpeedMethod parse_pattern_speed_method(const std::string& name);
+std::string to_string(PatternSpeedMethod method);
+
+// The bar half-length the analysis adopts (for R = R_CR / a_bar and for
+// campaigns): one of the criteria of BarLengths, or "paper" for the
+// average of ellipse_min and contrast as in the paper's Sect. 3.1.
+inline const std::vector<std::string>& bar_length_criteria() {
+  static const std::vector<std::string> names = {"phase", "a2_fraction", "contrast", "ellipse_max", "ellipse_min",
+                                                 "paper"};
+  return names;
+}
+
+struct IntrinsicOptions {
+  ShrinkingSphereOptions centre;     // shrinking spheres about the density peak
+  double velocity_radius_kpc = 2.0;  // sphere for the systemic velocity
+  double annulus_width_kpc = 0.2;    // profiles (Fourier, rotation curve)
+  double r_max_kpc = 0.0;            // profiles' extent; 0: the cylindrical R holding 95% of the mass
+  BarRegionOptions bar;
+  BarLengthOptions length;
+  std::string bar_length_criterion = "ellipse_min";  // the adopted one (bar_length_criteria())
+  // Where methods (1) and (2) measure: "coherent" (coherent_region(): the
+  // bar region grown while the m = 2 phase stays the bar's) or "bar" (the
+  // bar region of Dehnen et al. 2023, App. C, alone).
+  std::string omega_region = "coherent";
+  int image_pixels = 256;                      // face-on image over [-r_max, r_max]^2
+  double image_smoothing_pixels = 1.0;
+  double isophote_step_kpc = 0.1;
+  double omega_window_kpc = 0.5;  // windows of Omega(R)
+  bool asymmetric_drift = false;  // rotation curve: mean v_phi (false) or Jeans-corrected v_c
+  int spectrogram_group = 2;      // profile annuli per spectrogram annulus
+  SpectrogramOptions spectrogram;
+  void validate() const;  // ConfigError on a bad value
+};
+
+// How a snapshot was put at the origin (not rotated: the bar angle is
+// measured in the file's frame, flipped only to make the disk spin along +z).
+struct IntrinsicFrame {
+  Vec3 centre;    // kpc, in the file's frame
+  Vec3 velocity;  // km/s
+  bool flipped = false;
+  bool has_velocities = true;  // false when every velocity is exactly zero
+};
+
+// Everything measured on one snapshot.
+struct SnapshotIntrinsic {
+  std::string label;
+  double time_gyr = 0.0;
+  std::size_t n_particles = 0;
+  IntrinsicFrame frame;
+  std::vector<double> edges_kpc;
+  std::vector<FourierAnnulus> profile;
+  BarRegion bar;
+  AnnulusRange omega_region;  // where the pattern speed and the series' bar angles are measured
+  FaceOnImage image;
+  std::vector<Isophote> isophotes;
+  BarLengths lengths;
+  double re_kpc = 0.0;
+  std::vector<RotationAnnulus> rotation;                 // empty without velocities
+  std::optional<PatternSpeedEstimate> single;            // method (2) over omega_region
+  std::string single_note;                               // why `single` is absent
+  std::vector<PatternSpeedEstimate> omega_profile;       // Omega(R), method (2) per window
+};
+
+struct IntrinsicReport {
+  SnapshotIntrinsic last;  // the last snapshot of the series (or the only one)
+  std::vector<SeriesSample> samples;  // bar angle per snapshot, in the last one's bar region
+  std::optional<SeriesFit> series;
+  std::optional<Spectrogram> spectrogram;
+  std::string spectrogram_note;  // why it is absent
+  // The adopted pattern speed: the series' with several snapshots (unless
+  // method single), else the single snapshot's.
+  double omega_p_kms_kpc = 0.0;
+  double omega_p_err_kms_kpc = 0.0;
+  PatternSpeedMethod omega_p_method = PatternSpeedMethod::automatic;  // series or single
+  // The adopted bar half-length (IntrinsicOptions::bar_length_criterion) and
+  // its error: half the spread of the phase and ellipse_min criteria, the
+  // two that mark where the bar ends (at least half an annulus).
+  std::optional<double> bar_length_kpc;
+  double bar_length_err_kpc = 0.0;
+  std::string bar_length_note;
+  std::optional<Corotation> corotation;
+  std::string corotation_note;  // why it is absent
+  std::optional<double> rotation_rate;  // R = R_CR / a_bar
+  double rotation_rate_err = 0.0;
+  std::string bar_class;  // ultrafast (R < 1), fast (1 <= R <= 1.4), slow (R > 1.4)
+};
+
+// Centres a snapshot for the analysis (shrinking spheres, systemic
+// velocity, spin along +z) in place.
+IntrinsicFrame centre_for_intrinsic(ParticleSet& particles, const IntrinsicOptions& options);
+
+// The snapshots of a series, given one at a time in increasing time: each is
+// centred and reduced to its m = 2 sums in annuli fixed by the first (memory
+// stays one snapshot); the last one is analysed in full by finish().
+class IntrinsicSeries {
+ public:
+  explicit IntrinsicSeries(const IntrinsicOptions& options);
+  // InputError (naming the snapshots) when time_gyr is not after the previous one's.
+  void add(ParticleSet particles, double time_gyr, const std::string& label);
+  std::size_t size() const { return times_.size(); }
+  // InputError: no bar in the last snapshot; method series with one
+  // snapshot; method single (or automatic with one snapshot) without velocities.
+  IntrinsicReport finish(PatternSpeedMethod method);
+
+ private:
+  IntrinsicOptions options_;
+  std::vector<double> edges_;
+  std::vector<double> times_;
+  std::vector<std::string> labels_;
+  std::vector<std::vector<M2Sums>> sums_;
+  ParticleSet last_;  // centred
+  IntrinsicFrame last_frame_;
+};
+
+// One snapshot: IntrinsicSeries with a single add().
+IntrinsicReport analyse_snapshot(ParticleSet particles, const IntrinsicOptions& options,
+                                 PatternSpeedMethod method = PatternSpeedMethod::automatic,
+                                 const std::string& label = "snapshot", double time_gyr = 0.0);
+
+}  // namespace mock

@@ -1,0 +1,246 @@
+// The whole intrinsic analysis of a snapshot or a series (docs/INTRINSIC.md).
+#include <algorithm>
+#include <cmath>
+#include <numbers>
+
+#include "intrinsic/intrinsic_detail.hpp"
+#include "mock/intrinsic.hpp"
+
+namespace mock {
+
+using detail::cat;
+
+PatternSpeedMethod parse_pattern_speed_method(const std::string& name) {
+  if (name == "auto" || name == "automatic") return PatternSpeedMethod::automatic;
+  if (name == "series") return PatternSpeedMethod::series;
+  if (name == "single") return PatternSpeedMethod::single;
+  throw twcore::ConfigError(cat("pattern speed method '", name, "': expected one of auto, series, single"));
+}
+
+std::string to_string(PatternSpeedMethod m) {
+  switch (m) {
+    case PatternSpeedMethod::automatic:
+      return "auto";
+    case PatternSpeedMethod::series:
+      return "series";
+    case PatternSpeedMethod::single:
+      return "single";
+  }
+  return "?";
+}
+
+void IntrinsicOptions::validate() const {
+  centre.validate();
+  bar.validate();
+  length.validate();
+  const auto positive = [](double v, const char* name) {
+    twcore::require<twcore::ConfigError>(std::isfinite(v) && v > 0.0,
+                                         cat("intrinsic: ", name, " = ", v, ": must be finite and > 0"));
+  };
+  positive(velocity_radius_kpc, "velocity_radius_kpc");
+  positive(annulus_width_kpc, "annulus_width_kpc");
+  positive(isophote_step_kpc, "isophote_step_kpc");
+  positive(omega_window_kpc, "omega_window_kpc");
+  twcore::require<twcore::ConfigError>(std::isfinite(r_max_kpc) && r_max_kpc >= 0.0,
+                                       cat("intrinsic: r_max_kpc = ", r_max_kpc, ": must be >= 0 (0 = automatic)"));
+  const auto& names = bar_length_criteria();
+  twcore::require<twcore::ConfigError>(
+      std::find(names.begin(), names.end(), bar_length_criterion) != names.end(),
+      cat("intrinsic: bar length criterion '", bar_length_criterion,
+          "': expected one of phase, a2_fraction, contrast, ellipse_max, ellipse_min, paper"));
+  twcore::require<twcore::ConfigError>(omega_region == "coherent" || omega_region == "bar",
+                                       cat("intrinsic: omega_region '", omega_region,
+                                           "': expected coherent or bar"));
+  twcore::require<twcore::ConfigError>(image_pixels >= 16 && image_pixels <= 4096,
+                                       cat("intrinsic: image_pixels = ", image_pixels, ": must be in [16, 4096]"));
+  twcore::require<twcore::ConfigError>(spectrogram_group >= 1,
+                                       cat("intrinsic: spectrogram_group = ", spectrogram_group, ": must be >= 1"));
+  spectrogram.validate();
+}
+
+IntrinsicFrame centre_for_intrinsic(ParticleSet& p, const IntrinsicOptions& o) {
+  IntrinsicFrame f;
+  f.centre = find_centre(p, o.centre);
+  f.has_velocities = std::any_of(p.vx.begin(), p.vx.end(), [](float v) { return v != 0.0f; }) ||
+                     std::any_of(p.vy.begin(), p.vy.end(), [](float v) { return v != 0.0f; }) ||
+                     std::any_of(p.vz.begin(), p.vz.end(), [](float v) { return v != 0.0f; });
+  if (f.has_velocities) f.velocity = systemic_velocity(p, f.centre, o.velocity_radius_kpc);
+  recentre(p, f.centre, f.velocity);
+  if (f.has_velocities) f.flipped = make_prograde(p);
+  return f;
+}
+
+namespace {
+
+std::vector<M2Sums> m2_of(const std::vector<FourierAnnulus>& profile) {
+  std::vector<M2Sums> s;
+  s.reserve(profile.size());
+  for (const auto& a : profile) s.push_back(a.m2);
+  return s;
+}
+
+// Everything of one centred snapshot.
+SnapshotIntrinsic analyse_centred(const ParticleSet& p, const IntrinsicFrame& frame, const std::vector<double>& edges,
+                                  const IntrinsicOptions& o, const std::string& label, double time_gyr) {
+  SnapshotIntrinsic s;
+  s.label = label;
+  s.time_gyr = time_gyr;
+  s.n_particles = p.size();
+  s.frame = frame;
+  s.edges_kpc = edges;
+  s.profile = fourier_profile(p, edges);
+  try {
+    s.bar = find_bar_region(s.profile, o.bar);
+  } catch (const twcore::InputError& e) {
+    throw twcore::InputError(cat(label, ": ", e.what()));
+  }
+  if (o.omega_region == "coherent") {
+    s.omega_region = coherent_region(s.profile, s.bar, o.length);
+  } else {
+    s.omega_region = {s.bar.first, s.bar.last, s.bar.r_inner_kpc, s.bar.r_outer_kpc, s.bar.n};
+  }
+  const double r_max = edges.back();
+  s.image = face_on_image(p, r_max, o.image_pixels, o.image_smoothing_pixels);
+  IsophoteOptions iso;
+  iso.sma_step_kpc = o.isophote_step_kpc;
+  iso.sma_min_kpc = std::max(o.isophote_step_kpc, 5.0 * s.image.pixel_kpc());  // ellipses of >= 30 pixels
+  iso.sma_max_kpc = 0.8 * r_max;  // the gradient ellipse (10% larger) stays inside the image
+  iso.pa0_rad = s.bar.angle_rad;
+  s.isophotes = fit_isophotes(s.image, iso);
+  s.lengths = bar_lengths(s.profile, s.bar, s.isophotes, o.length);
+  s.re_kpc = projected_half_mass_radius(p);
+  if (frame.has_velocities) {
+    s.rotation = rotation_curve(p, edges, o.asymmetric_drift);
+    try {
+      s.single = pattern_speed_single(p, s.omega_region.r_inner_kpc, s.omega_region.r_outer_kpc);
+    } catch (const twcore::Error& e) {
+      s.single_note = e.what();
+    }
+    s.omega_profile = pattern_speed_profile(p, annulus_edges(r_max, o.omega_window_kpc));
+  } else {
+    s.single_note = "the snapshot carries no velocities (all zero): no single-snapshot pattern speed (method 2) "
+                    "and no rotation curve";
+  }
+  return s;
+}
+
+// The adopted bar length and its error (IntrinsicReport).
+void adopt_bar_length(const SnapshotIntrinsic& s, const IntrinsicOptions& o, IntrinsicReport& r) {
+  const auto value = [&](const std::string& name) -> std::optional<double> {
+    const BarLengthCriterion* c = s.lengths.find(name);
+    return c ? c->kpc : std::nullopt;
+  };
+  if (o.bar_length_criterion == "paper") {
+    const auto a = value("ellipse_min"), b = value("contrast");
+    if (a && b) r.bar_length_kpc = 0.5 * (*a + *b);
+    r.bar_length_note = a && b ? "the average of ellipse_min and contrast (the paper, Sect. 3.1)"
+                               : "paper: needs both ellipse_min and contrast";
+  } else {
+    r.bar_length_kpc = value(o.bar_length_criterion);
+    r.bar_length_note = r.bar_length_kpc ? "criterion " + o.bar_length_criterion
+                                         : "criterion " + o.bar_length_criterion + " has no value: " +
+                                               s.lengths.find(o.bar_length_criterion)->note;
+  }
+  const auto a = value("phase"), b = value("ellipse_min");
+  r.bar_length_err_kpc = 0.5 * o.annulus_width_kpc;
+  if (a && b) r.bar_length_err_kpc = std::max(r.bar_length_err_kpc, 0.5 * std::fabs(*a - *b));
+}
+
+}  // namespace
+
+IntrinsicSeries::IntrinsicSeries(const IntrinsicOptions& options) : options_(options) { options_.validate(); }
+
+void IntrinsicSeries::add(ParticleSet particles, double time_gyr, const std::string& label) {
+  twcore::require<twcore::InputError>(!particles.empty(), cat(label, ": no particles"));
+  if (!times_.empty()) {
+    const std::vector<double> t = {times_.back(), time_gyr};
+    const std::vector<std::string> l = {labels_.back(), label};
+    detail::check_series_times(t, l, 2, "a series");
+  }
+  IntrinsicFrame frame = centre_for_intrinsic(particles, options_);
+  if (edges_.empty()) {
+    const double r_max = options_.r_max_kpc > 0.0 ? options_.r_max_kpc : cylindrical_mass_radius(particles, 0.95);
+    edges_ = annulus_edges(r_max, std::min(options_.annulus_width_kpc, r_max));
+  }
+  sums_.push_back(m2_of(fourier_profile(particles, edges_)));
+  times_.push_back(time_gyr);
+  labels_.push_back(label);
+  last_ = std::move(particles);
+  last_frame_ = frame;
+}
+
+IntrinsicReport IntrinsicSeries::finish(PatternSpeedMethod method) {
+  twcore::require<twcore::InputError>(!times_.empty(), "intrinsic analysis: no snapshot given");
+  const std::size_t n = times_.size();
+  if (method == PatternSpeedMethod::series && n < 2)
+    throw twcore::InputError(cat(labels_.front(), ": the series pattern speed (method 1) needs at least 2 snapshots; "
+                                 "got 1 (use the single-snapshot method 2, or give more snapshots)"));
+  IntrinsicReport r;
+  r.last = analyse_centred(last_, last_frame_, edges_, options_, labels_.back(), times_.back());
+  const SnapshotIntrinsic& s = r.last;
+  // The bar angle of every snapshot in the last one's omega region.
+  for (std::size_t k = 0; k < n; ++k) {
+    M2Sums sum;
+    for (std::size_t a = s.omega_region.first; a <= s.omega_region.last; ++a) sum += sums_[k][a];
+    double a2_err = 0.0, phi2_err = 0.0;
+    sum.errors(a2_err, phi2_err);
+    r.samples.push_back({times_[k], 0.5 * sum.phi2(), 0.5 * phi2_err, labels_[k]});
+  }
+  if (n >= 2) {
+    const std::optional<double> prior = s.single ? std::optional<double>(s.single->omega_kms_kpc) : std::nullopt;
+    r.series = pattern_speed_series(r.samples, prior);
+  }
+  if (n >= 3) {
+    // Spectrogram annuli: groups of spectrogram_group profile annuli.
+    const auto g = static_cast<std::size_t>(options_.spectrogram_group);
+    std::vector<double> edges;
+    for (std::size_t k = 0; k < edges_.size(); k += g) edges.push_back(edges_[k]);
+    if (edges.back() != edges_.back()) edges.push_back(edges_.back());
+    std::vector<std::vector<M2Sums>> grouped(n, std::vector<M2Sums>(edges.size() - 1));
+    for (std::size_t k = 0; k < n; ++k)
+      for (std::size_t a = 0; a < sums_[k].size(); ++a) grouped[k][a / g] += sums_[k][a];
+    r.spectrogram = spectrogram(times_, grouped, edges, options_.spectrogram);
+  } else {
+    r.spectrogram_note = cat("the spectrogram (method 3) needs at least 3 snapshots; got ", n);
+  }
+  const bool use_series = method == PatternSpeedMethod::series || (method == PatternSpeedMethod::automatic && n >= 2);
+  if (use_series) {
+    r.omega_p_method = PatternSpeedMethod::series;
+    r.omega_p_kms_kpc = r.series->omega_kms_kpc;
+    r.omega_p_err_kms_kpc = r.series->omega_err_kms_kpc;
+  } else {
+    if (!s.single)
+      throw twcore::InputError(cat(s.label, ": ", s.single_note));
+    r.omega_p_method = PatternSpeedMethod::single;
+    r.omega_p_kms_kpc = s.single->omega_kms_kpc;
+    r.omega_p_err_kms_kpc = s.single->omega_err_kms_kpc;
+  }
+  adopt_bar_length(s, options_, r);
+  if (s.rotation.empty()) {
+    r.corotation_note = "no rotation curve (no velocities)";
+  } else {
+    r.corotation = corotation_radius(s.rotation, r.omega_p_kms_kpc, r.omega_p_err_kms_kpc,
+                                     options_.bar.min_annulus_particles);
+    if (!r.corotation)
+      r.corotation_note = cat("Omega_c(R) does not cross Omega_p = ", r.omega_p_kms_kpc, " km/s/kpc within R < ",
+                              edges_.back(), " kpc");
+  }
+  if (r.corotation && r.bar_length_kpc && *r.bar_length_kpc > 0.0) {
+    const double rr = r.corotation->r_kpc / *r.bar_length_kpc;
+    r.rotation_rate = rr;
+    r.rotation_rate_err =
+        rr * std::hypot(r.corotation->r_err_kpc / r.corotation->r_kpc, r.bar_length_err_kpc / *r.bar_length_kpc);
+    // Debattista & Sellwood (2000); Aguerri et al. (2015): fast 1 <= R <= 1.4.
+    r.bar_class = rr < 1.0 ? "ultrafast" : (rr <= 1.4 ? "fast" : "slow");
+  }
+  return r;
+}
+
+IntrinsicReport analyse_snapshot(ParticleSet particles, const IntrinsicOptions& options, PatternSpeedMethod method,
+                                 const std::string& label, double time_gyr) {
+  IntrinsicSeries series(options);
+  series.add(std::move(particles), time_gyr, label);
+  return series.finish(method);
+}
+
+}  // namespace mock

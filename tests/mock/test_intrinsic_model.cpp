@@ -1,0 +1,169 @@
+// The intrinsic analysis on the built-in galaxy, whose pattern speed, bar
+// half-length, rotation curve and mass profile are known by construction
+// (docs/MODEL.md): one 1e6-particle realisation, as in the paper's simulation.
+#include <catch2/catch.hpp>
+#include <cmath>
+#include <numbers>
+
+#include "mock/galaxy_model.hpp"
+#include "mock/intrinsic.hpp"
+
+using Catch::Matchers::Contains;
+using Catch::Matchers::WithinAbs;
+using Catch::Matchers::WithinRel;
+constexpr double pi = std::numbers::pi;
+
+namespace {
+
+const mock::GalaxyModelParams& model_params() {
+  static const mock::GalaxyModelParams p = [] {
+    mock::GalaxyModelParams q;
+    q.n_particles = 1000000;
+    q.seed = 1;
+    return q;
+  }();
+  return p;
+}
+
+// One realisation and its analysis, shared by the test cases (~3 s).
+const mock::IntrinsicReport& report() {
+  static const mock::IntrinsicReport r =
+      mock::analyse_snapshot(mock::GalaxyModel(model_params()).sample(), mock::IntrinsicOptions{});
+  return r;
+}
+
+double model_omega_c(double r) {
+  const auto& p = model_params();
+  return p.v_flat_kms / std::sqrt(r * r + p.r_turn_kpc * p.r_turn_kpc);
+}
+
+}  // namespace
+
+TEST_CASE("built-in galaxy: the single-snapshot pattern speed is Omega_b within 1% and its error",
+          "[intrinsic][model][pattern_speed]") {
+  const auto& r = report();
+  REQUIRE(r.last.single);
+  const auto& s = *r.last.single;
+  const double omega_b = model_params().omega_bar_kms_kpc;
+  INFO("Omega = " << s.omega_kms_kpc << " +- " << s.omega_err_kms_kpc);
+  // The acceptance of issue 10: < 1% with 1e6 particles. The estimator's
+  // error here is ~0.4% (the shot noise of the positions times Omega_c -
+  // Omega_b); a measured value must also lie within 4 of its errors.
+  CHECK_THAT(s.omega_kms_kpc, WithinRel(omega_b, 0.01));
+  CHECK(std::fabs(s.omega_kms_kpc - omega_b) < 4.0 * s.omega_err_kms_kpc);
+  CHECK(s.omega_err_kms_kpc < 0.006 * omega_b);
+  // With one snapshot the adopted pattern speed is this one.
+  CHECK(r.omega_p_method == mock::PatternSpeedMethod::single);
+  CHECK(r.omega_p_kms_kpc == s.omega_kms_kpc);
+  // The bar lies along +x: angle 0 within 4 errors (~0.1 deg).
+  CHECK(std::fabs(r.last.bar.angle_rad) < 4.0 * r.last.bar.angle_err_rad);
+  CHECK(std::fabs(s.angle_rad) < 4.0 * s.angle_err_rad + 1e-4);
+  // A2 peaks at A/2 = 0.3 at a_bar / 2 = 2.3 kpc (0.2-kpc annuli average a little lower).
+  CHECK_THAT(r.last.bar.a2_max, WithinAbs(0.3, 0.01));
+  CHECK_THAT(r.last.bar.a2_max_radius_kpc, WithinAbs(2.3, 0.25));
+}
+
+TEST_CASE("built-in galaxy: Omega(R) is Omega_b across the bar", "[intrinsic][model][pattern_speed]") {
+  const auto& r = report();
+  const double omega_b = model_params().omega_bar_kms_kpc;
+  int checked = 0;
+  for (const auto& w : r.last.omega_profile) {
+    if (w.r_median_kpc < 1.0 || w.r_median_kpc > 3.5) continue;  // where A2 > 0.1
+    INFO("R = " << w.r_median_kpc << ": " << w.omega_kms_kpc << " +- " << w.omega_err_kms_kpc);
+    CHECK(std::fabs(w.omega_kms_kpc - omega_b) < 4.0 * w.omega_err_kms_kpc);
+    ++checked;
+  }
+  CHECK(checked >= 4);
+}
+
+TEST_CASE("built-in galaxy: each bar length criterion against the construction a_bar = 4.6 kpc",
+          "[intrinsic][model][bar_length]") {
+  const auto& r = report();
+  const double a = model_params().bar_half_length_kpc;
+  const auto value = [&](const char* name) {
+    const mock::BarLengthCriterion* c = r.last.lengths.find(name);
+    REQUIRE(c);
+    INFO(name << ": " << c->note);
+    REQUIRE(c->kpc);
+    return *c->kpc;
+  };
+  // The model's m = 2 amplitude is A(R) = 0.6 sin^2(pi R / a): it vanishes at a
+  // exactly, but smoothly, so criteria that look for where the bar ENDS find
+  // a, and criteria that threshold the amplitude find a fixed fraction of it.
+  SECTION("ellipse_min: isophotes turn round where A(R) vanishes: a within 10%") {
+    CHECK_THAT(value("ellipse_min"), WithinRel(a, 0.10));
+  }
+  SECTION("phase: the m = 2 phase stays the bar's until A2 sinks into the noise (3 errors): 0.85 a to a") {
+    // A2 = 0.3 sin^2(pi R / a) falls to 3 x 0.0045 (1e6 particles, 0.2-kpc
+    // annuli) at R = 0.93 a; a phase criterion cannot see beyond.
+    CHECK(value("phase") > 0.85 * a);
+    CHECK(value("phase") <= 1.0 * a);
+  }
+  SECTION("a2_fraction: A2 = A2_max / 2 where sin^2 = 1/2, R = 0.75 a") {
+    // 2%: the annulus-averaged maximum (0.296, not 0.3) and the interpolation.
+    CHECK_THAT(value("a2_fraction"), WithinRel(0.75 * a, 0.02));
+  }
+  SECTION("contrast: (1 + A)/(1 - A) at half-way between its extremes") {
+    // Aguerri et al.: I_b/I_ib = (1 + A)/(1 - A) from 4 (A = 0.6) down to 1;
+    // half-way, 2.5, is A = 3/7, sin^2(pi R/a) = 5/7, R = (1 - asin(sqrt(5/7))/pi) a = 0.680 a.
+    const double expected = (1.0 - std::asin(std::sqrt(5.0 / 7.0)) / pi) * a;
+    CHECK_THAT(value("contrast"), WithinRel(expected, 0.03));
+  }
+  SECTION("ellipse_max: the first ellipticity maximum lies well inside the bar (the paper's footnote)") {
+    CHECK(value("ellipse_max") < 0.5 * a);
+    REQUIRE(r.last.lengths.ellipticity_max);
+    CHECK(*r.last.lengths.ellipticity_max > 0.4);
+    CHECK(*r.last.lengths.ellipticity_max < 0.8);
+  }
+  // The adopted length is ellipse_min by default.
+  REQUIRE(r.bar_length_kpc);
+  CHECK(*r.bar_length_kpc == value("ellipse_min"));
+}
+
+TEST_CASE("built-in galaxy: Re is the exponential disk's projected half-mass radius",
+          "[intrinsic][model][radii]") {
+  const auto& p = model_params();
+  // 1 - (1 + x) e^-x = norm / 2, norm = 1 - (1 + xmax) e^-xmax (truncated at r_max).
+  const double xmax = p.r_max_kpc / p.scale_length_kpc;
+  const double half = 0.5 * (1.0 - (1.0 + xmax) * std::exp(-xmax));
+  double lo = 0.0, hi = xmax;
+  for (int k = 0; k < 100; ++k) {
+    const double x = 0.5 * (lo + hi);
+    (1.0 - (1.0 + x) * std::exp(-x) < half ? lo : hi) = x;
+  }
+  // Sampling: the median of 1e6 radii is known to ~0.1%; 0.5% allows for the centre's ~10 pc.
+  CHECK_THAT(report().last.re_kpc, WithinRel(0.5 * (lo + hi) * p.scale_length_kpc, 0.005));
+}
+
+TEST_CASE("built-in galaxy: the rotation curve, corotation and R", "[intrinsic][model][corotation]") {
+  const auto& r = report();
+  const auto& p = model_params();
+  // The azimuthal mean of the model's v_theta, weighted by its density, is
+  // Omega_c(R) R exactly (docs/MODEL.md, Eq. 3): no asymmetric drift.
+  int checked = 0;
+  for (const auto& a : r.last.rotation) {
+    if (a.n < 5000 || a.r_mean_kpc < 0.5) continue;
+    INFO("R = " << a.r_mean_kpc << ": v_phi " << a.v_phi_kms << " +- " << a.v_phi_err_kms);
+    // 4 errors, plus 0.2% for the curvature of v_c across the annulus and the centre's offset.
+    CHECK(std::fabs(a.v_phi_kms - model_omega_c(a.r_mean_kpc) * a.r_mean_kpc) <
+          4.0 * a.v_phi_err_kms + 0.002 * a.v_phi_kms);
+    ++checked;
+  }
+  CHECK(checked > 20);
+  // Omega_c(R_CR) = Omega_b: R_CR = sqrt((v_flat / Omega_b)^2 - r_turn^2) = 5.52 kpc.
+  const double v_over = p.v_flat_kms / p.omega_bar_kms_kpc;
+  const double r_cr = std::sqrt(v_over * v_over - p.r_turn_kpc * p.r_turn_kpc);
+  // With the true Omega_b, the curve alone: 0.5% (its noise over the slope is ~0.2%).
+  const auto exact = mock::corotation_radius(r.last.rotation, p.omega_bar_kms_kpc, 0.0, 200);
+  REQUIRE(exact);
+  CHECK_THAT(exact->r_kpc, WithinRel(r_cr, 0.005));
+  // With the measured Omega_p (the acceptance: 2%).
+  REQUIRE(r.corotation);
+  CHECK_THAT(r.corotation->r_kpc, WithinRel(r_cr, 0.02));
+  CHECK(std::fabs(r.corotation->r_kpc - r_cr) < 4.0 * r.corotation->r_err_kpc);
+  // R = R_CR / a_bar = 1.20 by construction: a fast bar; the measured one
+  // carries the errors of both (a few per cent).
+  REQUIRE(r.rotation_rate);
+  CHECK_THAT(*r.rotation_rate, WithinRel(r_cr / p.bar_half_length_kpc, 0.08));
+  CHECK(r.bar_class == "fast");
+}

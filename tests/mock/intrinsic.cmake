@@ -4,4 +4,5 @@ twmock_test(test_mock_intrinsic
     ${CMAKE_CURRENT_LIST_DIR}/test_intrinsic_isophotes.cpp
     ${CMAKE_CURRENT_LIST_DIR}/test_intrinsic_model.cpp
     ${CMAKE_CURRENT_LIST_DIR}/test_intrinsic_series.cpp
+    ${CMAKE_CURRENT_LIST_DIR}/test_model_evolution.cpp
   LIBS mock_intrinsic mock_model)

@@ -53,6 +53,11 @@ std::vector<PatternSpeedEstimate> pattern_speed_profile(const ParticleSet& parti
 
 // --- (1) a series -------------------------------------------------------------
 
+// InputError naming the snapshots (labels, when given) unless there are at
+// least min_count finite, strictly increasing times; `what` names the use.
+void check_series_times(std::span<const double> times_gyr, std::span<const std::string> labels,
+                        std::size_t min_count, const std::string& what);
+
 struct SeriesSample {
   double time_gyr = 0.0;
   double angle_rad = 0.0;  // bar angle, defined modulo pi

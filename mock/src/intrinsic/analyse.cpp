@@ -155,7 +155,7 @@ void IntrinsicSeries::add(ParticleSet particles, double time_gyr, const std::str
   if (!times_.empty()) {
     const std::vector<double> t = {times_.back(), time_gyr};
     const std::vector<std::string> l = {labels_.back(), label};
-    detail::check_series_times(t, l, 2, "a series");
+    check_series_times(t, l, 2, "a series");
   }
   IntrinsicFrame frame = centre_for_intrinsic(particles, options_);
   if (edges_.empty()) {

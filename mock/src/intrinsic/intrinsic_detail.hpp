@@ -3,7 +3,6 @@
 #include <cmath>
 #include <cstddef>
 #include <span>
-#include <string>
 
 #include "snapshot/snapshot_detail.hpp"  // cat()
 #include "twcore/error.hpp"
@@ -29,10 +28,5 @@ inline std::size_t annulus_of(std::span<const double> edges, double r) {
   }
   return lo;
 }
-
-// InputError naming the snapshots (labels) unless there are at least
-// min_count finite, strictly increasing times; `what` names the method.
-void check_series_times(std::span<const double> times, std::span<const std::string> labels, std::size_t min_count,
-                        const char* what);
 
 }  // namespace mock::detail

@@ -10,10 +10,8 @@ namespace mock {
 
 using detail::cat;
 
-namespace detail {
-
 void check_series_times(std::span<const double> times, std::span<const std::string> labels, std::size_t min_count,
-                        const char* what) {
+                        const std::string& what) {
   const auto name = [&](std::size_t k) { return k < labels.size() && !labels[k].empty() ? labels[k] : cat("#", k); };
   if (times.size() < min_count)
     throw twcore::InputError(cat(what, " needs at least ", min_count, " snapshots; got ", times.size(),
@@ -31,8 +29,6 @@ void check_series_times(std::span<const double> times, std::span<const std::stri
   }
 }
 
-}  // namespace detail
-
 SeriesFit pattern_speed_series(std::span<const SeriesSample> samples, std::optional<double> omega_prior) {
   std::vector<double> times;
   std::vector<std::string> labels;
@@ -40,7 +36,7 @@ SeriesFit pattern_speed_series(std::span<const SeriesSample> samples, std::optio
     times.push_back(s.time_gyr);
     labels.push_back(s.label);
   }
-  detail::check_series_times(times, labels, 2, "the series pattern speed (method 1)");
+  check_series_times(times, labels, 2, "the series pattern speed (method 1)");
   constexpr double pi = std::numbers::pi;
   const double rad_per_gyr = twcore::units::per_gyr_per_kms_per_kpc;  // per km/s/kpc
   SeriesFit fit;

@@ -30,7 +30,7 @@ Spectrogram spectrogram(std::span<const double> times, const std::vector<std::ve
                         std::span<const double> edges, const SpectrogramOptions& o) {
   o.validate();
   detail::check_edges(edges, "spectrogram");
-  detail::check_series_times(times, {}, 3, "the spectrogram (method 3)");
+  check_series_times(times, {}, 3, "the spectrogram (method 3)");
   const std::size_t nt = times.size(), na = edges.size() - 1;
   twcore::require(coefficients.size() == nt, "spectrogram: one coefficient list per snapshot expected");
   for (const auto& c : coefficients)

@@ -6,6 +6,7 @@
 namespace pipelines::cli {
 
 void add_info_command(CLI::App& app);         // twmock info SNAPSHOT
+void add_intrinsic_command(CLI::App& app);    // twmock intrinsic SNAP [SNAP ...] [--out DIR]
 void add_make_galaxy_command(CLI::App& app);  // twmock make-galaxy [CONFIG] --out FILE
 void add_measure_command(CLI::App& app);      // twmock measure MAPS.fits
 void add_run_command(CLI::App& app);          // twmock run CONFIG

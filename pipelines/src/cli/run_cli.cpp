@@ -17,6 +17,7 @@ int run_cli(int argc, char** argv) {
                        std::string("twmock ") + TWMOCK_VERSION + " (git " + TWMOCK_GIT_HASH + ")");
   app.require_subcommand(1);
   add_info_command(app);
+  add_intrinsic_command(app);
   add_make_galaxy_command(app);
   add_measure_command(app);
   add_run_command(app);

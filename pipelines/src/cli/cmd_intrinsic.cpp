@@ -1,0 +1,192 @@
+// twmock intrinsic SNAP [SNAP ...]: the simulation's own truth from its
+// particles (docs/INTRINSIC.md): pattern speed (series, single snapshot,
+// spectrogram), bar angle, strength, half-length by every criterion, Re,
+// corotation and R = R_CR / a_bar; a summary table, DIR/intrinsic.json and CSVs.
+#include <fmt/format.h>
+
+#include <cstdio>
+#include <memory>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "cli/commands.hpp"
+#include "pipelines/intrinsic.hpp"
+#include "twcore/error.hpp"
+#include "twcore/units.hpp"
+#include "twmock_version.hpp"
+
+namespace pipelines::cli {
+namespace {
+
+struct IntrinsicArgs {
+  std::vector<std::string> snapshots;
+  std::string out = "out/intrinsic";
+  std::string method = "auto";
+  std::string format = "auto";
+  std::vector<int> types;
+  bool no_h = false;
+  bool comoving = false;
+  std::optional<double> hubble, length_kpc, velocity_kms, mass_msun;
+  std::vector<double> times;
+  std::optional<double> time_unit_gyr;
+  std::string bar_length = "ellipse_min";
+  std::string omega_region = "coherent";
+  double annulus_width_kpc = 0.2;
+  double r_max_kpc = 0.0;
+  double min_a2 = 0.2;
+  double phase_tolerance_deg = 10.0;
+  double a2_fraction = 0.5;
+  bool asymmetric_drift = false;
+  bool all_modes = false;
+  std::string command_line;
+};
+
+std::string kpc(const std::optional<double>& v) { return v ? fmt::format("{:.2f}", *v) : std::string("-"); }
+
+void print_summary(const mock::IntrinsicReport& r, const IntrinsicArgs& a, const std::vector<std::string>& files) {
+  const mock::SnapshotIntrinsic& s = r.last;
+  using twcore::units::rad_to_deg;
+  std::printf("twmock intrinsic: %zu snapshot(s) -> %s\n", a.snapshots.size(), a.out.c_str());
+  std::printf("  snapshot          %s (t = %.4g Gyr, %zu particles)\n", s.label.c_str(), s.time_gyr, s.n_particles);
+  const std::string method =
+      r.omega_p_method == mock::PatternSpeedMethod::series
+          ? fmt::format("series of {} snapshots, bar angle against time", r.samples.size())
+          : std::string("single snapshot, Dehnen et al. 2023");
+  std::printf("  Omega_p           %.3f +- %.3f km/s/kpc (%s; R = %.2f-%.2f kpc)\n", r.omega_p_kms_kpc,
+              r.omega_p_err_kms_kpc, method.c_str(), s.omega_region.r_inner_kpc, s.omega_region.r_outer_kpc);
+  if (r.omega_p_method == mock::PatternSpeedMethod::series && s.single)
+    std::printf("  Omega_p single    %.3f +- %.3f km/s/kpc (last snapshot)\n", s.single->omega_kms_kpc,
+                s.single->omega_err_kms_kpc);
+  else if (!s.single)
+    std::printf("  Omega_p single    - (%s)\n", s.single_note.c_str());
+  if (r.series && r.series->ambiguous)
+    std::printf("  warning           a step of the bar angle was close to 90 deg: the 180-deg unwrapping may be wrong\n");
+  std::printf("  bar angle         %.2f +- %.2f deg (last snapshot, centred, file frame)\n", rad_to_deg(s.bar.angle_rad),
+              rad_to_deg(s.bar.angle_err_rad));
+  std::printf("  A2 max            %.3f at R = %.2f kpc; bar region R = %.2f-%.2f kpc\n", s.bar.a2_max,
+              s.bar.a2_max_radius_kpc, s.bar.r_inner_kpc, s.bar.r_outer_kpc);
+  std::string lengths;
+  for (const auto& c : s.lengths.criteria) lengths += fmt::format("{} {}  ", c.name, kpc(c.kpc));
+  std::printf("  bar half-length   %skpc\n", lengths.c_str());
+  if (r.bar_length_kpc)
+    std::printf("  adopted a_bar     %.2f +- %.2f kpc (%s)\n", *r.bar_length_kpc, r.bar_length_err_kpc,
+                r.bar_length_note.c_str());
+  else
+    std::printf("  adopted a_bar     - (%s)\n", r.bar_length_note.c_str());
+  if (s.lengths.ellipticity_max) std::printf("  bar ellipticity   %.3f\n", *s.lengths.ellipticity_max);
+  std::printf("  Re                %.3f kpc (projected half-mass radius)\n", s.re_kpc);
+  if (r.corotation)
+    std::printf("  corotation R_CR   %.2f +- %.2f kpc\n", r.corotation->r_kpc, r.corotation->r_err_kpc);
+  else
+    std::printf("  corotation R_CR   - (%s)\n", r.corotation_note.c_str());
+  if (r.rotation_rate)
+    std::printf("  R = R_CR / a_bar  %.2f +- %.2f (%s bar)\n", *r.rotation_rate, r.rotation_rate_err, r.bar_class.c_str());
+  if (r.spectrogram) {
+    std::string ridges;
+    for (const auto& g : r.spectrogram->ridges)
+      ridges += fmt::format("{}{:.2f} +- {:.2f} km/s/kpc at R = {:.1f}-{:.1f} kpc", ridges.empty() ? "" : "; ",
+                            g.omega_kms_kpc, g.omega_err_kms_kpc, g.r_inner_kpc, g.r_outer_kpc);
+    std::printf("  spectrogram       %s (resolution %.2f km/s/kpc)\n", ridges.empty() ? "no ridge" : ridges.c_str(),
+                r.spectrogram->resolution_kms_kpc);
+  }
+  std::string list;
+  for (const auto& f : files) list += (list.empty() ? "" : ", ") + f;
+  std::printf("  files             %s\n", list.c_str());
+}
+
+void run(const IntrinsicArgs& a) {
+  IntrinsicInputs in;
+  in.snapshots = a.snapshots;
+  in.read.format = mock::parse_snapshot_format(a.format);
+  in.read.types = a.types;
+  in.read.divide_by_h = !a.no_h;
+  in.read.comoving_to_physical = a.comoving;
+  in.read.hubble_param = a.hubble;
+  in.read.units.length_kpc = a.length_kpc;
+  in.read.units.velocity_kms = a.velocity_kms;
+  in.read.units.mass_msun = a.mass_msun;
+  in.times_gyr = a.times;
+  in.time_unit_gyr = a.time_unit_gyr;
+  in.method = mock::parse_pattern_speed_method(a.method);
+  mock::IntrinsicOptions& o = in.options;
+  o.bar_length_criterion = a.bar_length;
+  o.omega_region = a.omega_region;
+  o.annulus_width_kpc = a.annulus_width_kpc;
+  o.r_max_kpc = a.r_max_kpc;
+  o.bar.min_a2 = a.min_a2;
+  o.length.phase_tolerance_deg = a.phase_tolerance_deg;
+  o.length.a2_fraction = a.a2_fraction;
+  o.asymmetric_drift = a.asymmetric_drift;
+  std::vector<std::string> notes;
+  const mock::IntrinsicReport report = run_intrinsic(in, &notes);
+  for (const auto& n : notes) std::fprintf(stderr, "twmock: note: %s\n", n.c_str());
+  IntrinsicProvenance pv;
+  pv.program_version = TWMOCK_VERSION;
+  pv.git_hash = TWMOCK_GIT_HASH;
+  pv.command = a.command_line;
+  pv.snapshots = a.snapshots;
+  pv.all_modes = a.all_modes;
+  const std::vector<std::string> files = write_intrinsic_outputs(report, o, a.out, pv);
+  print_summary(report, a, files);
+}
+
+}  // namespace
+
+void add_intrinsic_command(CLI::App& app) {
+  auto args = std::make_shared<IntrinsicArgs>();
+  auto* cmd = app.add_subcommand(
+      "intrinsic",
+      "The simulation's own truth from its particles: bar pattern speed (a series: the bar angle against time and\n"
+      "a spectrogram; one snapshot: from the velocities, Dehnen et al. 2023), bar angle, A2, half-length by every\n"
+      "criterion, ellipticity, Re, corotation and R = R_CR / a_bar. Writes DIR/intrinsic.json and CSVs.");
+  cmd->add_option("snapshots", args->snapshots, "Snapshot files, in increasing time (docs/SNAPSHOTS.md)")
+      ->required()
+      ->expected(1, -1);
+  cmd->add_option("--out", args->out, "Output directory")->capture_default_str();
+  cmd->add_option("--method", args->method,
+                  "Pattern speed: auto (series with 2+ snapshots, else single), series, single")
+      ->capture_default_str();
+  cmd->add_option("--format", args->format, "auto (by content), hdf5, gadget2 or ascii")->capture_default_str();
+  cmd->add_option("--types", args->types, "Particle types, comma separated (default: those of 2,3,4 present)")
+      ->delimiter(',');
+  cmd->add_flag("--no-h", args->no_h, "Do not divide lengths and masses by h (HubbleParam)");
+  cmd->add_option("--hubble", args->hubble, "Use this h instead of the file's HubbleParam");
+  cmd->add_flag("--comoving", args->comoving, "Convert comoving to physical (multiply by a^a_scaling)");
+  cmd->add_option("--length-unit-kpc", args->length_kpc, "One code length unit in kpc (before h)");
+  cmd->add_option("--velocity-unit-kms", args->velocity_kms, "One code velocity unit in km/s");
+  cmd->add_option("--mass-unit-msun", args->mass_msun, "One code mass unit in Msun (before h)");
+  cmd->add_option("--times", args->times, "The snapshots' times in Gyr, comma separated (default: the headers')")
+      ->delimiter(',');
+  cmd->add_option("--time-unit-gyr", args->time_unit_gyr,
+                  "One code time unit in Gyr (default: code length / code velocity)");
+  cmd->add_option("--bar-length", args->bar_length,
+                  "Adopted bar half-length: phase, a2_fraction, contrast, ellipse_max, ellipse_min or paper")
+      ->capture_default_str();
+  cmd->add_option("--omega-region", args->omega_region,
+                  "Where the pattern speed is measured: coherent (the bar region grown while the m = 2 phase stays "
+                  "the bar's) or bar (Dehnen et al. 2023, App. C)")
+      ->capture_default_str();
+  cmd->add_option("--annulus-width-kpc", args->annulus_width_kpc, "Width of the profiles' annuli")
+      ->capture_default_str();
+  cmd->add_option("--r-max-kpc", args->r_max_kpc, "Extent of the profiles (0: the radius holding 95% of the mass)")
+      ->capture_default_str();
+  cmd->add_option("--min-a2", args->min_a2, "A weaker m = 2 peak is no bar")->capture_default_str();
+  cmd->add_option("--phase-tolerance-deg", args->phase_tolerance_deg,
+                  "Bar angle departure that ends the bar (phase criterion)")
+      ->capture_default_str();
+  cmd->add_option("--a2-fraction", args->a2_fraction, "Fraction of A2 max that ends the bar (a2_fraction criterion)")
+      ->capture_default_str();
+  cmd->add_flag("--asymmetric-drift", args->asymmetric_drift,
+                "Rotation curve with the asymmetric-drift correction (default: the mean azimuthal velocity)");
+  cmd->add_flag("--all-modes", args->all_modes, "profiles.csv with the m = 1, 3, 4 amplitudes and phases too");
+  cmd->callback([args] {
+    args->command_line = "twmock intrinsic";
+    for (const auto& s : args->snapshots) args->command_line += " " + s;
+    args->command_line += " --out " + args->out;
+    if (args->method != "auto") args->command_line += " --method " + args->method;
+    run(*args);
+  });
+}
+
+}  // namespace pipelines::cli

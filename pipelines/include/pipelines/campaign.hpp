@@ -36,6 +36,13 @@ struct TaskResult {
   std::vector<std::vector<std::string>> slit_rows;     // cells for TaskExecutor::slit_columns()
   std::vector<std::vector<std::string>> profile_rows;  // cells for TaskExecutor::profile_columns()
   std::vector<std::vector<std::string>> pa_rows;       // cells for pa_scan_columns() (tw.pa_scan)
+  // The simulation's own truth, when the executor measured it (keys set to
+  // intrinsic, docs/INTRINSIC.md); otherwise the rows use the task's.
+  std::optional<double> omega_true;
+  std::string omega_true_source;              // intrinsic:series | intrinsic:single | intrinsic (failed)
+  std::optional<double> bar_half_length_kpc;  // the one the inner slits used
+  std::optional<double> re_kpc;
+  std::string truth_note;  // appended to the rows' reason (why a truth is missing)
 };
 
 // Seconds spent per stage ("load", "project", "psf", "observe", "tw", ...).

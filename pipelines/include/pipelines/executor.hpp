@@ -21,6 +21,9 @@ struct ExecutorSettings {
   // the MPI ranks and a --resume, so a run's numbers do not depend on the
   // process. false: FFTW_ESTIMATE, the same plans in every process.
   bool measure_fft = true;
+  // For the intrinsic analyses' files (intrinsic/<source>/intrinsic.json).
+  std::string version = "unknown";
+  std::string git_hash = "unknown";
 };
 
 // A factory making one executor per thread, all sharing one particle cache.

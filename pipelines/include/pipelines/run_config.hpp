@@ -29,6 +29,14 @@ struct SnapshotSection {
   bool centre = true;                // re-centre on the particles
   bool align_bar = true;             // rotate so the bar lies along +x
   std::optional<double> omega_true;  // km/s/kpc, when known (always known for the model)
+  // The simulation's own truth (docs/INTRINSIC.md): snapshot.omega_true:
+  // intrinsic measures Omega_p from the particles, from the series when one
+  // is given (paths, or one glob pattern); snapshot.re_kpc: a number or
+  // intrinsic, the Re that converge_dist_re is expressed in.
+  bool omega_true_intrinsic = false;
+  std::vector<std::string> series;
+  std::optional<double> re_kpc;
+  bool re_intrinsic = false;
 };
 
 // `output:` where and what to write.
@@ -53,8 +61,14 @@ struct RunConfig {
   twcore::TwOptions tw;
   PaScanSection pa_scan;  // the tw.pa_scan.* keys
   OutputSection output;
+  // tw.bar_half_length_kpc: intrinsic[:criterion] -> the criterion
+  // (mock::bar_length_criteria()); empty = the number in tw.
+  std::string bar_length_intrinsic;
 
   bool uses_model() const { return snapshot.path.empty(); }
+  bool uses_intrinsic() const {
+    return snapshot.omega_true_intrinsic || snapshot.re_intrinsic || !bar_length_intrinsic.empty();
+  }
 };
 
 }  // namespace pipelines

@@ -63,6 +63,20 @@ std::string footprint_name(twcore::SlitFootprint f) {
   return "";
 }
 
+// Where the truth of the rows comes from (manifest.json "truth"; the values
+// are in results.csv, the intrinsic analyses in intrinsic/<source>/).
+std::string truth_json(const RunConfig& c) {
+  const SnapshotSection& s = c.snapshot;
+  std::string omega = c.uses_model() ? "model (omega_bar_kms_kpc)" : (s.omega_true ? "config" : "none");
+  if (s.omega_true_intrinsic)
+    omega = s.series.empty() ? "intrinsic: the snapshot's velocities (Dehnen, Semczuk & Schoenrich 2023)"
+                             : "intrinsic: the bar angle of snapshot.series against time";
+  const std::string bar = c.bar_length_intrinsic.empty() ? "config" : "intrinsic:" + c.bar_length_intrinsic;
+  const std::string re = s.re_intrinsic ? "intrinsic: projected half-mass radius" : (s.re_kpc ? "config" : "none");
+  return "{\"omega_true\": " + json_quote(omega) + ", \"bar_half_length_kpc\": " + json_quote(bar) +
+         ", \"re_kpc\": " + json_quote(re) + "}";
+}
+
 }  // namespace
 
 std::vector<std::string> task_parameter_columns(const CampaignPlan& plan) {
@@ -92,7 +106,8 @@ static bool writes_pa_scan(const CampaignPlan& plan) {
 std::vector<std::string> result_columns(const CampaignPlan& plan) {
   std::vector<std::string> cols = task_parameter_columns(plan);
   for (const char* c : {"n_bins", "recast", "footprint", "method", "n_slits", "omega_p", "omega_err",
-                        "omega_true", "rel_error", "xc", "vsys", "converge_dist_kpc", "status", "reason"})
+                        "omega_true", "omega_true_source", "rel_error", "xc", "vsys", "converge_dist_kpc",
+                        "converge_dist_re", "bar_half_length_kpc", "status", "reason"})
     cols.emplace_back(c);
   return cols;
 }
@@ -109,6 +124,12 @@ GroupRows run_group_rows(const CampaignPlan& plan, TaskExecutor& executor, std::
     const Task& t = plan.tasks[g.first + k];
     const TaskResult& r = results[k];
     const std::vector<std::string> params = parameter_cells(plan, t);
+    // The truth: the executor's (intrinsic) when it measured one, else the task's.
+    const bool intrinsic = !r.omega_true_source.empty();
+    const std::optional<double> omega_true = intrinsic ? r.omega_true : t.omega_true;
+    const std::string truth_source =
+        intrinsic ? r.omega_true_source : (t.config.uses_model() ? "model" : (t.omega_true ? "config" : ""));
+    const std::optional<double> re = r.re_kpc ? r.re_kpc : t.config.snapshot.re_kpc;
     for (const MethodResult& m : r.methods) {
       std::vector<std::string> row = params;
       std::string status = m.status, reason = m.reason;
@@ -118,8 +139,11 @@ GroupRows run_group_rows(const CampaignPlan& plan, TaskExecutor& executor, std::
         status = "undefined";
         reason += (reason.empty() ? "" : "; ") + std::string("non-finite omega_p");
       }
+      if (!r.truth_note.empty()) reason += (reason.empty() ? "" : "; ") + r.truth_note;
       std::optional<double> rel;
-      if (omega && t.omega_true && *t.omega_true != 0.0) rel = (*omega - *t.omega_true) / *t.omega_true;
+      if (omega && omega_true && *omega_true != 0.0) rel = (*omega - *omega_true) / *omega_true;
+      std::optional<double> converge_re;
+      if (m.converge_dist_kpc && re && *re > 0.0) converge_re = *m.converge_dist_kpc / *re;
       row.push_back(r.n_bins ? std::to_string(*r.n_bins) : "");
       row.push_back(t.config.observation.recast ? "true" : "false");
       row.push_back(footprint_name(t.config.tw.footprint));
@@ -127,11 +151,14 @@ GroupRows run_group_rows(const CampaignPlan& plan, TaskExecutor& executor, std::
       row.push_back(std::to_string(m.n_slits));
       row.push_back(cell(omega));
       row.push_back(omega ? cell(m.omega_err) : "");
-      row.push_back(cell(t.omega_true));
+      row.push_back(cell(omega_true));
+      row.push_back(truth_source);
       row.push_back(cell(rel));
       row.push_back(cell(m.xc_kpc));
       row.push_back(cell(m.vsys_kms));
       row.push_back(cell(m.converge_dist_kpc));
+      row.push_back(cell(converge_re));
+      row.push_back(cell(r.bar_half_length_kpc));
       row.push_back(status);
       row.push_back(reason);
       rows.results.push_back(std::move(row));
@@ -228,6 +255,9 @@ void write_outputs(const CampaignPlan& plan, const std::vector<std::optional<Gro
     outputs.push_back("pa_scan.csv");
   }
   if (plan.config.base.output.maps) outputs.push_back("maps/");
+  bool intrinsic = false;
+  for (const auto& t : plan.tasks) intrinsic = intrinsic || t.config.uses_intrinsic();
+  if (intrinsic) outputs.push_back("intrinsic/");
   twcore::write_text_atomically(dir / "resolved_config.yaml",
                                 "# twmock " + options.version + " (git " + options.git_hash +
                                     "): the resolved config of this run, defaults included\n" +
@@ -266,7 +296,8 @@ void write_outputs(const CampaignPlan& plan, const std::vector<std::optional<Gro
          ", \"count\": " + std::to_string(plan.config.axes[a].values.size()) + "}";
   j += "],\n  \"outputs\": [";
   for (std::size_t k = 0; k < outputs.size(); ++k) j += std::string(k ? ", " : "") + json_quote(outputs[k]);
-  j += "],\n  \"config\": ";
+  j += "],\n  \"truth\": " + truth_json(plan.config.base);
+  j += ",\n  \"config\": ";
   // Indent the resolved config by two spaces.
   const std::string cfg = plan.config.resolved_json();
   for (const char c : cfg) j += c == '\n' ? std::string("\n  ") : std::string(1, c);

@@ -5,12 +5,13 @@
 
 #include <algorithm>
 #include <chrono>
-#include <cstdio>
 #include <cmath>
+#include <cstdio>
 #include <list>
 #include <mutex>
 #include <set>
 
+#include "intrinsic_truth.hpp"
 #include "mock/cube.hpp"
 #include "mock/galaxy_model.hpp"
 #include "mock/observe.hpp"
@@ -33,7 +34,29 @@ namespace pipelines {
 class ParticleCache {
  public:
   // The particles of a task's source, in the disk frame.
-  std::shared_ptr<const mock::ParticleSet> get(const RunConfig& config) {
+  std::shared_ptr<const mock::ParticleSet> get(const RunConfig& config) { return entry(config)->particles; }
+
+  // The intrinsic truth of a task's source, computed once (its files under
+  // out_dir/intrinsic/) and kept with the particles.
+  std::shared_ptr<const detail::IntrinsicTruth> truth(const RunConfig& config, const ExecutorSettings& settings) {
+    const std::shared_ptr<Entry> e = entry(config);
+    std::lock_guard<std::mutex> lock(e->mutex);
+    if (!e->truth)
+      e->truth = std::make_shared<const detail::IntrinsicTruth>(detail::compute_intrinsic_truth(
+          config, *e->particles, settings.out_dir, settings.version, settings.git_hash));
+    return e->truth;
+  }
+
+ private:
+  struct Entry {
+    std::string key;
+    std::mutex mutex;
+    std::shared_ptr<const mock::ParticleSet> particles;
+    std::shared_ptr<const detail::IntrinsicTruth> truth;
+  };
+
+  // The source's entry, its particles loaded.
+  std::shared_ptr<Entry> entry(const RunConfig& config) {
     const std::string key = source_key(config);
     std::shared_ptr<Entry> entry;
     {
@@ -60,15 +83,8 @@ class ParticleCache {
       sort_for_locality(p);
       entry->particles = std::make_shared<const mock::ParticleSet>(std::move(p));
     }
-    return entry->particles;
+    return entry;
   }
-
- private:
-  struct Entry {
-    std::string key;
-    std::mutex mutex;
-    std::shared_ptr<const mock::ParticleSet> particles;
-  };
 
   static std::string source_key(const RunConfig& config) {
     std::string key;
@@ -300,6 +316,8 @@ class PipelineExecutor : public TaskExecutor {
     t0 = Clock::now();
     twcore::TwOptions tw = c.tw;
     tw.phi_bar_deg = c.view.phi_bar_deg;  // known for a mock: sets the projected bar extent
+    if (c.uses_intrinsic()) detail::apply_intrinsic_truth(*cache_->truth(c, settings_), c, tw, result);
+    result.bar_half_length_kpc = tw.bar_half_length_kpc;
     try {
       const twcore::TwResult r = twcore::measure_tw(maps, tw);
       fill(result, r, c);

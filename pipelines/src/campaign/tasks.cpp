@@ -79,6 +79,10 @@ CampaignPlan plan_campaign(const CampaignConfig& config) {
               "tw.pa_scan.enabled needs tw.footprint irregular or exact: aligned slits cannot follow the "
               "trial major axes");
       }
+      if (!t.config.snapshot.series.empty() && (t.config.uses_model() || !t.config.snapshot.omega_true_intrinsic))
+        throw twcore::ConfigError(
+            "snapshot.series is the series of the intrinsic pattern speed: it needs snapshot.path and "
+            "snapshot.omega_true: intrinsic");
       const auto& m = t.config.tw.methods;
       if (std::find(m.begin(), m.end(), twcore::TwMethod::mk) != m.end() &&
           !t.config.observation.cube.enabled)

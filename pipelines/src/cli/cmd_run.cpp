@@ -124,6 +124,8 @@ void run(const RunArgs& args) {
   ExecutorSettings settings;
   settings.out_dir = options.out_dir;
   settings.measure_fft = !args.fft_estimate;
+  settings.version = TWMOCK_VERSION;
+  settings.git_hash = TWMOCK_GIT_HASH;
   const RunSummary summary = run_campaign(plan, make_pipeline_executor_factory(settings), options);
   if (world.rank != 0 || args.quiet) return;
   std::printf("twmock run: %zu tasks (%zu resumed) in %.1f s -> %s\n", summary.n_tasks, summary.n_recovered,

@@ -10,6 +10,7 @@
 #include <map>
 #include <set>
 
+#include "mock/intrinsic.hpp"
 #include "twcore/error.hpp"
 
 namespace pipelines {
@@ -265,6 +266,101 @@ struct PairRef {
   operator std::pair<double, double>() const { return {lo, hi}; }
 };
 
+// The keys that take the simulation's own truth (docs/INTRINSIC.md):
+// snapshot.omega_true and snapshot.re_kpc accept `intrinsic` besides a
+// number, snapshot.series lists the series (or one glob pattern).
+bool is_intrinsic(const YAML::Node& n) { return n.IsScalar() && n.Scalar() == "intrinsic"; }
+
+void add_intrinsic_fields(SchemaBuilder& s, Stage src) {
+  {
+    Field f = SchemaBuilder::base("snapshot.omega_true", "number, null or intrinsic", "km/s/kpc",
+                                  "true pattern speed for rel_error; the model's is known; intrinsic = measured "
+                                  "from the particles (docs/INTRINSIC.md)",
+                                  src);
+    f.range_sweep = true;
+    f.apply = [](RunConfig& c, const YAML::Node& n, const std::string& w) {
+      c.snapshot.omega_true_intrinsic = is_intrinsic(n);
+      c.snapshot.omega_true.reset();
+      if (!n.IsNull() && !c.snapshot.omega_true_intrinsic) c.snapshot.omega_true = checked_number(n, w, any);
+    };
+    f.emit = [](const RunConfig& c) {
+      if (c.snapshot.omega_true_intrinsic) return ConfigValue::make_string("intrinsic");
+      return c.snapshot.omega_true ? ConfigValue::make_number(*c.snapshot.omega_true) : ConfigValue::make_null();
+    };
+    s.add(f);
+  }
+  {
+    Field f = SchemaBuilder::base("snapshot.series", "list of strings, or a glob pattern", "",
+                                  "snapshots (in increasing time) for the intrinsic pattern speed of "
+                                  "snapshot.omega_true: intrinsic; [] = the snapshot alone",
+                                  src);
+    f.is_sweep_sequence = list_sweep;
+    f.apply = [](RunConfig& c, const YAML::Node& n, const std::string& w) {
+      c.snapshot.series.clear();
+      if (n.IsNull()) return;
+      if (!n.IsSequence()) {
+        c.snapshot.series.push_back(parse_string(n, w));
+        return;
+      }
+      for (std::size_t k = 0; k < n.size(); ++k)
+        c.snapshot.series.push_back(parse_string(n[k], w + "[" + std::to_string(k) + "]"));
+    };
+    f.emit = [](const RunConfig& c) {
+      std::vector<ConfigValue> v;
+      for (const auto& p : c.snapshot.series) v.push_back(ConfigValue::make_string(p));
+      return ConfigValue::make_list(v);
+    };
+    s.add(f);
+  }
+  {
+    Field f = SchemaBuilder::base("snapshot.re_kpc", "number > 0, null or intrinsic", "kpc",
+                                  "effective radius for converge_dist_re; intrinsic = the projected half-mass "
+                                  "radius of the particles",
+                                  Stage::analysis);
+    f.range_sweep = true;
+    f.apply = [](RunConfig& c, const YAML::Node& n, const std::string& w) {
+      c.snapshot.re_intrinsic = is_intrinsic(n);
+      c.snapshot.re_kpc.reset();
+      if (!n.IsNull() && !c.snapshot.re_intrinsic) c.snapshot.re_kpc = checked_number(n, w, positive);
+    };
+    f.emit = [](const RunConfig& c) {
+      if (c.snapshot.re_intrinsic) return ConfigValue::make_string("intrinsic");
+      return c.snapshot.re_kpc ? ConfigValue::make_number(*c.snapshot.re_kpc) : ConfigValue::make_null();
+    };
+    s.add(f);
+  }
+}
+
+// tw.bar_half_length_kpc: a number, or intrinsic[:criterion].
+Field bar_length_field(Stage ana) {
+  Field f = SchemaBuilder::base("tw.bar_half_length_kpc", "number >= 0 or intrinsic[:criterion]", "kpc",
+                                "bar half-length for selecting inner slits; 0 = data-driven only; intrinsic = "
+                                "measured (criterion ellipse_min unless given, docs/INTRINSIC.md)",
+                                ana);
+  f.range_sweep = true;
+  f.apply = [](RunConfig& c, const YAML::Node& n, const std::string& w) {
+    c.bar_length_intrinsic.clear();
+    const std::string prefix = "intrinsic";
+    if (n.IsScalar() && n.Scalar().rfind(prefix, 0) == 0) {
+      std::string criterion = n.Scalar().substr(prefix.size());
+      if (criterion.empty()) criterion = ":ellipse_min";
+      const auto& names = mock::bar_length_criteria();
+      if (criterion[0] != ':' || std::find(names.begin(), names.end(), criterion.substr(1)) == names.end())
+        throw ConfigError(w + " = " + n.Scalar() + ": expected a number or intrinsic[:criterion] with one of " +
+                          "phase, a2_fraction, contrast, ellipse_max, ellipse_min, paper" +
+                          did_you_mean(criterion.substr(1), names));
+      c.bar_length_intrinsic = criterion.substr(1);
+      return;
+    }
+    c.tw.bar_half_length_kpc = checked_number(n, w, non_negative);
+  };
+  f.emit = [](const RunConfig& c) {
+    if (!c.bar_length_intrinsic.empty()) return ConfigValue::make_string("intrinsic:" + c.bar_length_intrinsic);
+    return ConfigValue::make_number(c.tw.bar_half_length_kpc);
+  };
+  return f;
+}
+
 std::vector<Field> build_schema() {
   SchemaBuilder s;
   const Stage src = Stage::source, view = Stage::view, proj = Stage::projection, psf = Stage::psf,
@@ -318,9 +414,7 @@ std::vector<Field> build_schema() {
   s.boolean(
       "snapshot.align_bar", [](auto& c) -> auto& { return c.snapshot.align_bar; },
       "rotate the disk so that the bar lies along +x", src);
-  s.optional_number(
-      "snapshot.omega_true", [](auto& c) -> auto& { return c.snapshot.omega_true; }, any, "km/s/kpc",
-      "true pattern speed, when known (for rel_error); the model's is known", src);
+  add_intrinsic_fields(s, src);
 
   // model: (mock::GalaxyModelParams; member names are the keys)
   s.integer<long long>(
@@ -548,9 +642,7 @@ std::vector<Field> build_schema() {
   s.integer<int>(
       "tw.n_slit_pairs", [](auto& c) -> auto& { return c.tw.n_slit_pairs; }, Bounds{0.0, 1.0e6},
       "slit pairs; 0 = as many as fit in the field of view", ana);
-  s.number(
-      "tw.bar_half_length_kpc", [](auto& c) -> auto& { return c.tw.bar_half_length_kpc; }, non_negative,
-      "kpc", "bar half-length for selecting inner slits; 0 = data-driven only", ana);
+  s.add(bar_length_field(ana));
   s.choice(
       "tw.footprint", [](auto& c) -> auto& { return c.tw.footprint; }, footprint_choices,
       "slit footprint on the spaxel grid (paper 4.4)", ana);

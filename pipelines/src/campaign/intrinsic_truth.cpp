@@ -1,0 +1,116 @@
+// The intrinsic truth of a campaign's source (intrinsic_truth.hpp).
+#include "intrinsic_truth.hpp"
+
+#include <cstdio>
+
+#include "pipelines/config_schema.hpp"
+#include "pipelines/intrinsic.hpp"
+#include "pipelines/tasks.hpp"
+#include "twcore/error.hpp"
+
+namespace pipelines::detail {
+namespace {
+
+mock::SnapshotReadOptions read_options(const RunConfig& c) {
+  mock::SnapshotReadOptions read;
+  read.format = mock::parse_snapshot_format(c.snapshot.format);
+  read.types = c.snapshot.types;
+  read.units.length_kpc = c.snapshot.units_length_kpc;
+  read.units.velocity_kms = c.snapshot.units_velocity_kms;
+  read.units.mass_msun = c.snapshot.units_mass_msun;
+  read.divide_by_h = c.snapshot.divide_by_h;
+  return read;
+}
+
+// "<stem>_<hash>": one directory per source, named for people, unique by the hash.
+std::string source_dir(const RunConfig& c) {
+  std::string key;
+  for (const auto& f : config_schema())
+    if (f.stage == Stage::source) key += f.path + "=" + f.emit(c).to_text() + ";";
+  char hash[17];
+  std::snprintf(hash, sizeof hash, "%016llx", static_cast<unsigned long long>(fnv1a64(key)));
+  const std::string stem = c.uses_model() ? "model" : std::filesystem::path(c.snapshot.path).stem().string();
+  return stem + "_" + std::string(hash, 8);
+}
+
+}  // namespace
+
+IntrinsicTruth compute_intrinsic_truth(const RunConfig& c, const mock::ParticleSet& particles,
+                                       const std::filesystem::path& out_dir, const std::string& version,
+                                       const std::string& git_hash) {
+  IntrinsicTruth t;
+  t.dir = "intrinsic/" + source_dir(c);
+  const mock::IntrinsicOptions options;
+  IntrinsicProvenance pv;
+  pv.program_version = version;
+  pv.git_hash = git_hash;
+  pv.command = "twmock run (snapshot.omega_true / tw.bar_half_length_kpc / snapshot.re_kpc: intrinsic)";
+  pv.snapshots = {c.uses_model() ? std::string("model") : c.snapshot.path};
+  // The observed snapshot itself: bar lengths, Re and the single-snapshot Omega_p.
+  std::optional<mock::IntrinsicReport> own;
+  try {
+    own = mock::analyse_snapshot(particles, options, mock::PatternSpeedMethod::automatic, pv.snapshots.front());
+    write_intrinsic_outputs(*own, options, out_dir / t.dir, pv);
+  } catch (const twcore::Error& e) {
+    t.omega_error = t.bar_error = e.what();
+  }
+  const auto take_lengths = [&](const mock::IntrinsicReport& r) {
+    for (const auto& crit : r.last.lengths.criteria) t.bar_lengths_kpc[crit.name] = crit.kpc;
+    const auto a = t.bar_lengths_kpc["ellipse_min"], b = t.bar_lengths_kpc["contrast"];
+    t.bar_lengths_kpc["paper"] = a && b ? std::optional<double>(0.5 * (*a + *b)) : std::nullopt;
+    t.re_kpc = r.last.re_kpc;
+    t.bar_error.clear();
+  };
+  if (own) {
+    take_lengths(*own);
+    t.omega_kms_kpc = own->omega_p_kms_kpc;
+    t.omega_source = "intrinsic:single";
+  }
+  if (!c.snapshot.series.empty()) {
+    IntrinsicInputs in;
+    for (const auto& s : c.snapshot.series)
+      for (const auto& f : expand_snapshot_glob(s)) in.snapshots.push_back(f);
+    in.read = read_options(c);
+    in.method = mock::PatternSpeedMethod::series;
+    try {
+      const mock::IntrinsicReport series = run_intrinsic(in);
+      IntrinsicProvenance spv = pv;
+      spv.snapshots = in.snapshots;
+      write_intrinsic_outputs(series, options, out_dir / t.dir / "series", spv);
+      t.omega_kms_kpc = series.omega_p_kms_kpc;
+      t.omega_source = "intrinsic:series";
+      t.omega_error.clear();
+      if (!own) take_lengths(series);
+    } catch (const twcore::Error& e) {
+      t.omega_kms_kpc.reset();
+      t.omega_error = std::string("snapshot.series: ") + e.what();
+    }
+  }
+  return t;
+}
+
+void apply_intrinsic_truth(const IntrinsicTruth& t, const RunConfig& c, twcore::TwOptions& tw, TaskResult& r) {
+  const auto note = [&](const std::string& s) { r.truth_note += (r.truth_note.empty() ? "" : "; ") + s; };
+  if (c.snapshot.omega_true_intrinsic) {
+    r.omega_true = t.omega_kms_kpc;
+    r.omega_true_source = t.omega_kms_kpc ? t.omega_source : "intrinsic";
+    if (!t.omega_kms_kpc) note("omega_true: intrinsic: " + t.omega_error);
+  }
+  if (!c.bar_length_intrinsic.empty()) {
+    const auto it = t.bar_lengths_kpc.find(c.bar_length_intrinsic);
+    if (it != t.bar_lengths_kpc.end() && it->second) {
+      tw.bar_half_length_kpc = *it->second;
+    } else {
+      tw.bar_half_length_kpc = 0.0;  // data-driven inner slits
+      note("tw.bar_half_length_kpc: intrinsic:" + c.bar_length_intrinsic + " has no value (" +
+           (t.bar_error.empty() ? std::string("criterion undefined; ") + t.dir + "/intrinsic.json says why" : t.bar_error) +
+           "): data-driven inner slits");
+    }
+  }
+  if (c.snapshot.re_intrinsic) {
+    r.re_kpc = t.re_kpc;
+    if (!t.re_kpc) note("snapshot.re_kpc: intrinsic: " + t.bar_error);
+  }
+}
+
+}  // namespace pipelines::detail

@@ -1,0 +1,39 @@
+#pragma once
+// The simulation's own truth for a campaign's tasks (docs/INTRINSIC.md,
+// "In campaigns"): computed once per snapshot (or series) by the executor's
+// particle cache, then applied to each task's TW options and result row.
+#include <filesystem>
+#include <map>
+#include <optional>
+#include <string>
+
+#include "mock/particles.hpp"
+#include "pipelines/campaign.hpp"
+#include "pipelines/run_config.hpp"
+
+namespace pipelines::detail {
+
+struct IntrinsicTruth {
+  std::optional<double> omega_kms_kpc;
+  std::string omega_source;  // intrinsic:series | intrinsic:single
+  std::string omega_error;   // why there is no omega
+  std::map<std::string, std::optional<double>> bar_lengths_kpc;  // criterion -> value (paper included)
+  std::string bar_error;
+  std::optional<double> re_kpc;
+  std::string dir;  // where its files went, relative to the output directory
+};
+
+// Analyses `particles` (the task's source, as the cache holds it) and, with
+// snapshot.series, the series; writes their files under out_dir/intrinsic/.
+// Failures (no bar, no velocities, a bad series) are recorded, not thrown:
+// the rows then carry no truth and say why.
+IntrinsicTruth compute_intrinsic_truth(const RunConfig& config, const mock::ParticleSet& particles,
+                                       const std::filesystem::path& out_dir, const std::string& version,
+                                       const std::string& git_hash);
+
+// Sets tw.bar_half_length_kpc (tw.bar_half_length_kpc: intrinsic) and the
+// row's truth columns.
+void apply_intrinsic_truth(const IntrinsicTruth& truth, const RunConfig& config, twcore::TwOptions& tw,
+                           TaskResult& result);
+
+}  // namespace pipelines::detail

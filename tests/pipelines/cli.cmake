@@ -6,3 +6,7 @@ twmock_test(test_pipelines_info
   SOURCES ${CMAKE_CURRENT_LIST_DIR}/test_info_cli.cpp
   LIBS mock_model mock_snapshot)
 add_dependencies(test_pipelines_info twmock)
+twmock_test(test_pipelines_intrinsic
+  SOURCES ${CMAKE_CURRENT_LIST_DIR}/test_intrinsic_cli.cpp
+  LIBS mock_model mock_snapshot hdf5::hdf5)
+add_dependencies(test_pipelines_intrinsic twmock)

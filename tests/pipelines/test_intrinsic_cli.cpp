@@ -338,3 +338,21 @@ TEST_CASE("twmock intrinsic bad input: one line, exit 1, nothing written", "[cli
     CHECK_THAT(e, Contains("longest"));
   }
 }
+
+TEST_CASE("a campaign on a disk with no bar: no intrinsic truth, and the rows say why", "[cli][intrinsic][run]") {
+  twmock_test::ScratchDir dir("intrinsic-nobar-run");
+  std::ofstream(dir / "run.yaml") << "model: {n_particles: 50000, bar_amplitude: 0}\n"
+                                     "snapshot: {omega_true: intrinsic}\n"
+                                     "view: {phi_bar: 45, incl: 60}\n"
+                                     "tw: {methods: [tw_average], bar_half_length_kpc: intrinsic}\n";
+  const fs::path out = dir / "out";
+  std::string o, e;
+  REQUIRE(twmock("run " + (dir / "run.yaml").string() + " --out " + out.string() + " --quiet --fft-estimate", dir, o,
+                 e) == 0);
+  const std::string csv = twmock_test::slurp(out / "results.csv");
+  INFO(csv);
+  // omega_true and rel_error empty, the source "intrinsic", the reason "no bar",
+  // and the inner slits data-driven (bar_half_length_kpc 0).
+  CHECK_THAT(csv, Contains(",,intrinsic,,") && Contains("no bar") && Contains("data-driven inner slits"));
+  CHECK_THAT(csv, Contains(",0,"));
+}

@@ -102,10 +102,11 @@ twcore::CsvTable snapshots_table(const mock::IntrinsicReport& r) {
 twcore::CsvTable omega_r_table(const mock::SnapshotIntrinsic& s) {
   twcore::CsvTable t({"r_inner_kpc", "r_median_kpc", "r_outer_kpc", "n", "omega_p", "omega_p_err", "a2", "a2_err",
                       "significant"});
-  // A window's Omega means something only where its m = 2 amplitude does.
+  // A window's Omega means something only where its m = 2 amplitude does, and
+  // its linearly propagated error only at high signal to noise: 5 errors.
   for (const auto& w : s.omega_profile)
     t.add_row({w.r_inner_kpc, w.r_median_kpc, w.r_outer_kpc, w.n, w.omega_kms_kpc, w.omega_err_kms_kpc, w.a2,
-               w.a2_err, w.a2 > 3.0 * w.a2_err});
+               w.a2_err, w.a2 > 5.0 * w.a2_err});
   return t;
 }
 

@@ -138,7 +138,7 @@ TEST_CASE("built-in galaxy carried along its mean flow: the series recovers Omeg
           "[intrinsic][series][model]") {
   const mock::GalaxyModelParams params = [] {
     mock::GalaxyModelParams q;
-    q.n_particles = 300000;
+    q.n_particles = 1000000;  // the paper's (and the default model's) particle number
     q.seed = 4;
     return q;
   }();
@@ -149,8 +149,8 @@ TEST_CASE("built-in galaxy carried along its mean flow: the series recovers Omeg
   const mock::IntrinsicReport r = series.finish(mock::PatternSpeedMethod::automatic);
   REQUIRE(r.series);
   INFO("Omega " << r.series->omega_kms_kpc << " +- " << r.series->omega_err_kms_kpc);
-  // The acceptance: < 0.5%. The bar angle's shot noise (~0.003 rad) over a
-  // 0.1 Gyr turn of 3.7 rad gives ~0.1%.
+  // The acceptance: < 0.5%. With 1e6 particles the fit's error is ~0.1%
+  // (2e5 particles: 0.2%, pulls over 16 realisations with rms 0.91).
   CHECK_THAT(r.series->omega_kms_kpc, WithinRel(params.omega_bar_kms_kpc, 0.005));
   CHECK(std::fabs(r.series->omega_kms_kpc - params.omega_bar_kms_kpc) < 4.0 * r.series->omega_err_kms_kpc);
   CHECK_FALSE(r.series->ambiguous);

@@ -119,7 +119,7 @@ SnapshotIntrinsic analyse_centred(const ParticleSet& p, const IntrinsicFrame& fr
     s.omega_profile = pattern_speed_profile(p, annulus_edges(r_max, o.omega_window_kpc));
   } else {
     s.single_note = "the snapshot carries no velocities (all zero): no single-snapshot pattern speed (method 2) "
-                    "and no rotation curve";
+                    "and no rotation curve; give a series of snapshots for method (1)";
   }
   return s;
 }

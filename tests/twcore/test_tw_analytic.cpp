@@ -242,3 +242,23 @@ TEST_CASE("PA error has the paper's sign: a larger bar - major-axis angle raises
     }
   }
 }
+
+TEST_CASE("the inner-slit extent of an elliptical bar", "[tw][bar_region][analytic]") {
+  using twcore::projected_bar_extent_kpc;
+  // Ellipticity 1: the thin bar, a |sin phi| cos i, exactly the rule without one.
+  CHECK(projected_bar_extent_kpc(4.6, 30.0, 60.0) == 4.6 * std::sin(M_PI / 6.0) * std::cos(M_PI / 3.0));
+  CHECK(projected_bar_extent_kpc(4.6, 30.0, 60.0, 1.0) == projected_bar_extent_kpc(4.6, 30.0, 60.0));
+  // Ellipticity 0: a round "bar", a cos i at every angle.
+  for (const double phi : {0.0, 20.0, 90.0, 135.0})
+    CHECK_THAT(projected_bar_extent_kpc(4.0, phi, 45.0, 0.0), Catch::Matchers::WithinRel(4.0 * std::cos(M_PI / 4.0), 1e-14));
+  // Along the major axis only the minor axis shows: b cos i; across it, a cos i.
+  CHECK_THAT(projected_bar_extent_kpc(4.0, 0.0, 0.0, 0.6), Catch::Matchers::WithinRel(1.6, 1e-14));
+  CHECK_THAT(projected_bar_extent_kpc(4.0, 90.0, 0.0, 0.6), Catch::Matchers::WithinRel(4.0, 1e-14));
+  // In between: the ellipse's y extent, sqrt(a^2 sin^2 + b^2 cos^2), checked by sampling its boundary.
+  double ymax = 0.0;
+  for (int k = 0; k < 100000; ++k) {
+    const double t = 2.0 * M_PI * k / 100000.0, phi = 50.0 * M_PI / 180.0;
+    ymax = std::max(ymax, 4.0 * std::cos(t) * std::sin(phi) + 1.6 * std::sin(t) * std::cos(phi));
+  }
+  CHECK_THAT(projected_bar_extent_kpc(4.0, 50.0, 0.0, 0.6), Catch::Matchers::WithinRel(ymax, 1e-8));
+}

@@ -64,10 +64,12 @@ struct RunConfig {
   // tw.bar_half_length_kpc: intrinsic[:criterion] -> the criterion
   // (mock::bar_length_criteria()); empty = the number in tw.
   std::string bar_length_intrinsic;
+  bool bar_ellipticity_intrinsic = false;  // tw.bar_ellipticity: intrinsic
 
   bool uses_model() const { return snapshot.path.empty(); }
   bool uses_intrinsic() const {
-    return snapshot.omega_true_intrinsic || snapshot.re_intrinsic || !bar_length_intrinsic.empty();
+    return snapshot.omega_true_intrinsic || snapshot.re_intrinsic || !bar_length_intrinsic.empty() ||
+           bar_ellipticity_intrinsic;
   }
 };
 

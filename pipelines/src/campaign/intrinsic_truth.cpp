@@ -59,6 +59,7 @@ IntrinsicTruth compute_intrinsic_truth(const RunConfig& c, const mock::ParticleS
     const auto a = t.bar_lengths_kpc["ellipse_min"], b = t.bar_lengths_kpc["contrast"];
     t.bar_lengths_kpc["paper"] = a && b ? std::optional<double>(0.5 * (*a + *b)) : std::nullopt;
     t.re_kpc = r.last.re_kpc;
+    t.bar_ellipticity = r.last.lengths.ellipticity_max;
     t.bar_error.clear();
   };
   if (own) {
@@ -105,6 +106,14 @@ void apply_intrinsic_truth(const IntrinsicTruth& t, const RunConfig& c, twcore::
       note("tw.bar_half_length_kpc: intrinsic:" + c.bar_length_intrinsic + " has no value (" +
            (t.bar_error.empty() ? std::string("criterion undefined; ") + t.dir + "/intrinsic.json says why" : t.bar_error) +
            "): data-driven inner slits");
+    }
+  }
+  if (c.bar_ellipticity_intrinsic) {
+    if (t.bar_ellipticity) {
+      tw.bar_ellipticity = *t.bar_ellipticity;
+    } else {
+      note("tw.bar_ellipticity: intrinsic has no value (" +
+           (t.bar_error.empty() ? std::string("no ellipticity maximum") : t.bar_error) + "): a thin bar (1)");
     }
   }
   if (c.snapshot.re_intrinsic) {

@@ -20,6 +20,7 @@ struct IntrinsicTruth {
   std::map<std::string, std::optional<double>> bar_lengths_kpc;  // criterion -> value (paper included)
   std::string bar_error;
   std::optional<double> re_kpc;
+  std::optional<double> bar_ellipticity;  // at the first ellipticity maximum
   std::string dir;  // where its files went, relative to the output directory
 };
 
@@ -31,8 +32,8 @@ IntrinsicTruth compute_intrinsic_truth(const RunConfig& config, const mock::Part
                                        const std::filesystem::path& out_dir, const std::string& version,
                                        const std::string& git_hash);
 
-// Sets tw.bar_half_length_kpc (tw.bar_half_length_kpc: intrinsic) and the
-// row's truth columns.
+// Sets tw.bar_half_length_kpc and tw.bar_ellipticity (when intrinsic) and
+// the row's truth columns.
 void apply_intrinsic_truth(const IntrinsicTruth& truth, const RunConfig& config, twcore::TwOptions& tw,
                            TaskResult& result);
 

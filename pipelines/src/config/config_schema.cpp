@@ -643,6 +643,22 @@ std::vector<Field> build_schema() {
       "tw.n_slit_pairs", [](auto& c) -> auto& { return c.tw.n_slit_pairs; }, Bounds{0.0, 1.0e6},
       "slit pairs; 0 = as many as fit in the field of view", ana);
   s.add(bar_length_field(ana));
+  {
+    Field f = SchemaBuilder::base("tw.bar_ellipticity", "number in [0, 1] or intrinsic", "",
+                                  "1 - b/a of the bar for the inner-slit extent; 1 = a thin bar; intrinsic = "
+                                  "the isophotes' first ellipticity maximum (docs/INTRINSIC.md)",
+                                  ana);
+    f.range_sweep = true;
+    f.apply = [](RunConfig& c, const YAML::Node& n, const std::string& w) {
+      c.bar_ellipticity_intrinsic = is_intrinsic(n);
+      if (!c.bar_ellipticity_intrinsic) c.tw.bar_ellipticity = checked_number(n, w, Bounds{0.0, 1.0});
+    };
+    f.emit = [](const RunConfig& c) {
+      return c.bar_ellipticity_intrinsic ? ConfigValue::make_string("intrinsic")
+                                         : ConfigValue::make_number(c.tw.bar_ellipticity);
+    };
+    s.add(f);
+  }
   s.choice(
       "tw.footprint", [](auto& c) -> auto& { return c.tw.footprint; }, footprint_choices,
       "slit footprint on the spaxel grid (paper 4.4)", ana);

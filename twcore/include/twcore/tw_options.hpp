@@ -42,6 +42,7 @@ struct TwOptions {
   std::vector<double> slit_offsets_arcsec;  // used when slits == list
   int n_slit_pairs = 0;                     // 0 = as many as fit inside the field of view
   double bar_half_length_kpc = 4.6;         // for selecting inner slits; 0 = data-driven only
+  double bar_ellipticity = 1.0;             // 1 - b/a of the bar for the inner-slit extent; 1 = a line
   std::optional<double> phi_bar_deg;        // bar angle, when known, for the projected bar extent
   SlitFootprint footprint = SlitFootprint::aligned;
   XcVsysOptions xc_vsys;

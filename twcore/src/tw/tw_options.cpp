@@ -23,6 +23,8 @@ void TwOptions::validate(const std::string& path) const {
                "must be in [0, 10000] (0 = as many as fit)");
   check_option(std::isfinite(bar_half_length_kpc) && bar_half_length_kpc >= 0.0, path, "bar_half_length_kpc",
                bar_half_length_kpc, "must be >= 0 (0 = data-driven inner slits)");
+  check_option(std::isfinite(bar_ellipticity) && bar_ellipticity >= 0.0 && bar_ellipticity <= 1.0, path,
+               "bar_ellipticity", bar_ellipticity, "must be in [0, 1] (1 = a thin bar)");
   if (phi_bar_deg)
     check_option(std::isfinite(*phi_bar_deg) && *phi_bar_deg >= 0.0 && *phi_bar_deg <= 180.0, path,
                  "phi_bar_deg", *phi_bar_deg, "must be in [0, 180]");

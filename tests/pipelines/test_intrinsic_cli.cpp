@@ -243,11 +243,13 @@ TEST_CASE("twmock info and run use a PartType1-only Gadget-4 file, with the intr
   std::ofstream(dir / "run.yaml") << "snapshot:\n  path: " << snap.string()
                                   << "\n  omega_true: intrinsic\n  re_kpc: intrinsic\n"
                                      "view: {phi_bar: 45, incl: 60}\n"
-                                     "tw: {methods: [tw_average], bar_half_length_kpc: intrinsic}\n";
+                                     "tw: {methods: [tw_average], bar_half_length_kpc: intrinsic, "
+                                     "bar_ellipticity: intrinsic}\n";
   const fs::path out = dir / "out";
   REQUIRE(twmock("run " + (dir / "run.yaml").string() + " --out " + out.string() + " --quiet --fft-estimate", dir, o,
                  e) == 0);
   CHECK_THAT(e, Contains("so that type is used"));
+  CHECK_THAT(twmock_test::slurp(out / "manifest.json"), Contains("first ellipticity maximum"));
   const std::string csv = twmock_test::slurp(out / "results.csv");
   INFO(csv);
   CHECK_THAT(csv, Contains("omega_true_source") && Contains("intrinsic:single"));

@@ -37,13 +37,14 @@ TEST_CASE("intrinsic keys parse, and come back from the resolved config", "[conf
   const CampaignConfig c = load_text(dir,
                                      "snapshot:\n  path: s.hdf5\n  omega_true: intrinsic\n"
                                      "  series: [a.hdf5, b.hdf5]\n  re_kpc: intrinsic\n"
-                                     "tw:\n  bar_half_length_kpc: intrinsic:contrast\n");
+                                     "tw:\n  bar_half_length_kpc: intrinsic:contrast\n  bar_ellipticity: intrinsic\n");
   const RunConfig& r = c.base;
   CHECK(r.snapshot.omega_true_intrinsic);
   CHECK_FALSE(r.snapshot.omega_true);
   CHECK(r.snapshot.series == std::vector<std::string>{"a.hdf5", "b.hdf5"});
   CHECK(r.snapshot.re_intrinsic);
   CHECK(r.bar_length_intrinsic == "contrast");
+  CHECK(r.bar_ellipticity_intrinsic);
   CHECK(r.uses_intrinsic());
   // The resolved config, loaded again, is the same config.
   const std::string yaml = c.resolved_yaml();
@@ -59,8 +60,9 @@ TEST_CASE("intrinsic keys parse, and come back from the resolved config", "[conf
     CHECK_FALSE(d.base.snapshot.omega_true_intrinsic);
     CHECK(d.base.snapshot.series == std::vector<std::string>{"snaps/*.hdf5"});
     CHECK(d.base.bar_length_intrinsic == "ellipse_min");  // the default criterion
-    const CampaignConfig e = load_text(dir, "tw:\n  bar_half_length_kpc: 3.5\n");
+    const CampaignConfig e = load_text(dir, "tw:\n  bar_half_length_kpc: 3.5\n  bar_ellipticity: 0.47\n");
     CHECK(e.base.tw.bar_half_length_kpc == 3.5);
+    CHECK(e.base.tw.bar_ellipticity == 0.47);
     CHECK_FALSE(e.base.uses_intrinsic());
   }
 }
@@ -80,6 +82,7 @@ TEST_CASE("intrinsic keys: each mistake is one line naming the key", "[config][i
   CHECK_THAT(error_of("tw:\n  bar_half_length_kpc: -1\n"), Contains("tw.bar_half_length_kpc") && Contains(">= 0"));
   CHECK_THAT(error_of("snapshot:\n  omega_true: intrinsc\n"), Contains("snapshot.omega_true") && Contains("number"));
   CHECK_THAT(error_of("snapshot:\n  re_kpc: 0\n"), Contains("snapshot.re_kpc") && Contains("> 0"));
+  CHECK_THAT(error_of("tw:\n  bar_ellipticity: 1.5\n"), Contains("tw.bar_ellipticity") && Contains("[0, 1]"));
   CHECK_THAT(error_of("snapshot:\n  series: {a: 1}\n"), Contains("snapshot.series") && Contains("string"));
   // snapshot.series without the intrinsic Omega_p, or with the built-in model.
   CHECK_THAT(plan_error(dir, "snapshot:\n  path: s.hdf5\n  series: [a.hdf5, b.hdf5]\n"),

@@ -56,7 +56,8 @@ int main(int argc, char** argv) {
   fs::create_directories(dir);
   const fs::path snap = dir / "galaxy.hdf5";
   mock::write_snapshot_hdf5(mock::GalaxyModel(params).sample(), snap);
-  std::printf("bench_intrinsic: %lld particles, one core (OMP_NUM_THREADS=1), best of 3\n", params.n_particles);
+  std::printf("bench_intrinsic: %lld particles, one core (OMP_NUM_THREADS=1), best of 3\n",
+              params.n_particles);
 
   // The command, end to end (process start, read, analysis, files, summary).
   Timing cmd;

@@ -21,8 +21,8 @@ namespace {
 void add_ring(ParticleSet& p, double r, int n, int m, double amp, double angle) {
   for (int j = 0; j < n; ++j) {
     const double t = 2.0 * pi * (j + 0.25) / n;
-    p.push_back(static_cast<float>(r * std::cos(t)), static_cast<float>(r * std::sin(t)), 0.0f, 0.0f, 0.0f, 0.0f,
-                static_cast<float>(1.0 + amp * std::cos(m * (t - angle))), 2);
+    p.push_back(static_cast<float>(r * std::cos(t)), static_cast<float>(r * std::sin(t)), 0.0f, 0.0f, 0.0f,
+                0.0f, static_cast<float>(1.0 + amp * std::cos(m * (t - angle))), 2);
   }
 }
 
@@ -69,8 +69,8 @@ TEST_CASE("the errors of A2 and phi2 are the scatter of their estimates over rea
       const double t = 2.0 * pi * u(rng);
       if (1.4 * u(rng) > 1.0 + 0.4 * std::cos(2.0 * t)) continue;
       const double r = 1.0 + u(rng);
-      p.push_back(static_cast<float>(r * std::cos(t)), static_cast<float>(r * std::sin(t)), 0.0f, 0.0f, 0.0f, 0.0f,
-                  static_cast<float>(0.5 + u(rng)), 2);  // unequal masses
+      p.push_back(static_cast<float>(r * std::cos(t)), static_cast<float>(r * std::sin(t)), 0.0f, 0.0f, 0.0f,
+                  0.0f, static_cast<float>(0.5 + u(rng)), 2);  // unequal masses
     }
     const std::vector<double> edges = {0.5, 2.5};
     const auto a = mock::fourier_profile(p, edges).front();

@@ -145,7 +145,8 @@ TEST_CASE("built-in galaxy carried along its mean flow: the series recovers Omeg
   const mock::GalaxyModel model(params);
   const mock::ParticleSet p0 = model.sample();
   mock::IntrinsicSeries series{mock::IntrinsicOptions{}};
-  for (int k = 0; k < 6; ++k) series.add(mock::model_at_time(model, p0, 0.02 * k), 2.4 + 0.02 * k, label("t", k));
+  for (int k = 0; k < 6; ++k)
+    series.add(mock::model_at_time(model, p0, 0.02 * k), 2.4 + 0.02 * k, label("t", k));
   const mock::IntrinsicReport r = series.finish(mock::PatternSpeedMethod::automatic);
   REQUIRE(r.series);
   INFO("Omega " << r.series->omega_kms_kpc << " +- " << r.series->omega_err_kms_kpc);
@@ -170,7 +171,8 @@ TEST_CASE("[science] the spectrogram of the built-in galaxy with its spiral find
   const mock::GalaxyModel model(params);
   const mock::ParticleSet p0 = model.sample();
   mock::IntrinsicSeries series{mock::IntrinsicOptions{}};
-  for (int k = 0; k < 25; ++k) series.add(mock::model_at_time(model, p0, 0.035 * k), 0.035 * k, label("t", k));
+  for (int k = 0; k < 25; ++k)
+    series.add(mock::model_at_time(model, p0, 0.035 * k), 0.035 * k, label("t", k));
   const mock::IntrinsicReport r = series.finish(mock::PatternSpeedMethod::automatic);
   REQUIRE(r.spectrogram);
   const auto& ridges = r.spectrogram->ridges;

@@ -61,7 +61,8 @@ TEST_CASE("the bar pattern turns by Omega_b t and keeps its amplitude", "[model]
     INFO("annulus " << k);
     // The density at t is the pattern turned by Omega_b t: phi2 advances by
     // 2 Omega_b t and A2 is the model's, both within 4 of their errors.
-    CHECK(std::fabs(mock::angle_difference(after[k].phi_rad[2], 2.0 * turn, 2.0 * pi)) < 4.0 * after[k].phi2_err_rad);
+    CHECK(std::fabs(mock::angle_difference(after[k].phi_rad[2], 2.0 * turn, 2.0 * pi)) <
+          4.0 * after[k].phi2_err_rad);
     CHECK(std::fabs(after[k].a[2] - before[k].a[2]) < 4.0 * std::hypot(after[k].a2_err, before[k].a2_err));
     if (eps == 0.0) CHECK(after[k].n == before[k].n);  // circular streamlines: every R is kept
   }
@@ -91,7 +92,8 @@ TEST_CASE("the Runge-Kutta path agrees with the exact orbits", "[model][evolutio
   const mock::ParticleSet p = exact.sample();
   const mock::ParticleSet a = mock::model_at_time(exact, p, 0.3), b = mock::model_at_time(rk, p, 0.3);
   double worst = 0.0;
-  for (std::size_t i = 0; i < p.size(); ++i) worst = std::max(worst, std::hypot(double(a.x[i]) - b.x[i], double(a.y[i]) - b.y[i]));
+  for (std::size_t i = 0; i < p.size(); ++i)
+    worst = std::max(worst, std::hypot(double(a.x[i]) - b.x[i], double(a.y[i]) - b.y[i]));
   // Steps of 0.01 rad: RK4's error per orbit ~1e-10 of R; float positions round at ~1e-6 kpc.
   CHECK(worst < 1e-5);
 }
@@ -108,7 +110,8 @@ TEST_CASE("the spiral population turns at Omega_s", "[model][evolution]") {
       arms1.push_back(q.x[i], q.y[i], 0.0f, 0.0f, 0.0f, 0.0f, q.mass[i], 4);
     }
   const std::vector<double> edges = {7.0, 9.0};
-  const auto m0 = mock::fourier_profile(arms0, edges).front(), m1 = mock::fourier_profile(arms1, edges).front();
+  const auto m0 = mock::fourier_profile(arms0, edges).front(),
+             m1 = mock::fourier_profile(arms1, edges).front();
   const double turn = model.params().spiral.omega_kms_kpc * per_gyr_per_kms_per_kpc * t;
   CHECK(std::fabs(mock::angle_difference(m1.phi_rad[2] - m0.phi_rad[2], 2.0 * turn, 2.0 * pi)) <
         4.0 * std::hypot(m0.phi2_err_rad, m1.phi2_err_rad));

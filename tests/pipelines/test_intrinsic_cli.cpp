@@ -76,8 +76,8 @@ void attr(hid_t obj, const char* name, hid_t type, const void* v, hsize_t n) {
 }
 void attr_d(hid_t obj, const char* name, double v) { attr(obj, name, H5T_NATIVE_DOUBLE, &v, 1); }
 
-void dataset(hid_t group, const char* name, const std::vector<float>& v, hsize_t cols, double to_cgs, double a_scaling,
-             double h_scaling, double length, double mass, double velocity) {
+void dataset(hid_t group, const char* name, const std::vector<float>& v, hsize_t cols, double to_cgs,
+             double a_scaling, double h_scaling, double length, double mass, double velocity) {
   const hsize_t dims[2] = {v.size() / cols, cols};
   const hid_t space = H5Screate_simple(cols == 1 ? 1 : 2, dims, nullptr);
   const hid_t d = H5Dcreate2(group, name, H5T_NATIVE_FLOAT, space, H5P_DEFAULT, H5P_DEFAULT, H5P_DEFAULT);
@@ -163,20 +163,21 @@ void write_gadget2_parttype1(const mock::ParticleSet& p, const fs::path& path, d
   const auto n = static_cast<int>(p.size());
   {
     Record h(out);
-    for (int t = 0; t < 6; ++t) h.put<int>(t == 1 ? n : 0);                          // npart
+    for (int t = 0; t < 6; ++t) h.put<int>(t == 1 ? n : 0);                        // npart
     for (int t = 0; t < 6; ++t) h.put<double>(t == 1 ? p.mass[0] / 1.0e10 : 0.0);  // mass
     h.put<double>(time_code);
-    h.put<double>(0.0);  // redshift
-    h.put<int>(0);       // flag_sfr
-    h.put<int>(0);       // flag_feedback
+    h.put<double>(0.0);                                                                   // redshift
+    h.put<int>(0);                                                                        // flag_sfr
+    h.put<int>(0);                                                                        // flag_feedback
     for (int t = 0; t < 6; ++t) h.put<unsigned>(t == 1 ? static_cast<unsigned>(n) : 0u);  // npartTotal
-    h.put<int>(0);                                                                      // flag_cooling
-    h.put<int>(1);                                                                      // num_files
-    for (const double v : {0.0, 0.0, 0.0, 1.0}) h.put<double>(v);  // BoxSize, Omega0, OmegaLambda, HubbleParam
-    h.put<int>(0);                                                  // flag_stellarage
-    h.put<int>(0);                                                  // flag_metals
-    for (int t = 0; t < 6; ++t) h.put<unsigned>(0u);                // npartTotalHighWord
-    h.put<int>(0);                                                  // flag_entropy_instead_u
+    h.put<int>(0);                                                                        // flag_cooling
+    h.put<int>(1);                                                                        // num_files
+    for (const double v : {0.0, 0.0, 0.0, 1.0})
+      h.put<double>(v);                               // BoxSize, Omega0, OmegaLambda, HubbleParam
+    h.put<int>(0);                                    // flag_stellarage
+    h.put<int>(0);                                    // flag_metals
+    for (int t = 0; t < 6; ++t) h.put<unsigned>(0u);  // npartTotalHighWord
+    h.put<int>(0);                                    // flag_entropy_instead_u
     h.pad_to(256);
   }
   {
@@ -209,7 +210,8 @@ TEST_CASE("twmock intrinsic on a Gadget-4 file whose disk is PartType1 only", "[
   INFO(o << e);
   // The single-type rule, said on stderr.
   CHECK_THAT(e, Contains("no particles of the default types") && Contains("type 1: 200000"));
-  for (const char* f : {"intrinsic.json", "profiles.csv", "snapshots.csv", "omega_r.csv", "isophotes.csv", "face_on.csv"})
+  for (const char* f :
+       {"intrinsic.json", "profiles.csv", "snapshots.csv", "omega_r.csv", "isophotes.csv", "face_on.csv"})
     CHECK(fs::exists(out / f));
   const std::string json = twmock_test::slurp(out / "intrinsic.json");
   // The header time in Gadget-4's units came out as 2.4 Gyr.
@@ -246,17 +248,19 @@ TEST_CASE("twmock info and run use a PartType1-only Gadget-4 file, with the intr
                                      "tw: {methods: [tw_average], bar_half_length_kpc: intrinsic, "
                                      "bar_ellipticity: intrinsic}\n";
   const fs::path out = dir / "out";
-  REQUIRE(twmock("run " + (dir / "run.yaml").string() + " --out " + out.string() + " --quiet --fft-estimate", dir, o,
-                 e) == 0);
+  REQUIRE(twmock("run " + (dir / "run.yaml").string() + " --out " + out.string() + " --quiet --fft-estimate",
+                 dir, o, e) == 0);
   CHECK_THAT(e, Contains("so that type is used"));
   CHECK_THAT(twmock_test::slurp(out / "manifest.json"), Contains("first ellipticity maximum"));
   const std::string csv = twmock_test::slurp(out / "results.csv");
   INFO(csv);
   CHECK_THAT(csv, Contains("omega_true_source") && Contains("intrinsic:single"));
   const std::string manifest = twmock_test::slurp(out / "manifest.json");
-  CHECK_THAT(manifest, Contains("\"truth\"") && Contains("intrinsic:ellipse_min") && Contains("\"intrinsic/\""));
+  CHECK_THAT(manifest,
+             Contains("\"truth\"") && Contains("intrinsic:ellipse_min") && Contains("\"intrinsic/\""));
   bool found = false;
-  for (const auto& d : fs::directory_iterator(out / "intrinsic")) found = found || fs::exists(d.path() / "intrinsic.json");
+  for (const auto& d : fs::directory_iterator(out / "intrinsic"))
+    found = found || fs::exists(d.path() / "intrinsic.json");
   CHECK(found);
 }
 
@@ -269,7 +273,8 @@ TEST_CASE("twmock intrinsic on a Gadget-2 series: the bar angle against time, an
   for (int k = 0; k < 3; ++k) {
     mock::ParticleSet q = p;
     mock::rotate_about_z(q, omega * per_gyr_per_kms_per_kpc * dt * k);
-    const fs::path f = dir / std::string("snap_00").append(std::to_string(k));  // (GCC 12: -Wrestrict on "literal" + s)
+    const fs::path f =
+        dir / std::string("snap_00").append(std::to_string(k));  // (GCC 12: -Wrestrict on "literal" + s)
     write_gadget2_parttype1(q, f, (1.0 + dt * k) * per_gyr_per_kms_per_kpc);  // Time in kpc/(km/s)
     names.append(" ").append(f.string());
   }
@@ -341,7 +346,8 @@ TEST_CASE("twmock intrinsic bad input: one line, exit 1, nothing written", "[cli
   }
 }
 
-TEST_CASE("a campaign on a disk with no bar: no intrinsic truth, and the rows say why", "[cli][intrinsic][run]") {
+TEST_CASE("a campaign on a disk with no bar: no intrinsic truth, and the rows say why",
+          "[cli][intrinsic][run]") {
   twmock_test::ScratchDir dir("intrinsic-nobar-run");
   std::ofstream(dir / "run.yaml") << "model: {n_particles: 50000, bar_amplitude: 0}\n"
                                      "snapshot: {omega_true: intrinsic}\n"
@@ -349,8 +355,8 @@ TEST_CASE("a campaign on a disk with no bar: no intrinsic truth, and the rows sa
                                      "tw: {methods: [tw_average], bar_half_length_kpc: intrinsic}\n";
   const fs::path out = dir / "out";
   std::string o, e;
-  REQUIRE(twmock("run " + (dir / "run.yaml").string() + " --out " + out.string() + " --quiet --fft-estimate", dir, o,
-                 e) == 0);
+  REQUIRE(twmock("run " + (dir / "run.yaml").string() + " --out " + out.string() + " --quiet --fft-estimate",
+                 dir, o, e) == 0);
   const std::string csv = twmock_test::slurp(out / "results.csv");
   INFO(csv);
   // omega_true and rel_error empty, the source "intrinsic", the reason "no bar",

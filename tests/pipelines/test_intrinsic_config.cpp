@@ -34,10 +34,11 @@ std::string plan_error(const twmock_test::ScratchDir& dir, const std::string& ya
 
 TEST_CASE("intrinsic keys parse, and come back from the resolved config", "[config][intrinsic]") {
   twmock_test::ScratchDir dir("intrinsic-config");
-  const CampaignConfig c = load_text(dir,
-                                     "snapshot:\n  path: s.hdf5\n  omega_true: intrinsic\n"
-                                     "  series: [a.hdf5, b.hdf5]\n  re_kpc: intrinsic\n"
-                                     "tw:\n  bar_half_length_kpc: intrinsic:contrast\n  bar_ellipticity: intrinsic\n");
+  const CampaignConfig c =
+      load_text(dir,
+                "snapshot:\n  path: s.hdf5\n  omega_true: intrinsic\n"
+                "  series: [a.hdf5, b.hdf5]\n  re_kpc: intrinsic\n"
+                "tw:\n  bar_half_length_kpc: intrinsic:contrast\n  bar_ellipticity: intrinsic\n");
   const RunConfig& r = c.base;
   CHECK(r.snapshot.omega_true_intrinsic);
   CHECK_FALSE(r.snapshot.omega_true);
@@ -53,9 +54,10 @@ TEST_CASE("intrinsic keys parse, and come back from the resolved config", "[conf
   CHECK(again.resolved_yaml() == yaml);
   CHECK(again.base.bar_length_intrinsic == "contrast");
   SECTION("plain values still work, and a glob is one string") {
-    const CampaignConfig d = load_text(dir,
-                                       "snapshot:\n  path: s.hdf5\n  omega_true: 36.3\n  series: 'snaps/*.hdf5'\n"
-                                       "tw:\n  bar_half_length_kpc: intrinsic\n");
+    const CampaignConfig d =
+        load_text(dir,
+                  "snapshot:\n  path: s.hdf5\n  omega_true: 36.3\n  series: 'snaps/*.hdf5'\n"
+                  "tw:\n  bar_half_length_kpc: intrinsic\n");
     CHECK(*d.base.snapshot.omega_true == 36.3);
     CHECK_FALSE(d.base.snapshot.omega_true_intrinsic);
     CHECK(d.base.snapshot.series == std::vector<std::string>{"snaps/*.hdf5"});
@@ -77,10 +79,13 @@ TEST_CASE("intrinsic keys: each mistake is one line naming the key", "[config][i
     }
     return std::string("(no error)");
   };
-  CHECK_THAT(error_of("tw:\n  bar_half_length_kpc: intrinsic:contrst\n"),
-             Contains("tw.bar_half_length_kpc") && Contains("contrst") && Contains("did you mean 'contrast'"));
-  CHECK_THAT(error_of("tw:\n  bar_half_length_kpc: -1\n"), Contains("tw.bar_half_length_kpc") && Contains(">= 0"));
-  CHECK_THAT(error_of("snapshot:\n  omega_true: intrinsc\n"), Contains("snapshot.omega_true") && Contains("number"));
+  CHECK_THAT(
+      error_of("tw:\n  bar_half_length_kpc: intrinsic:contrst\n"),
+      Contains("tw.bar_half_length_kpc") && Contains("contrst") && Contains("did you mean 'contrast'"));
+  CHECK_THAT(error_of("tw:\n  bar_half_length_kpc: -1\n"),
+             Contains("tw.bar_half_length_kpc") && Contains(">= 0"));
+  CHECK_THAT(error_of("snapshot:\n  omega_true: intrinsc\n"),
+             Contains("snapshot.omega_true") && Contains("number"));
   CHECK_THAT(error_of("snapshot:\n  re_kpc: 0\n"), Contains("snapshot.re_kpc") && Contains("> 0"));
   CHECK_THAT(error_of("tw:\n  bar_ellipticity: 1.5\n"), Contains("tw.bar_ellipticity") && Contains("[0, 1]"));
   CHECK_THAT(error_of("snapshot:\n  series: {a: 1}\n"), Contains("snapshot.series") && Contains("string"));

@@ -29,8 +29,8 @@ std::string to_string(PatternSpeedMethod method);
 // campaigns): one of the criteria of BarLengths, or "paper" for the
 // average of ellipse_min and contrast as in the paper's Sect. 3.1.
 inline const std::vector<std::string>& bar_length_criteria() {
-  static const std::vector<std::string> names = {"phase", "a2_fraction", "contrast", "ellipse_max", "ellipse_min",
-                                                 "paper"};
+  static const std::vector<std::string> names = {"phase",       "a2_fraction", "contrast",
+                                                 "ellipse_max", "ellipse_min", "paper"};
   return names;
 }
 
@@ -46,7 +46,7 @@ struct IntrinsicOptions {
   // bar region grown while the m = 2 phase stays the bar's) or "bar" (the
   // bar region of Dehnen et al. 2023, App. C, alone).
   std::string omega_region = "coherent";
-  int image_pixels = 256;                      // face-on image over [-r_max, r_max]^2
+  int image_pixels = 256;  // face-on image over [-r_max, r_max]^2
   double image_smoothing_pixels = 1.0;
   double isophote_step_kpc = 0.1;
   double omega_window_kpc = 0.5;  // windows of Omega(R)
@@ -79,14 +79,14 @@ struct SnapshotIntrinsic {
   std::vector<Isophote> isophotes;
   BarLengths lengths;
   double re_kpc = 0.0;
-  std::vector<RotationAnnulus> rotation;                 // empty without velocities
-  std::optional<PatternSpeedEstimate> single;            // method (2) over omega_region
-  std::string single_note;                               // why `single` is absent
-  std::vector<PatternSpeedEstimate> omega_profile;       // Omega(R), method (2) per window
+  std::vector<RotationAnnulus> rotation;            // empty without velocities
+  std::optional<PatternSpeedEstimate> single;       // method (2) over omega_region
+  std::string single_note;                          // why `single` is absent
+  std::vector<PatternSpeedEstimate> omega_profile;  // Omega(R), method (2) per window
 };
 
 struct IntrinsicReport {
-  SnapshotIntrinsic last;  // the last snapshot of the series (or the only one)
+  SnapshotIntrinsic last;             // the last snapshot of the series (or the only one)
   std::vector<SeriesSample> samples;  // bar angle per snapshot, in the last one's bar region
   std::optional<SeriesFit> series;
   std::optional<Spectrogram> spectrogram;
@@ -103,7 +103,7 @@ struct IntrinsicReport {
   double bar_length_err_kpc = 0.0;
   std::string bar_length_note;
   std::optional<Corotation> corotation;
-  std::string corotation_note;  // why it is absent
+  std::string corotation_note;          // why it is absent
   std::optional<double> rotation_rate;  // R = R_CR / a_bar
   double rotation_rate_err = 0.0;
   std::string bar_class;  // ultrafast (R < 1), fast (1 <= R <= 1.4), slow (R > 1.4)

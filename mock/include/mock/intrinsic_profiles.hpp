@@ -100,10 +100,10 @@ std::vector<FourierAnnulus> fourier_profile(const ParticleSet& particles, std::s
 // grow a run of annuli while A2 > max(min_a2, A2_max / 2) and the bar angles
 // of the run stay within max_phase_width_deg of each other.
 struct BarRegionOptions {
-  double min_a2 = 0.2;                    // a weaker peak is no bar (Dehnen et al.'s default)
-  double max_phase_width_deg = 10.0;      // spread of the bar angle over the region
+  double min_a2 = 0.2;                      // a weaker peak is no bar (Dehnen et al.'s default)
+  double max_phase_width_deg = 10.0;        // spread of the bar angle over the region
   std::size_t min_annulus_particles = 200;  // annuli with fewer are ignored (A2 noise ~ 1/sqrt(n))
-  std::size_t min_particles = 2000;       // in the whole region
+  std::size_t min_particles = 2000;         // in the whole region
   void validate() const;
 };
 
@@ -174,9 +174,9 @@ std::vector<Isophote> fit_isophotes(const FaceOnImage& image, const IsophoteOpti
 // --- Bar half-length --------------------------------------------------------
 
 struct BarLengthOptions {
-  double phase_tolerance_deg = 10.0;  // bar angle departure that ends the bar
-  double a2_fraction = 0.5;           // A2 falling to this fraction of A2_max ends the bar
-  double significance = 3.0;          // A2 below this many errors: no bar signal (ends the phase run)
+  double phase_tolerance_deg = 10.0;        // bar angle departure that ends the bar
+  double a2_fraction = 0.5;                 // A2 falling to this fraction of A2_max ends the bar
+  double significance = 3.0;                // A2 below this many errors: no bar signal (ends the phase run)
   std::size_t min_annulus_particles = 200;  // annuli with fewer are skipped
   void validate() const;
 };

@@ -68,12 +68,12 @@ struct SeriesSample {
 struct SeriesFit {
   double omega_kms_kpc = 0.0;
   double omega_err_kms_kpc = 0.0;
-  double angle0_rad = 0.0;              // unwrapped angle at the first time
-  std::vector<double> unwrapped_rad;    // per sample, continuous
-  std::vector<double> residual_rad;     // unwrapped - fit
-  double chi2_reduced = 0.0;            // 0 for two samples
-  std::string unwrap_rule;              // how the 180-degree ambiguity was resolved
-  bool ambiguous = false;               // a step was close to the half-way point of two choices
+  double angle0_rad = 0.0;            // unwrapped angle at the first time
+  std::vector<double> unwrapped_rad;  // per sample, continuous
+  std::vector<double> residual_rad;   // unwrapped - fit
+  double chi2_reduced = 0.0;          // 0 for two samples
+  std::string unwrap_rule;            // how the 180-degree ambiguity was resolved
+  bool ambiguous = false;             // a step was close to the half-way point of two choices
 };
 
 // Unwraps the bar angle (defined modulo pi) by choosing, for each step, the
@@ -83,7 +83,8 @@ struct SeriesFit {
 // The slope's error is from those errors, scaled up by sqrt(chi2_reduced)
 // when the residuals exceed them. InputError (naming the snapshots) with
 // fewer than two samples, times out of order or equal.
-SeriesFit pattern_speed_series(std::span<const SeriesSample> samples, std::optional<double> omega_prior_kms_kpc);
+SeriesFit pattern_speed_series(std::span<const SeriesSample> samples,
+                               std::optional<double> omega_prior_kms_kpc);
 
 // --- (3) the spectrogram ---------------------------------------------------------
 
@@ -122,7 +123,8 @@ struct Spectrogram {
 // A2 turning at Omega gives a peak of height A2^2 at Omega. Ridges: runs of
 // at least min_ridge_annuli adjacent annuli whose significant peaks agree
 // within one resolution element. InputError with fewer than 3 snapshots.
-Spectrogram spectrogram(std::span<const double> times_gyr, const std::vector<std::vector<M2Sums>>& coefficients,
+Spectrogram spectrogram(std::span<const double> times_gyr,
+                        const std::vector<std::vector<M2Sums>>& coefficients,
                         std::span<const double> edges_kpc, const SpectrogramOptions& options);
 
 }  // namespace mock

@@ -41,20 +41,22 @@ void IntrinsicOptions::validate() const {
   positive(annulus_width_kpc, "annulus_width_kpc");
   positive(isophote_step_kpc, "isophote_step_kpc");
   positive(omega_window_kpc, "omega_window_kpc");
-  twcore::require<twcore::ConfigError>(std::isfinite(r_max_kpc) && r_max_kpc >= 0.0,
-                                       cat("intrinsic: r_max_kpc = ", r_max_kpc, ": must be >= 0 (0 = automatic)"));
+  twcore::require<twcore::ConfigError>(
+      std::isfinite(r_max_kpc) && r_max_kpc >= 0.0,
+      cat("intrinsic: r_max_kpc = ", r_max_kpc, ": must be >= 0 (0 = automatic)"));
   const auto& names = bar_length_criteria();
   twcore::require<twcore::ConfigError>(
       std::find(names.begin(), names.end(), bar_length_criterion) != names.end(),
       cat("intrinsic: bar length criterion '", bar_length_criterion,
           "': expected one of phase, a2_fraction, contrast, ellipse_max, ellipse_min, paper"));
-  twcore::require<twcore::ConfigError>(omega_region == "coherent" || omega_region == "bar",
-                                       cat("intrinsic: omega_region '", omega_region,
-                                           "': expected coherent or bar"));
-  twcore::require<twcore::ConfigError>(image_pixels >= 16 && image_pixels <= 4096,
-                                       cat("intrinsic: image_pixels = ", image_pixels, ": must be in [16, 4096]"));
-  twcore::require<twcore::ConfigError>(spectrogram_group >= 1,
-                                       cat("intrinsic: spectrogram_group = ", spectrogram_group, ": must be >= 1"));
+  twcore::require<twcore::ConfigError>(
+      omega_region == "coherent" || omega_region == "bar",
+      cat("intrinsic: omega_region '", omega_region, "': expected coherent or bar"));
+  twcore::require<twcore::ConfigError>(
+      image_pixels >= 16 && image_pixels <= 4096,
+      cat("intrinsic: image_pixels = ", image_pixels, ": must be in [16, 4096]"));
+  twcore::require<twcore::ConfigError>(
+      spectrogram_group >= 1, cat("intrinsic: spectrogram_group = ", spectrogram_group, ": must be >= 1"));
   spectrogram.validate();
 }
 
@@ -80,8 +82,9 @@ std::vector<M2Sums> m2_of(const std::vector<FourierAnnulus>& profile) {
 }
 
 // Everything of one centred snapshot.
-SnapshotIntrinsic analyse_centred(const ParticleSet& p, const IntrinsicFrame& frame, const std::vector<double>& edges,
-                                  const IntrinsicOptions& o, const std::string& label, double time_gyr) {
+SnapshotIntrinsic analyse_centred(const ParticleSet& p, const IntrinsicFrame& frame,
+                                  const std::vector<double>& edges, const IntrinsicOptions& o,
+                                  const std::string& label, double time_gyr) {
   SnapshotIntrinsic s;
   s.label = label;
   s.time_gyr = time_gyr;
@@ -118,8 +121,9 @@ SnapshotIntrinsic analyse_centred(const ParticleSet& p, const IntrinsicFrame& fr
     }
     s.omega_profile = pattern_speed_profile(p, annulus_edges(r_max, o.omega_window_kpc));
   } else {
-    s.single_note = "the snapshot carries no velocities (all zero): no single-snapshot pattern speed (method 2) "
-                    "and no rotation curve; give a series of snapshots for method (1)";
+    s.single_note =
+        "the snapshot carries no velocities (all zero): no single-snapshot pattern speed (method 2) "
+        "and no rotation curve; give a series of snapshots for method (1)";
   }
   return s;
 }
@@ -137,9 +141,10 @@ void adopt_bar_length(const SnapshotIntrinsic& s, const IntrinsicOptions& o, Int
                                : "paper: needs both ellipse_min and contrast";
   } else {
     r.bar_length_kpc = value(o.bar_length_criterion);
-    r.bar_length_note = r.bar_length_kpc ? "criterion " + o.bar_length_criterion
-                                         : "criterion " + o.bar_length_criterion + " has no value: " +
-                                               s.lengths.find(o.bar_length_criterion)->note;
+    r.bar_length_note = r.bar_length_kpc
+                            ? "criterion " + o.bar_length_criterion
+                            : "criterion " + o.bar_length_criterion +
+                                  " has no value: " + s.lengths.find(o.bar_length_criterion)->note;
   }
   const auto a = value("phase"), b = value("ellipse_min");
   r.bar_length_err_kpc = 0.5 * o.annulus_width_kpc;
@@ -159,7 +164,8 @@ void IntrinsicSeries::add(ParticleSet particles, double time_gyr, const std::str
   }
   IntrinsicFrame frame = centre_for_intrinsic(particles, options_);
   if (edges_.empty()) {
-    const double r_max = options_.r_max_kpc > 0.0 ? options_.r_max_kpc : cylindrical_mass_radius(particles, 0.95);
+    const double r_max =
+        options_.r_max_kpc > 0.0 ? options_.r_max_kpc : cylindrical_mass_radius(particles, 0.95);
     edges_ = annulus_edges(r_max, std::min(options_.annulus_width_kpc, r_max));
   }
   sums_.push_back(m2_of(fourier_profile(particles, edges_)));
@@ -173,7 +179,8 @@ IntrinsicReport IntrinsicSeries::finish(PatternSpeedMethod method) {
   twcore::require<twcore::InputError>(!times_.empty(), "intrinsic analysis: no snapshot given");
   const std::size_t n = times_.size();
   if (method == PatternSpeedMethod::series && n < 2)
-    throw twcore::InputError(cat(labels_.front(), ": the series pattern speed (method 1) needs at least 2 snapshots; "
+    throw twcore::InputError(cat(labels_.front(),
+                                 ": the series pattern speed (method 1) needs at least 2 snapshots; "
                                  "got 1 (use the single-snapshot method 2, or give more snapshots)"));
   IntrinsicReport r;
   r.last = analyse_centred(last_, last_frame_, edges_, options_, labels_.back(), times_.back());
@@ -187,7 +194,8 @@ IntrinsicReport IntrinsicSeries::finish(PatternSpeedMethod method) {
     r.samples.push_back({times_[k], 0.5 * sum.phi2(), 0.5 * phi2_err, labels_[k]});
   }
   if (n >= 2) {
-    const std::optional<double> prior = s.single ? std::optional<double>(s.single->omega_kms_kpc) : std::nullopt;
+    const std::optional<double> prior =
+        s.single ? std::optional<double>(s.single->omega_kms_kpc) : std::nullopt;
     r.series = pattern_speed_series(r.samples, prior);
   }
   if (n >= 3) {
@@ -203,14 +211,14 @@ IntrinsicReport IntrinsicSeries::finish(PatternSpeedMethod method) {
   } else {
     r.spectrogram_note = cat("the spectrogram (method 3) needs at least 3 snapshots; got ", n);
   }
-  const bool use_series = method == PatternSpeedMethod::series || (method == PatternSpeedMethod::automatic && n >= 2);
+  const bool use_series =
+      method == PatternSpeedMethod::series || (method == PatternSpeedMethod::automatic && n >= 2);
   if (use_series) {
     r.omega_p_method = PatternSpeedMethod::series;
     r.omega_p_kms_kpc = r.series->omega_kms_kpc;
     r.omega_p_err_kms_kpc = r.series->omega_err_kms_kpc;
   } else {
-    if (!s.single)
-      throw twcore::InputError(cat(s.label, ": ", s.single_note));
+    if (!s.single) throw twcore::InputError(cat(s.label, ": ", s.single_note));
     r.omega_p_method = PatternSpeedMethod::single;
     r.omega_p_kms_kpc = s.single->omega_kms_kpc;
     r.omega_p_err_kms_kpc = s.single->omega_err_kms_kpc;
@@ -222,22 +230,22 @@ IntrinsicReport IntrinsicSeries::finish(PatternSpeedMethod method) {
     r.corotation = corotation_radius(s.rotation, r.omega_p_kms_kpc, r.omega_p_err_kms_kpc,
                                      options_.bar.min_annulus_particles);
     if (!r.corotation)
-      r.corotation_note = cat("Omega_c(R) does not cross Omega_p = ", r.omega_p_kms_kpc, " km/s/kpc within R < ",
-                              edges_.back(), " kpc");
+      r.corotation_note = cat("Omega_c(R) does not cross Omega_p = ", r.omega_p_kms_kpc,
+                              " km/s/kpc within R < ", edges_.back(), " kpc");
   }
   if (r.corotation && r.bar_length_kpc && *r.bar_length_kpc > 0.0) {
     const double rr = r.corotation->r_kpc / *r.bar_length_kpc;
     r.rotation_rate = rr;
-    r.rotation_rate_err =
-        rr * std::hypot(r.corotation->r_err_kpc / r.corotation->r_kpc, r.bar_length_err_kpc / *r.bar_length_kpc);
+    r.rotation_rate_err = rr * std::hypot(r.corotation->r_err_kpc / r.corotation->r_kpc,
+                                          r.bar_length_err_kpc / *r.bar_length_kpc);
     // Debattista & Sellwood (2000); Aguerri et al. (2015): fast 1 <= R <= 1.4.
     r.bar_class = rr < 1.0 ? "ultrafast" : (rr <= 1.4 ? "fast" : "slow");
   }
   return r;
 }
 
-IntrinsicReport analyse_snapshot(ParticleSet particles, const IntrinsicOptions& options, PatternSpeedMethod method,
-                                 const std::string& label, double time_gyr) {
+IntrinsicReport analyse_snapshot(ParticleSet particles, const IntrinsicOptions& options,
+                                 PatternSpeedMethod method, const std::string& label, double time_gyr) {
   IntrinsicSeries series(options);
   series.add(std::move(particles), time_gyr, label);
   return series.finish(method);

@@ -52,7 +52,8 @@ BarLengthCriterion phase_criterion(const std::vector<FourierAnnulus>& prof, cons
   BarLengthCriterion c{"phase", std::nullopt, ""};
   const double tol = twcore::units::deg_to_rad(o.phase_tolerance_deg);
   std::size_t prev = bar.peak;
-  double prev_dev = std::fabs(angle_difference(prof[bar.peak].bar_angle_rad(), bar.angle_rad, std::numbers::pi));
+  double prev_dev =
+      std::fabs(angle_difference(prof[bar.peak].bar_angle_rad(), bar.angle_rad, std::numbers::pi));
   for (std::size_t k = bar.peak + 1; k < prof.size(); ++k) {
     const FourierAnnulus& a = prof[k];
     if (a.n < min_n) continue;

@@ -67,7 +67,8 @@ std::vector<FourierAnnulus> fourier_profile(const ParticleSet& particles, std::s
     a.r_outer_kpc = edges[k + 1];
     a.n = s.n();
     a.mass_msun = s.mass();
-    a.sigma_msun_kpc2 = a.mass_msun / (std::numbers::pi * (a.r_outer_kpc * a.r_outer_kpc - a.r_inner_kpc * a.r_inner_kpc));
+    a.sigma_msun_kpc2 =
+        a.mass_msun / (std::numbers::pi * (a.r_outer_kpc * a.r_outer_kpc - a.r_inner_kpc * a.r_inner_kpc));
     a.r_mean_kpc = a.mass_msun > 0.0 ? s.mr / a.mass_msun : 0.5 * (a.r_inner_kpc + a.r_outer_kpc);
     for (int m = 0; m <= max_fourier_mode; ++m) {
       const auto mi = static_cast<std::size_t>(m);
@@ -120,7 +121,9 @@ BarRegion find_bar_region(const std::vector<FourierAnnulus>& profile, const BarR
   const double threshold = std::max(o.min_a2, 0.5 * top.a[2]);
   const double max_width = twcore::units::deg_to_rad(o.max_phase_width_deg);
   const double ref = top.bar_angle_rad();
-  const auto rel = [&](std::size_t k) { return angle_difference(profile[k].bar_angle_rad(), ref, std::numbers::pi); };
+  const auto rel = [&](std::size_t k) {
+    return angle_difference(profile[k].bar_angle_rad(), ref, std::numbers::pi);
+  };
   std::size_t first = *peak, last = *peak;
   double lo = 0.0, hi = 0.0;  // range of rel() over the run
   const auto width_with = [&](std::optional<std::size_t> k) {

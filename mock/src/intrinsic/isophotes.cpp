@@ -21,7 +21,8 @@ double FaceOnImage::sample(double x, double y) const {
   const int i = std::min(static_cast<int>(u), n - 2), j = std::min(static_cast<int>(v), n - 2);
   const double fu = u - i, fv = v - j;
   const auto at = [&](int a, int b) { return sigma[static_cast<std::size_t>(b) * n + a]; };
-  return (1.0 - fv) * ((1.0 - fu) * at(i, j) + fu * at(i + 1, j)) + fv * ((1.0 - fu) * at(i, j + 1) + fu * at(i + 1, j + 1));
+  return (1.0 - fv) * ((1.0 - fu) * at(i, j) + fu * at(i + 1, j)) +
+         fv * ((1.0 - fu) * at(i, j + 1) + fu * at(i + 1, j + 1));
 }
 
 FaceOnImage face_on_image(const ParticleSet& p, double half_size_kpc, int n_pixels, double smoothing_pixels) {
@@ -29,10 +30,9 @@ FaceOnImage face_on_image(const ParticleSet& p, double half_size_kpc, int n_pixe
                                        cat("face_on_image: half size ", half_size_kpc, " kpc: must be > 0"));
   twcore::require<twcore::ConfigError>(n_pixels >= 8 && n_pixels <= 8192,
                                        cat("face_on_image: ", n_pixels, " pixels: must be in [8, 8192]"));
-  twcore::require<twcore::ConfigError>(std::isfinite(smoothing_pixels) && smoothing_pixels >= 0.0 &&
-                                           smoothing_pixels <= 0.1 * n_pixels,
-                                       cat("face_on_image: smoothing ", smoothing_pixels,
-                                           " pixels: must be in [0, n_pixels / 10]"));
+  twcore::require<twcore::ConfigError>(
+      std::isfinite(smoothing_pixels) && smoothing_pixels >= 0.0 && smoothing_pixels <= 0.1 * n_pixels,
+      cat("face_on_image: smoothing ", smoothing_pixels, " pixels: must be in [0, n_pixels / 10]"));
   FaceOnImage img;
   img.n = n_pixels;
   img.half_size_kpc = half_size_kpc;
@@ -61,7 +61,8 @@ FaceOnImage face_on_image(const ParticleSet& p, double half_size_kpc, int n_pixe
     std::vector<double> kern(static_cast<std::size_t>(2 * half + 1));
     double sum = 0.0;
     for (int d = -half; d <= half; ++d)
-      sum += kern[static_cast<std::size_t>(d + half)] = std::exp(-0.5 * d * d / (smoothing_pixels * smoothing_pixels));
+      sum += kern[static_cast<std::size_t>(d + half)] =
+          std::exp(-0.5 * d * d / (smoothing_pixels * smoothing_pixels));
     for (double& w : kern) w /= sum;
     std::vector<double> tmp(n * n, 0.0);
     for (int axis = 0; axis < 2; ++axis) {
@@ -72,7 +73,8 @@ FaceOnImage face_on_image(const ParticleSet& p, double half_size_kpc, int n_pixe
           for (int d = -half; d <= half; ++d) {
             const int ii = axis == 0 ? i + d : i, jj = axis == 0 ? j : j + d;
             if (ii < 0 || jj < 0 || ii >= n_pixels || jj >= n_pixels) continue;
-            acc += kern[static_cast<std::size_t>(d + half)] * img.sigma[static_cast<std::size_t>(jj) * n + ii];
+            acc +=
+                kern[static_cast<std::size_t>(d + half)] * img.sigma[static_cast<std::size_t>(jj) * n + ii];
           }
           tmp[static_cast<std::size_t>(j) * n + i] = acc;
         }
@@ -86,8 +88,9 @@ void IsophoteOptions::validate() const {
   twcore::require<twcore::ConfigError>(sma_min_kpc > 0.0 && sma_max_kpc >= sma_min_kpc && sma_step_kpc > 0.0,
                                        cat("isophotes: sma from ", sma_min_kpc, " to ", sma_max_kpc, " step ",
                                            sma_step_kpc, " kpc: expected 0 < min <= max and step > 0"));
-  twcore::require<twcore::ConfigError>(ellipticity0 >= 0.0 && ellipticity0 < 0.95,
-                                       cat("isophotes: ellipticity0 = ", ellipticity0, ": must be in [0, 0.95)"));
+  twcore::require<twcore::ConfigError>(
+      ellipticity0 >= 0.0 && ellipticity0 < 0.95,
+      cat("isophotes: ellipticity0 = ", ellipticity0, ": must be in [0, 0.95)"));
   twcore::require<twcore::ConfigError>(max_iterations >= 1, "isophotes: max_iterations must be >= 1");
   twcore::require<twcore::ConfigError>(convergence > 0.0, "isophotes: convergence must be > 0");
 }
@@ -101,7 +104,8 @@ struct EllipseSample {
 };
 
 EllipseSample sample_ellipse(const FaceOnImage& img, double sma, double eps, double pa) {
-  const int n = std::clamp(static_cast<int>(std::lround(2.0 * std::numbers::pi * sma / img.pixel_kpc())), 64, 720);
+  const int n =
+      std::clamp(static_cast<int>(std::lround(2.0 * std::numbers::pi * sma / img.pixel_kpc())), 64, 720);
   const double b = sma * (1.0 - eps), c = std::cos(pa), s = std::sin(pa);
   std::vector<double> values(static_cast<std::size_t>(n));
   EllipseSample out;

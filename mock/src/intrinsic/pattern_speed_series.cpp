@@ -10,9 +10,11 @@ namespace mock {
 
 using detail::cat;
 
-void check_series_times(std::span<const double> times, std::span<const std::string> labels, std::size_t min_count,
-                        const std::string& what) {
-  const auto name = [&](std::size_t k) { return k < labels.size() && !labels[k].empty() ? labels[k] : cat("#", k); };
+void check_series_times(std::span<const double> times, std::span<const std::string> labels,
+                        std::size_t min_count, const std::string& what) {
+  const auto name = [&](std::size_t k) {
+    return k < labels.size() && !labels[k].empty() ? labels[k] : cat("#", k);
+  };
   if (times.size() < min_count)
     throw twcore::InputError(cat(what, " needs at least ", min_count, " snapshots; got ", times.size(),
                                  times.empty() ? "" : cat(" (", name(0), ")")));
@@ -24,8 +26,9 @@ void check_series_times(std::span<const double> times, std::span<const std::stri
       throw twcore::InputError(cat(name(k), " and ", name(k - 1), " have the same time ", times[k],
                                    " Gyr: a series needs distinct times"));
     if (times[k] < times[k - 1])
-      throw twcore::InputError(cat("snapshots out of time order: ", name(k), " (t = ", times[k], " Gyr) comes after ",
-                                   name(k - 1), " (t = ", times[k - 1], " Gyr): give them in increasing time"));
+      throw twcore::InputError(cat("snapshots out of time order: ", name(k), " (t = ", times[k],
+                                   " Gyr) comes after ", name(k - 1), " (t = ", times[k - 1],
+                                   " Gyr): give them in increasing time"));
   }
 }
 
@@ -41,7 +44,8 @@ SeriesFit pattern_speed_series(std::span<const SeriesSample> samples, std::optio
   const double rad_per_gyr = twcore::units::per_gyr_per_kms_per_kpc;  // per km/s/kpc
   SeriesFit fit;
   fit.unwrap_rule = omega_prior ? cat("each step the turn (modulo 180 deg) closest to the single-snapshot "
-                                      "Omega = ", *omega_prior, " km/s/kpc times the time step")
+                                      "Omega = ",
+                                      *omega_prior, " km/s/kpc times the time step")
                                 : "each step the turn (modulo 180 deg) of magnitude below 90 deg";
   fit.unwrapped_rad.push_back(samples[0].angle_rad);
   for (std::size_t k = 1; k < samples.size(); ++k) {

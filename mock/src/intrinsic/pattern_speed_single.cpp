@@ -23,14 +23,15 @@ namespace {
 constexpr std::size_t min_window_particles = 100;
 
 // The estimator over the particles idx, all with r_in <= R < r_out.
-PatternSpeedEstimate estimate(const ParticleSet& p, std::vector<std::size_t>& idx, double r_in, double r_out) {
+PatternSpeedEstimate estimate(const ParticleSet& p, std::vector<std::size_t>& idx, double r_in,
+                              double r_out) {
   PatternSpeedEstimate e;
   e.r_inner_kpc = r_in;
   e.r_outer_kpc = r_out;
   e.n = idx.size();
   if (idx.size() < min_window_particles)
-    throw twcore::InputError(cat("single-snapshot pattern speed: ", idx.size(), " particles in R = ", r_in, "-",
-                                 r_out, " kpc: need at least ", min_window_particles));
+    throw twcore::InputError(cat("single-snapshot pattern speed: ", idx.size(), " particles in R = ", r_in,
+                                 "-", r_out, " kpc: need at least ", min_window_particles));
   bool moving = false;
   for (const std::size_t i : idx)
     if (p.vx[i] != 0.0f || p.vy[i] != 0.0f) {
@@ -38,8 +39,9 @@ PatternSpeedEstimate estimate(const ParticleSet& p, std::vector<std::size_t>& id
       break;
     }
   if (!moving)
-    throw twcore::InputError(cat("single-snapshot pattern speed (method 2): every velocity in R = ", r_in, "-",
-                                 r_out, " kpc is zero, so the snapshot carries no velocities; "
+    throw twcore::InputError(cat("single-snapshot pattern speed (method 2): every velocity in R = ", r_in,
+                                 "-", r_out,
+                                 " kpc is zero, so the snapshot carries no velocities; "
                                  "give a series of snapshots for method (1)"));
   // The median R^2 of the region: the window's peak (Dehnen et al. 2023, Sect. 3.2).
   std::vector<double> r2(idx.size());
@@ -53,9 +55,9 @@ PatternSpeedEstimate estimate(const ParticleSet& p, std::vector<std::size_t>& id
   const double rm2 = *mid;
   e.r_median_kpc = std::sqrt(rm2);
   const double in2 = r_in * r_in - rm2, out2 = r_out * r_out - rm2;  // (Re^2 - Rm^2), < 0 and > 0
-  twcore::require<twcore::NumericalError>(in2 < 0.0 && out2 > 0.0,
-                                          cat("single-snapshot pattern speed: degenerate window R = ", r_in, "-",
-                                              r_out, " kpc (median R ", e.r_median_kpc, " kpc on an edge)"));
+  twcore::require<twcore::NumericalError>(
+      in2 < 0.0 && out2 > 0.0, cat("single-snapshot pattern speed: degenerate window R = ", r_in, "-", r_out,
+                                   " kpc (median R ", e.r_median_kpc, " kpc on an edge)"));
   // Per-particle terms (w, c, s, dc, ds) = mu W (1, cos 2theta, sin 2theta)
   // and the time derivatives of the last two; sums and sums of products.
   constexpr int nv = 5;
@@ -86,13 +88,12 @@ PatternSpeedEstimate estimate(const ParticleSet& p, std::vector<std::size_t>& id
   // Covariance of the means: the sample covariance over n.
   std::array<std::array<double, nv>, nv> cov{};
   for (int a = 0; a < nv; ++a)
-    for (int b = a; b < nv; ++b)
-      cov[a][b] = cov[b][a] = (prod[a][b] - n * mean[a] * mean[b]) / (n - 1.0) / n;
+    for (int b = a; b < nv; ++b) cov[a][b] = cov[b][a] = (prod[a][b] - n * mean[a] * mean[b]) / (n - 1.0) / n;
   const double w0 = mean[0], c = mean[1], s = mean[2], dc = mean[3], ds = mean[4];
   const double z2 = c * c + s * s;
   if (!(z2 > 0.0) || !(w0 > 0.0))
-    throw twcore::NumericalError(cat("single-snapshot pattern speed: the windowed m = 2 sum vanishes in R = ",
-                                     r_in, "-", r_out, " kpc"));
+    throw twcore::NumericalError(cat(
+        "single-snapshot pattern speed: the windowed m = 2 sum vanishes in R = ", r_in, "-", r_out, " kpc"));
   const double z = std::sqrt(z2);
   e.angle_rad = 0.5 * std::atan2(s, c);
   e.omega_kms_kpc = (c * ds - s * dc) / (2.0 * z2);
@@ -122,7 +123,8 @@ PatternSpeedEstimate estimate(const ParticleSet& p, std::vector<std::size_t>& id
 PatternSpeedEstimate pattern_speed_single(const ParticleSet& p, double r_in, double r_out) {
   twcore::require<twcore::ConfigError>(
       std::isfinite(r_in) && std::isfinite(r_out) && r_in >= 0.0 && r_out > r_in,
-      cat("single-snapshot pattern speed: window R = ", r_in, "-", r_out, " kpc: expected 0 <= r_inner < r_outer"));
+      cat("single-snapshot pattern speed: window R = ", r_in, "-", r_out,
+          " kpc: expected 0 <= r_inner < r_outer"));
   std::vector<std::size_t> idx;
   const double lo2 = r_in * r_in, hi2 = r_out * r_out;
   for (std::size_t i = 0; i < p.size(); ++i) {

@@ -11,8 +11,9 @@ namespace mock {
 using detail::cat;
 
 double cylindrical_mass_radius(const ParticleSet& p, double fraction) {
-  twcore::require<twcore::ConfigError>(fraction > 0.0 && fraction <= 1.0,
-                                       cat("cylindrical_mass_radius: fraction ", fraction, ": must be in (0, 1]"));
+  twcore::require<twcore::ConfigError>(
+      fraction > 0.0 && fraction <= 1.0,
+      cat("cylindrical_mass_radius: fraction ", fraction, ": must be in (0, 1]"));
   std::vector<std::pair<float, float>> rm(p.size());
   double total = 0.0;
   for (std::size_t i = 0; i < p.size(); ++i) {

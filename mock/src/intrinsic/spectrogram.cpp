@@ -53,12 +53,15 @@ Spectrogram spectrogram(std::span<const double> times, const std::vector<std::ve
   // m Omega dt_max < pi; independent frequencies 2 pi / (m (T + dt)) apart.
   out.nyquist_kms_kpc = pi / (2.0 * dt_max) / rad_per_gyr;
   out.resolution_kms_kpc = pi / (span + dt) / rad_per_gyr;
-  const double om_lo = o.omega_min_kms_kpc, om_hi = o.omega_max_kms_kpc > 0.0 ? o.omega_max_kms_kpc : out.nyquist_kms_kpc;
-  twcore::require<twcore::ConfigError>(om_hi > om_lo, cat("spectrogram: omega_min = ", om_lo,
-                                                          " km/s/kpc is not below the Nyquist limit ", om_hi));
+  const double om_lo = o.omega_min_kms_kpc,
+               om_hi = o.omega_max_kms_kpc > 0.0 ? o.omega_max_kms_kpc : out.nyquist_kms_kpc;
+  twcore::require<twcore::ConfigError>(
+      om_hi > om_lo,
+      cat("spectrogram: omega_min = ", om_lo, " km/s/kpc is not below the Nyquist limit ", om_hi));
   const auto nj = static_cast<std::size_t>(o.n_omega);
   for (std::size_t j = 0; j < nj; ++j)
-    out.omega_kms_kpc.push_back(om_lo + (om_hi - om_lo) * static_cast<double>(j) / static_cast<double>(nj - 1));
+    out.omega_kms_kpc.push_back(om_lo +
+                                (om_hi - om_lo) * static_cast<double>(j) / static_cast<double>(nj - 1));
   out.power.assign(na * nj, 0.0);
   for (std::size_t a = 0; a < na; ++a) {
     out.r_inner_kpc.push_back(edges[a]);
@@ -76,7 +79,8 @@ Spectrogram spectrogram(std::span<const double> times, const std::vector<std::ve
     }
     const auto power_at = [&](double omega) {
       std::complex<double> f;
-      for (std::size_t k = 0; k < nt; ++k) f += w[k] * z[k] * std::polar(1.0, -2.0 * omega * rad_per_gyr * times[k]);
+      for (std::size_t k = 0; k < nt; ++k)
+        f += w[k] * z[k] * std::polar(1.0, -2.0 * omega * rad_per_gyr * times[k]);
       return std::norm(f) / (sw * sw);
     };
     std::size_t best = 0;
@@ -85,7 +89,8 @@ Spectrogram spectrogram(std::span<const double> times, const std::vector<std::ve
       if (pw > out.power[a * nj + best]) best = j;
     }
     // Refine the maximum between the neighbouring grid points (golden section).
-    double lo = out.omega_kms_kpc[best > 0 ? best - 1 : 0], hi = out.omega_kms_kpc[std::min(best + 1, nj - 1)];
+    double lo = out.omega_kms_kpc[best > 0 ? best - 1 : 0],
+           hi = out.omega_kms_kpc[std::min(best + 1, nj - 1)];
     const double g = 0.5 * (std::sqrt(5.0) - 1.0);
     double x1 = hi - g * (hi - lo), x2 = lo + g * (hi - lo), f1 = power_at(x1), f2 = power_at(x2);
     for (int it = 0; it < 80 && hi - lo > 1.0e-12 * (1.0 + std::fabs(hi)); ++it) {
@@ -149,7 +154,8 @@ Spectrogram spectrogram(std::span<const double> times, const std::vector<std::ve
       // frequency in noise is known to about that).
       for (std::size_t k = a; k <= b; ++k) {
         double inv_neff = 0.0;
-        for (std::size_t t = 0; t < nt; ++t) inv_neff += coefficients[t][k].mu2 / (coefficients[t][k].mass * coefficients[t][k].mass);
+        for (std::size_t t = 0; t < nt; ++t)
+          inv_neff += coefficients[t][k].mu2 / (coefficients[t][k].mass * coefficients[t][k].mass);
         noise_ratio += std::sqrt(inv_neff / static_cast<double>(nt) / out.peak_power[k]);
       }
       noise_ratio /= static_cast<double>(r.n_annuli);
@@ -159,8 +165,9 @@ Spectrogram spectrogram(std::span<const double> times, const std::vector<std::ve
     }
     a = b + 1;
   }
-  std::sort(out.ridges.begin(), out.ridges.end(),
-            [](const SpectrogramRidge& x, const SpectrogramRidge& y) { return x.peak_amplitude > y.peak_amplitude; });
+  std::sort(out.ridges.begin(), out.ridges.end(), [](const SpectrogramRidge& x, const SpectrogramRidge& y) {
+    return x.peak_amplitude > y.peak_amplitude;
+  });
   return out;
 }
 

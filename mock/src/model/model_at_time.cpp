@@ -75,7 +75,8 @@ ParticleSet model_at_time(const GalaxyModel& model, const ParticleSet& in, doubl
   for (std::size_t i = 0; i < in.size(); ++i)
     if (in.type[i] != 2 && !(in.type[i] == 4 && pops.size() == 2))
       throw twcore::InputError("model_at_time: particle " + std::to_string(i) + " has type " +
-                               std::to_string(in.type[i]) + ": expected the model's populations (type 2 the bar" +
+                               std::to_string(in.type[i]) +
+                               ": expected the model's populations (type 2 the bar" +
                                (pops.size() == 2 ? ", type 4 the spiral)" : "; the spiral is off)"));
   ParticleSet out = in;
   const auto n = static_cast<long long>(in.size());
@@ -97,7 +98,8 @@ ParticleSet model_at_time(const GalaxyModel& model, const ParticleSet& in, doubl
       if (r > 0.0 && (a == 0.0 || eps == 0.0)) {
         const double shift = a > 0.0 ? pop.phase(r) : 0.0;
         const double chi0 = std::atan2(y0, x0) - shift;
-        const double rhs = chi0 + 0.5 * a * std::sin(2.0 * chi0) + (pop.omega_c(r) - pop.pattern_speed()) * tau;
+        const double rhs =
+            chi0 + 0.5 * a * std::sin(2.0 * chi0) + (pop.omega_c(r) - pop.pattern_speed()) * tau;
         const double chi = a > 0.0 ? solve_chi(rhs, a) : rhs;
         x = r * std::cos(chi + shift);
         y = r * std::sin(chi + shift);

@@ -50,8 +50,9 @@ std::optional<double> contrast(const mock::FourierAnnulus& a) {
 }
 
 twcore::CsvTable profiles_table(const mock::SnapshotIntrinsic& s, bool all_modes) {
-  std::vector<std::string> cols = {"r_inner_kpc", "r_outer_kpc", "r_mean_kpc", "n", "sigma_msun_kpc2",
-                                   "a2", "a2_err", "phi2_deg", "bar_angle_deg", "bar_angle_err_deg"};
+  std::vector<std::string> cols = {
+      "r_inner_kpc", "r_outer_kpc",   "r_mean_kpc",       "n", "sigma_msun_kpc2", "a2", "a2_err",
+      "phi2_deg",    "bar_angle_deg", "bar_angle_err_deg"};
   if (all_modes)
     for (const char* c : {"a1", "phi1_deg", "a3", "phi3_deg", "a4", "phi4_deg"}) cols.emplace_back(c);
   for (const char* c : {"contrast", "v_phi_kms", "v_phi_err_kms", "sigma_r_kms", "sigma_phi_kms", "v_c_kms",
@@ -63,8 +64,8 @@ twcore::CsvTable profiles_table(const mock::SnapshotIntrinsic& s, bool all_modes
     const bool any = a.n > 0;
     std::vector<twcore::CsvValue> row = {a.r_inner_kpc, a.r_outer_kpc, a.r_mean_kpc, a.n, a.sigma_msun_kpc2};
     const auto opt = [&](double v) { return any ? std::optional<double>(v) : std::nullopt; };
-    for (const auto& v : {opt(a.a[2]), opt(a.a2_err), opt(rad_to_deg(a.phi_rad[2])), opt(rad_to_deg(a.bar_angle_rad())),
-                          opt(rad_to_deg(0.5 * a.phi2_err_rad))})
+    for (const auto& v : {opt(a.a[2]), opt(a.a2_err), opt(rad_to_deg(a.phi_rad[2])),
+                          opt(rad_to_deg(a.bar_angle_rad())), opt(rad_to_deg(0.5 * a.phi2_err_rad))})
       row.emplace_back(v);
     if (all_modes)
       for (int m : {1, 3, 4}) {
@@ -74,8 +75,8 @@ twcore::CsvTable profiles_table(const mock::SnapshotIntrinsic& s, bool all_modes
     row.emplace_back(contrast(a));
     if (k < s.rotation.size() && s.rotation[k].n > 0) {
       const mock::RotationAnnulus& r = s.rotation[k];
-      for (const double v : {r.v_phi_kms, r.v_phi_err_kms, r.sigma_r_kms, r.sigma_phi_kms, r.v_c_kms, r.omega_c_kms_kpc,
-                             r.omega_c_err_kms_kpc})
+      for (const double v : {r.v_phi_kms, r.v_phi_err_kms, r.sigma_r_kms, r.sigma_phi_kms, r.v_c_kms,
+                             r.omega_c_kms_kpc, r.omega_c_err_kms_kpc})
         row.emplace_back(v);
     } else {
       for (int c = 0; c < 7; ++c) row.emplace_back(std::nullopt);
@@ -86,7 +87,8 @@ twcore::CsvTable profiles_table(const mock::SnapshotIntrinsic& s, bool all_modes
 }
 
 twcore::CsvTable snapshots_table(const mock::IntrinsicReport& r) {
-  twcore::CsvTable t({"snapshot", "time_gyr", "bar_angle_deg", "bar_angle_err_deg", "unwrapped_deg", "residual_deg"});
+  twcore::CsvTable t(
+      {"snapshot", "time_gyr", "bar_angle_deg", "bar_angle_err_deg", "unwrapped_deg", "residual_deg"});
   for (std::size_t k = 0; k < r.samples.size(); ++k) {
     const auto& s = r.samples[k];
     std::optional<double> unwrapped, residual;
@@ -94,14 +96,15 @@ twcore::CsvTable snapshots_table(const mock::IntrinsicReport& r) {
       unwrapped = rad_to_deg(r.series->unwrapped_rad[k]);
       residual = rad_to_deg(r.series->residual_rad[k]);
     }
-    t.add_row({s.label, s.time_gyr, rad_to_deg(s.angle_rad), rad_to_deg(s.angle_err_rad), unwrapped, residual});
+    t.add_row(
+        {s.label, s.time_gyr, rad_to_deg(s.angle_rad), rad_to_deg(s.angle_err_rad), unwrapped, residual});
   }
   return t;
 }
 
 twcore::CsvTable omega_r_table(const mock::SnapshotIntrinsic& s) {
-  twcore::CsvTable t({"r_inner_kpc", "r_median_kpc", "r_outer_kpc", "n", "omega_p", "omega_p_err", "a2", "a2_err",
-                      "significant"});
+  twcore::CsvTable t({"r_inner_kpc", "r_median_kpc", "r_outer_kpc", "n", "omega_p", "omega_p_err", "a2",
+                      "a2_err", "significant"});
   // A window's Omega means something only where its m = 2 amplitude does, and
   // its linearly propagated error only at high signal to noise: 5 errors.
   for (const auto& w : s.omega_profile)
@@ -111,16 +114,19 @@ twcore::CsvTable omega_r_table(const mock::SnapshotIntrinsic& s) {
 }
 
 twcore::CsvTable isophotes_table(const mock::SnapshotIntrinsic& s) {
-  twcore::CsvTable t({"sma_kpc", "intensity_msun_kpc2", "ellipticity", "pa_deg", "gradient", "iterations", "converged"});
+  twcore::CsvTable t(
+      {"sma_kpc", "intensity_msun_kpc2", "ellipticity", "pa_deg", "gradient", "iterations", "converged"});
   for (const auto& i : s.isophotes)
-    t.add_row({i.sma_kpc, i.intensity, i.ellipticity, rad_to_deg(i.pa_rad), i.gradient, i.iterations, i.converged});
+    t.add_row(
+        {i.sma_kpc, i.intensity, i.ellipticity, rad_to_deg(i.pa_rad), i.gradient, i.iterations, i.converged});
   return t;
 }
 
 std::string face_on_text(const mock::FaceOnImage& img) {
   std::string s = "# face-on surface density (Msun/kpc^2), " + std::to_string(img.n) + " x " +
-                  std::to_string(img.n) + " pixels over [-L, L]^2 kpc, L = " +
-                  twcore::format_number(img.half_size_kpc) + "; row j is y = -L + (j + 1/2) 2L/n, column i is x\n";
+                  std::to_string(img.n) +
+                  " pixels over [-L, L]^2 kpc, L = " + twcore::format_number(img.half_size_kpc) +
+                  "; row j is y = -L + (j + 1/2) 2L/n, column i is x\n";
   for (int j = 0; j < img.n; ++j) {
     for (int i = 0; i < img.n; ++i) {
       if (i > 0) s += ',';
@@ -154,11 +160,17 @@ std::string intrinsic_json(const mock::IntrinsicReport& r, const mock::Intrinsic
                            const IntrinsicProvenance& pv) {
   const mock::SnapshotIntrinsic& s = r.last;
   JsonObject j;
-  j.str("program", "twmock").str("version", pv.program_version).str("git_hash", pv.git_hash).str("command", pv.command);
+  j.str("program", "twmock")
+      .str("version", pv.program_version)
+      .str("git_hash", pv.git_hash)
+      .str("command", pv.command);
   std::string snaps = "[";
-  for (std::size_t k = 0; k < pv.snapshots.size(); ++k) snaps += (k ? ", " : "") + json_quote(pv.snapshots[k]);
+  for (std::size_t k = 0; k < pv.snapshots.size(); ++k)
+    snaps += (k ? ", " : "") + json_quote(pv.snapshots[k]);
   j.raw("snapshots", snaps + "]");
-  j.str("analysed_snapshot", s.label).num("time_gyr", s.time_gyr).raw("n_particles", std::to_string(s.n_particles));
+  j.str("analysed_snapshot", s.label)
+      .num("time_gyr", s.time_gyr)
+      .raw("n_particles", std::to_string(s.n_particles));
   j.num("omega_p", r.omega_p_kms_kpc).num("omega_p_err", r.omega_p_err_kms_kpc);
   j.str("omega_p_method", mock::to_string(r.omega_p_method));
   j.num("omega_p_single", s.single ? std::optional<double>(s.single->omega_kms_kpc) : std::nullopt);
@@ -170,7 +182,8 @@ std::string intrinsic_json(const mock::IntrinsicReport& r, const mock::Intrinsic
     j.str("series_unwrap_rule", r.series->unwrap_rule).flag("series_ambiguous", r.series->ambiguous);
     j.num("series_chi2_reduced", r.series->chi2_reduced);
   }
-  j.num("bar_angle_deg", rad_to_deg(s.bar.angle_rad)).num("bar_angle_err_deg", rad_to_deg(s.bar.angle_err_rad));
+  j.num("bar_angle_deg", rad_to_deg(s.bar.angle_rad))
+      .num("bar_angle_err_deg", rad_to_deg(s.bar.angle_err_rad));
   j.num("a2_max", s.bar.a2_max).num("a2_max_radius_kpc", s.bar.a2_max_radius_kpc);
   j.raw("bar_region_kpc", json_numbers({s.bar.r_inner_kpc, s.bar.r_outer_kpc}));
   j.raw("omega_region_kpc", json_numbers({s.omega_region.r_inner_kpc, s.omega_region.r_outer_kpc}));
@@ -182,8 +195,9 @@ std::string intrinsic_json(const mock::IntrinsicReport& r, const mock::Intrinsic
   // The paper's own (Sect. 3.1): the average of ellipse_min and contrast.
   const auto* e_min = s.lengths.find("ellipse_min");
   const auto* con = s.lengths.find("contrast");
-  lengths.num("paper", e_min && con && e_min->kpc && con->kpc ? std::optional<double>(0.5 * (*e_min->kpc + *con->kpc))
-                                                               : std::nullopt);
+  lengths.num("paper", e_min && con && e_min->kpc && con->kpc
+                           ? std::optional<double>(0.5 * (*e_min->kpc + *con->kpc))
+                           : std::nullopt);
   j.raw("bar_half_length_kpc", lengths.close());
   j.raw("bar_half_length_notes", notes.close());
   j.str("bar_half_length_criterion", o.bar_length_criterion);
@@ -199,7 +213,8 @@ std::string intrinsic_json(const mock::IntrinsicReport& r, const mock::Intrinsic
   j.str("bar_class", r.bar_class);
   if (r.spectrogram) {
     JsonObject sp(2);
-    sp.num("resolution_kms_kpc", r.spectrogram->resolution_kms_kpc).num("nyquist_kms_kpc", r.spectrogram->nyquist_kms_kpc);
+    sp.num("resolution_kms_kpc", r.spectrogram->resolution_kms_kpc)
+        .num("nyquist_kms_kpc", r.spectrogram->nyquist_kms_kpc);
     std::string ridges = "[";
     for (std::size_t k = 0; k < r.spectrogram->ridges.size(); ++k) {
       const auto& g = r.spectrogram->ridges[k];
@@ -226,8 +241,10 @@ std::string intrinsic_json(const mock::IntrinsicReport& r, const mock::Intrinsic
   return j.close() + "\n";
 }
 
-std::vector<std::string> write_intrinsic_outputs(const mock::IntrinsicReport& r, const mock::IntrinsicOptions& o,
-                                                 const std::filesystem::path& dir, const IntrinsicProvenance& pv) {
+std::vector<std::string> write_intrinsic_outputs(const mock::IntrinsicReport& r,
+                                                 const mock::IntrinsicOptions& o,
+                                                 const std::filesystem::path& dir,
+                                                 const IntrinsicProvenance& pv) {
   std::error_code ec;
   std::filesystem::create_directories(dir, ec);
   if (ec) throw twcore::InputError(dir.string() + ": cannot create the output directory: " + ec.message());

@@ -18,7 +18,8 @@ std::vector<std::string> expand_snapshot_glob(const std::string& pattern) {
   const int rc = ::glob(pattern.c_str(), 0, nullptr, &g);
   std::unique_ptr<glob_t, void (*)(glob_t*)> guard(&g, ::globfree);
   if (rc == GLOB_NOMATCH) throw twcore::InputError(pattern + ": no snapshot file matches this pattern");
-  if (rc != 0) throw twcore::InputError(pattern + ": cannot expand the pattern (glob error " + std::to_string(rc) + ")");
+  if (rc != 0)
+    throw twcore::InputError(pattern + ": cannot expand the pattern (glob error " + std::to_string(rc) + ")");
   std::vector<std::string> out(g.gl_pathv, g.gl_pathv + g.gl_pathc);
   std::sort(out.begin(), out.end());
   return out;
@@ -29,9 +30,9 @@ namespace {
 // Gadget's time unit is the length unit over the velocity unit; 1 kpc / (1
 // km/s) is 1 / 1.0227 Gyr.
 double time_gyr(const mock::SnapshotInfo& info, const IntrinsicInputs& in) {
-  const double unit = in.time_unit_gyr ? *in.time_unit_gyr
-                                       : info.length_to_kpc / info.velocity_to_kms /
-                                             twcore::units::per_gyr_per_kms_per_kpc;
+  const double unit =
+      in.time_unit_gyr ? *in.time_unit_gyr
+                       : info.length_to_kpc / info.velocity_to_kms / twcore::units::per_gyr_per_kms_per_kpc;
   return info.time * unit;
 }
 
@@ -53,7 +54,8 @@ mock::IntrinsicReport run_intrinsic(const IntrinsicInputs& in, std::vector<std::
     for (const std::string& s : in.snapshots) {
       const mock::SnapshotInfo info = mock::read_snapshot_info(s, in.read);
       if (info.format == mock::SnapshotFormat::ascii && !in.time_unit_gyr)
-        throw twcore::InputError(s + ": ASCII columns carry no time: give the snapshots' times (--times, Gyr)");
+        throw twcore::InputError(s +
+                                 ": ASCII columns carry no time: give the snapshots' times (--times, Gyr)");
       times.push_back(time_gyr(info, in));
     }
   }

@@ -49,7 +49,8 @@ IntrinsicTruth compute_intrinsic_truth(const RunConfig& c, const mock::ParticleS
   // The observed snapshot itself: bar lengths, Re and the single-snapshot Omega_p.
   std::optional<mock::IntrinsicReport> own;
   try {
-    own = mock::analyse_snapshot(particles, options, mock::PatternSpeedMethod::automatic, pv.snapshots.front());
+    own =
+        mock::analyse_snapshot(particles, options, mock::PatternSpeedMethod::automatic, pv.snapshots.front());
     write_intrinsic_outputs(*own, options, out_dir / t.dir, pv);
   } catch (const twcore::Error& e) {
     t.omega_error = t.bar_error = e.what();
@@ -90,7 +91,8 @@ IntrinsicTruth compute_intrinsic_truth(const RunConfig& c, const mock::ParticleS
   return t;
 }
 
-void apply_intrinsic_truth(const IntrinsicTruth& t, const RunConfig& c, twcore::TwOptions& tw, TaskResult& r) {
+void apply_intrinsic_truth(const IntrinsicTruth& t, const RunConfig& c, twcore::TwOptions& tw,
+                           TaskResult& r) {
   const auto note = [&](const std::string& s) { r.truth_note += (r.truth_note.empty() ? "" : "; ") + s; };
   if (c.snapshot.omega_true_intrinsic) {
     r.omega_true = t.omega_kms_kpc;
@@ -104,7 +106,8 @@ void apply_intrinsic_truth(const IntrinsicTruth& t, const RunConfig& c, twcore::
     } else {
       tw.bar_half_length_kpc = 0.0;  // data-driven inner slits
       note("tw.bar_half_length_kpc: intrinsic:" + c.bar_length_intrinsic + " has no value (" +
-           (t.bar_error.empty() ? std::string("criterion undefined; ") + t.dir + "/intrinsic.json says why" : t.bar_error) +
+           (t.bar_error.empty() ? std::string("criterion undefined; ") + t.dir + "/intrinsic.json says why"
+                                : t.bar_error) +
            "): data-driven inner slits");
     }
   }

@@ -15,13 +15,13 @@ namespace pipelines::detail {
 
 struct IntrinsicTruth {
   std::optional<double> omega_kms_kpc;
-  std::string omega_source;  // intrinsic:series | intrinsic:single
-  std::string omega_error;   // why there is no omega
+  std::string omega_source;                                      // intrinsic:series | intrinsic:single
+  std::string omega_error;                                       // why there is no omega
   std::map<std::string, std::optional<double>> bar_lengths_kpc;  // criterion -> value (paper included)
   std::string bar_error;
   std::optional<double> re_kpc;
   std::optional<double> bar_ellipticity;  // at the first ellipticity maximum
-  std::string dir;  // where its files went, relative to the output directory
+  std::string dir;                        // where its files went, relative to the output directory
 };
 
 // Analyses `particles` (the task's source, as the cache holds it) and, with

@@ -44,11 +44,13 @@ struct IntrinsicArgs {
 
 std::string kpc(const std::optional<double>& v) { return v ? fmt::format("{:.2f}", *v) : std::string("-"); }
 
-void print_summary(const mock::IntrinsicReport& r, const IntrinsicArgs& a, const std::vector<std::string>& files) {
+void print_summary(const mock::IntrinsicReport& r, const IntrinsicArgs& a,
+                   const std::vector<std::string>& files) {
   const mock::SnapshotIntrinsic& s = r.last;
   using twcore::units::rad_to_deg;
   std::printf("twmock intrinsic: %zu snapshot(s) -> %s\n", a.snapshots.size(), a.out.c_str());
-  std::printf("  snapshot          %s (t = %.4g Gyr, %zu particles)\n", s.label.c_str(), s.time_gyr, s.n_particles);
+  std::printf("  snapshot          %s (t = %.4g Gyr, %zu particles)\n", s.label.c_str(), s.time_gyr,
+              s.n_particles);
   const std::string method =
       r.omega_p_method == mock::PatternSpeedMethod::series
           ? fmt::format("series of {} snapshots, bar angle against time", r.samples.size())
@@ -61,9 +63,11 @@ void print_summary(const mock::IntrinsicReport& r, const IntrinsicArgs& a, const
   else if (!s.single)
     std::printf("  Omega_p single    - (%s)\n", s.single_note.c_str());
   if (r.series && r.series->ambiguous)
-    std::printf("  warning           a step of the bar angle was close to 90 deg: the 180-deg unwrapping may be wrong\n");
-  std::printf("  bar angle         %.2f +- %.2f deg (last snapshot, centred, file frame)\n", rad_to_deg(s.bar.angle_rad),
-              rad_to_deg(s.bar.angle_err_rad));
+    std::printf(
+        "  warning           a step of the bar angle was close to 90 deg: the 180-deg unwrapping may be "
+        "wrong\n");
+  std::printf("  bar angle         %.2f +- %.2f deg (last snapshot, centred, file frame)\n",
+              rad_to_deg(s.bar.angle_rad), rad_to_deg(s.bar.angle_err_rad));
   std::printf("  A2 max            %.3f at R = %.2f kpc; bar region R = %.2f-%.2f kpc\n", s.bar.a2_max,
               s.bar.a2_max_radius_kpc, s.bar.r_inner_kpc, s.bar.r_outer_kpc);
   std::string lengths;
@@ -81,14 +85,16 @@ void print_summary(const mock::IntrinsicReport& r, const IntrinsicArgs& a, const
   else
     std::printf("  corotation R_CR   - (%s)\n", r.corotation_note.c_str());
   if (r.rotation_rate)
-    std::printf("  R = R_CR / a_bar  %.2f +- %.2f (%s bar)\n", *r.rotation_rate, r.rotation_rate_err, r.bar_class.c_str());
+    std::printf("  R = R_CR / a_bar  %.2f +- %.2f (%s bar)\n", *r.rotation_rate, r.rotation_rate_err,
+                r.bar_class.c_str());
   if (r.spectrogram) {
     std::string ridges;
     for (const auto& g : r.spectrogram->ridges)
-      ridges += fmt::format("{}{:.2f} +- {:.2f} km/s/kpc at R = {:.1f}-{:.1f} kpc", ridges.empty() ? "" : "; ",
-                            g.omega_kms_kpc, g.omega_err_kms_kpc, g.r_inner_kpc, g.r_outer_kpc);
-    std::printf("  spectrogram       %s (resolution %.2f km/s/kpc)\n", ridges.empty() ? "no ridge" : ridges.c_str(),
-                r.spectrogram->resolution_kms_kpc);
+      ridges +=
+          fmt::format("{}{:.2f} +- {:.2f} km/s/kpc at R = {:.1f}-{:.1f} kpc", ridges.empty() ? "" : "; ",
+                      g.omega_kms_kpc, g.omega_err_kms_kpc, g.r_inner_kpc, g.r_outer_kpc);
+    std::printf("  spectrogram       %s (resolution %.2f km/s/kpc)\n",
+                ridges.empty() ? "no ridge" : ridges.c_str(), r.spectrogram->resolution_kms_kpc);
   }
   std::string list;
   for (const auto& f : files) list += (list.empty() ? "" : ", ") + f;
@@ -137,8 +143,10 @@ void add_intrinsic_command(CLI::App& app) {
   auto args = std::make_shared<IntrinsicArgs>();
   auto* cmd = app.add_subcommand(
       "intrinsic",
-      "The simulation's own truth from its particles: bar pattern speed (a series: the bar angle against time and\n"
-      "a spectrogram; one snapshot: from the velocities, Dehnen et al. 2023), bar angle, A2, half-length by every\n"
+      "The simulation's own truth from its particles: bar pattern speed (a series: the bar angle against "
+      "time and\n"
+      "a spectrogram; one snapshot: from the velocities, Dehnen et al. 2023), bar angle, A2, half-length by "
+      "every\n"
       "criterion, ellipticity, Re, corotation and R = R_CR / a_bar. Writes DIR/intrinsic.json and CSVs.");
   cmd->add_option("snapshots", args->snapshots, "Snapshot files, in increasing time (docs/SNAPSHOTS.md)")
       ->required()
@@ -147,7 +155,8 @@ void add_intrinsic_command(CLI::App& app) {
   cmd->add_option("--method", args->method,
                   "Pattern speed: auto (series with 2+ snapshots, else single), series, single")
       ->capture_default_str();
-  cmd->add_option("--format", args->format, "auto (by content), hdf5, gadget2 or ascii")->capture_default_str();
+  cmd->add_option("--format", args->format, "auto (by content), hdf5, gadget2 or ascii")
+      ->capture_default_str();
   cmd->add_option("--types", args->types, "Particle types, comma separated (default: those of 2,3,4 present)")
       ->delimiter(',');
   cmd->add_flag("--no-h", args->no_h, "Do not divide lengths and masses by h (HubbleParam)");
@@ -156,30 +165,35 @@ void add_intrinsic_command(CLI::App& app) {
   cmd->add_option("--length-unit-kpc", args->length_kpc, "One code length unit in kpc (before h)");
   cmd->add_option("--velocity-unit-kms", args->velocity_kms, "One code velocity unit in km/s");
   cmd->add_option("--mass-unit-msun", args->mass_msun, "One code mass unit in Msun (before h)");
-  cmd->add_option("--times", args->times, "The snapshots' times in Gyr, comma separated (default: the headers')")
+  cmd->add_option("--times", args->times,
+                  "The snapshots' times in Gyr, comma separated (default: the headers')")
       ->delimiter(',');
   cmd->add_option("--time-unit-gyr", args->time_unit_gyr,
                   "One code time unit in Gyr (default: code length / code velocity)");
   cmd->add_option("--bar-length", args->bar_length,
                   "Adopted bar half-length: phase, a2_fraction, contrast, ellipse_max, ellipse_min or paper")
       ->capture_default_str();
-  cmd->add_option("--omega-region", args->omega_region,
-                  "Where the pattern speed is measured: coherent (the bar region grown while the m = 2 phase stays "
-                  "the bar's) or bar (Dehnen et al. 2023, App. C)")
+  cmd->add_option(
+         "--omega-region", args->omega_region,
+         "Where the pattern speed is measured: coherent (the bar region grown while the m = 2 phase stays "
+         "the bar's) or bar (Dehnen et al. 2023, App. C)")
       ->capture_default_str();
   cmd->add_option("--annulus-width-kpc", args->annulus_width_kpc, "Width of the profiles' annuli")
       ->capture_default_str();
-  cmd->add_option("--r-max-kpc", args->r_max_kpc, "Extent of the profiles (0: the radius holding 95% of the mass)")
+  cmd->add_option("--r-max-kpc", args->r_max_kpc,
+                  "Extent of the profiles (0: the radius holding 95% of the mass)")
       ->capture_default_str();
   cmd->add_option("--min-a2", args->min_a2, "A weaker m = 2 peak is no bar")->capture_default_str();
   cmd->add_option("--phase-tolerance-deg", args->phase_tolerance_deg,
                   "Bar angle departure that ends the bar (phase criterion)")
       ->capture_default_str();
-  cmd->add_option("--a2-fraction", args->a2_fraction, "Fraction of A2 max that ends the bar (a2_fraction criterion)")
+  cmd->add_option("--a2-fraction", args->a2_fraction,
+                  "Fraction of A2 max that ends the bar (a2_fraction criterion)")
       ->capture_default_str();
   cmd->add_flag("--asymmetric-drift", args->asymmetric_drift,
                 "Rotation curve with the asymmetric-drift correction (default: the mean azimuthal velocity)");
-  cmd->add_flag("--all-modes", args->all_modes, "profiles.csv with the m = 1, 3, 4 amplitudes and phases too");
+  cmd->add_flag("--all-modes", args->all_modes,
+                "profiles.csv with the m = 1, 3, 4 amplitudes and phases too");
   cmd->callback([args] {
     args->command_line = "twmock intrinsic";
     for (const auto& s : args->snapshots) args->command_line += " " + s;

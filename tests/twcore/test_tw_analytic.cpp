@@ -250,7 +250,8 @@ TEST_CASE("the inner-slit extent of an elliptical bar", "[tw][bar_region][analyt
   CHECK(projected_bar_extent_kpc(4.6, 30.0, 60.0, 1.0) == projected_bar_extent_kpc(4.6, 30.0, 60.0));
   // Ellipticity 0: a round "bar", a cos i at every angle.
   for (const double phi : {0.0, 20.0, 90.0, 135.0})
-    CHECK_THAT(projected_bar_extent_kpc(4.0, phi, 45.0, 0.0), Catch::Matchers::WithinRel(4.0 * std::cos(M_PI / 4.0), 1e-14));
+    CHECK_THAT(projected_bar_extent_kpc(4.0, phi, 45.0, 0.0),
+               Catch::Matchers::WithinRel(4.0 * std::cos(M_PI / 4.0), 1e-14));
   // Along the major axis only the minor axis shows: b cos i; across it, a cos i.
   CHECK_THAT(projected_bar_extent_kpc(4.0, 0.0, 0.0, 0.6), Catch::Matchers::WithinRel(1.6, 1e-14));
   CHECK_THAT(projected_bar_extent_kpc(4.0, 90.0, 0.0, 0.6), Catch::Matchers::WithinRel(4.0, 1e-14));

@@ -51,7 +51,8 @@ Vec3 find_centre(const ParticleSet& particles, const ShrinkingSphereOptions& opt
       sy += mi * particles.y[i];
       sz += mi * particles.z[i];
     }
-    twcore::require<twcore::InputError>(m > 0.0, cat("find_centre: the ", n, " particles have zero total mass"));
+    twcore::require<twcore::InputError>(m > 0.0,
+                                        cat("find_centre: the ", n, " particles have zero total mass"));
     c = {sx / m, sy / m, sz / m};
   }
   double r = options.initial_radius_kpc;
@@ -126,8 +127,8 @@ Vec3 find_centre(const ParticleSet& particles, const ShrinkingSphereOptions& opt
     return in;
   };
   const Inside inside = gather(c, r);
-  twcore::require<twcore::InputError>(
-      inside.centre(c), cat("find_centre: no mass within the initial radius ", r, " kpc of the centre of mass"));
+  twcore::require<twcore::InputError>(inside.centre(c), cat("find_centre: no mass within the initial radius ",
+                                                            r, " kpc of the centre of mass"));
   // max(min_particles, min_fraction N), never more than N/10 (small sets
   // still shrink) nor fewer than 1.
   const auto n_in = static_cast<double>(inside.n);

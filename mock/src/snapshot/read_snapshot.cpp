@@ -169,8 +169,9 @@ SnapshotInfo dispatch(const fs::path& given, const SnapshotReadOptions& options,
       throw twcore::InputError(cat(path.string(), ": unknown snapshot format"));
   }
   if (options.types.empty() && !is_default_selection(info.types))
-    info.selection_note = cat(path.string(), ": no particles of the default types 2, 3, 4; the file holds only ",
-                              detail::types_summary(info.npart), ", so that type is used");
+    info.selection_note =
+        cat(path.string(), ": no particles of the default types 2, 3, 4; the file holds only ",
+            detail::types_summary(info.npart), ", so that type is used");
   return info;
 }
 

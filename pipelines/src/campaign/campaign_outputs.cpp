@@ -72,7 +72,8 @@ std::string truth_json(const RunConfig& c) {
     omega = s.series.empty() ? "intrinsic: the snapshot's velocities (Dehnen, Semczuk & Schoenrich 2023)"
                              : "intrinsic: the bar angle of snapshot.series against time";
   const std::string bar = c.bar_length_intrinsic.empty() ? "config" : "intrinsic:" + c.bar_length_intrinsic;
-  const std::string re = s.re_intrinsic ? "intrinsic: projected half-mass radius" : (s.re_kpc ? "config" : "none");
+  const std::string re =
+      s.re_intrinsic ? "intrinsic: projected half-mass radius" : (s.re_kpc ? "config" : "none");
   const std::string eps = c.bar_ellipticity_intrinsic ? "intrinsic: first ellipticity maximum" : "config";
   return "{\"omega_true\": " + json_quote(omega) + ", \"bar_half_length_kpc\": " + json_quote(bar) +
          ", \"bar_ellipticity\": " + json_quote(eps) + ", \"re_kpc\": " + json_quote(re) + "}";

@@ -38,7 +38,8 @@ class ParticleCache {
 
   // The intrinsic truth of a task's source, computed once (its files under
   // out_dir/intrinsic/) and kept with the particles.
-  std::shared_ptr<const detail::IntrinsicTruth> truth(const RunConfig& config, const ExecutorSettings& settings) {
+  std::shared_ptr<const detail::IntrinsicTruth> truth(const RunConfig& config,
+                                                      const ExecutorSettings& settings) {
     const std::shared_ptr<Entry> e = entry(config);
     std::lock_guard<std::mutex> lock(e->mutex);
     if (!e->truth)

@@ -79,7 +79,8 @@ CampaignPlan plan_campaign(const CampaignConfig& config) {
               "tw.pa_scan.enabled needs tw.footprint irregular or exact: aligned slits cannot follow the "
               "trial major axes");
       }
-      if (!t.config.snapshot.series.empty() && (t.config.uses_model() || !t.config.snapshot.omega_true_intrinsic))
+      if (!t.config.snapshot.series.empty() &&
+          (t.config.uses_model() || !t.config.snapshot.omega_true_intrinsic))
         throw twcore::ConfigError(
             "snapshot.series is the series of the intrinsic pattern speed: it needs snapshot.path and "
             "snapshot.omega_true: intrinsic");

@@ -144,9 +144,11 @@ void run_info(const InfoArgs& a) {
   bool first = true;
   for (std::size_t t = 0; t < info.npart.size(); ++t) {
     if (info.npart[t] == 0) continue;
-    const bool used = std::find(info.types.begin(), info.types.end(), static_cast<int>(t)) != info.types.end();
-    std::printf("  %-17s type %zu (%s): %llu%s\n", first ? "particles" : "", t, type_name(static_cast<int>(t)),
-                static_cast<unsigned long long>(info.npart[t]), used ? "  [selected]" : "  [not selected]");
+    const bool used =
+        std::find(info.types.begin(), info.types.end(), static_cast<int>(t)) != info.types.end();
+    std::printf("  %-17s type %zu (%s): %llu%s\n", first ? "particles" : "", t,
+                type_name(static_cast<int>(t)), static_cast<unsigned long long>(info.npart[t]),
+                used ? "  [selected]" : "  [not selected]");
     first = false;
   }
   std::printf("  selected types    %s\n", selected.c_str());

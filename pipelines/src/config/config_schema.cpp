@@ -273,10 +273,11 @@ bool is_intrinsic(const YAML::Node& n) { return n.IsScalar() && n.Scalar() == "i
 
 void add_intrinsic_fields(SchemaBuilder& s, Stage src) {
   {
-    Field f = SchemaBuilder::base("snapshot.omega_true", "number, null or intrinsic", "km/s/kpc",
-                                  "true pattern speed for rel_error; the model's is known; intrinsic = measured "
-                                  "from the particles (docs/INTRINSIC.md)",
-                                  src);
+    Field f =
+        SchemaBuilder::base("snapshot.omega_true", "number, null or intrinsic", "km/s/kpc",
+                            "true pattern speed for rel_error; the model's is known; intrinsic = measured "
+                            "from the particles (docs/INTRINSIC.md)",
+                            src);
     f.range_sweep = true;
     f.apply = [](RunConfig& c, const YAML::Node& n, const std::string& w) {
       c.snapshot.omega_true_intrinsic = is_intrinsic(n);
@@ -285,7 +286,8 @@ void add_intrinsic_fields(SchemaBuilder& s, Stage src) {
     };
     f.emit = [](const RunConfig& c) {
       if (c.snapshot.omega_true_intrinsic) return ConfigValue::make_string("intrinsic");
-      return c.snapshot.omega_true ? ConfigValue::make_number(*c.snapshot.omega_true) : ConfigValue::make_null();
+      return c.snapshot.omega_true ? ConfigValue::make_number(*c.snapshot.omega_true)
+                                   : ConfigValue::make_null();
     };
     s.add(f);
   }
@@ -313,10 +315,11 @@ void add_intrinsic_fields(SchemaBuilder& s, Stage src) {
     s.add(f);
   }
   {
-    Field f = SchemaBuilder::base("snapshot.re_kpc", "number > 0, null or intrinsic", "kpc",
-                                  "effective radius for converge_dist_re; intrinsic = the projected half-mass "
-                                  "radius of the particles",
-                                  Stage::analysis);
+    Field f =
+        SchemaBuilder::base("snapshot.re_kpc", "number > 0, null or intrinsic", "kpc",
+                            "effective radius for converge_dist_re; intrinsic = the projected half-mass "
+                            "radius of the particles",
+                            Stage::analysis);
     f.range_sweep = true;
     f.apply = [](RunConfig& c, const YAML::Node& n, const std::string& w) {
       c.snapshot.re_intrinsic = is_intrinsic(n);
@@ -333,10 +336,11 @@ void add_intrinsic_fields(SchemaBuilder& s, Stage src) {
 
 // tw.bar_half_length_kpc: a number, or intrinsic[:criterion].
 Field bar_length_field(Stage ana) {
-  Field f = SchemaBuilder::base("tw.bar_half_length_kpc", "number >= 0 or intrinsic[:criterion]", "kpc",
-                                "bar half-length for selecting inner slits; 0 = data-driven only; intrinsic = "
-                                "measured (criterion ellipse_min unless given, docs/INTRINSIC.md)",
-                                ana);
+  Field f =
+      SchemaBuilder::base("tw.bar_half_length_kpc", "number >= 0 or intrinsic[:criterion]", "kpc",
+                          "bar half-length for selecting inner slits; 0 = data-driven only; intrinsic = "
+                          "measured (criterion ellipse_min unless given, docs/INTRINSIC.md)",
+                          ana);
   f.range_sweep = true;
   f.apply = [](RunConfig& c, const YAML::Node& n, const std::string& w) {
     c.bar_length_intrinsic.clear();
@@ -346,7 +350,8 @@ Field bar_length_field(Stage ana) {
       if (criterion.empty()) criterion = ":ellipse_min";
       const auto& names = mock::bar_length_criteria();
       if (criterion[0] != ':' || std::find(names.begin(), names.end(), criterion.substr(1)) == names.end())
-        throw ConfigError(w + " = " + n.Scalar() + ": expected a number or intrinsic[:criterion] with one of " +
+        throw ConfigError(w + " = " + n.Scalar() +
+                          ": expected a number or intrinsic[:criterion] with one of " +
                           "phase, a2_fraction, contrast, ellipse_max, ellipse_min, paper" +
                           did_you_mean(criterion.substr(1), names));
       c.bar_length_intrinsic = criterion.substr(1);
@@ -355,7 +360,8 @@ Field bar_length_field(Stage ana) {
     c.tw.bar_half_length_kpc = checked_number(n, w, non_negative);
   };
   f.emit = [](const RunConfig& c) {
-    if (!c.bar_length_intrinsic.empty()) return ConfigValue::make_string("intrinsic:" + c.bar_length_intrinsic);
+    if (!c.bar_length_intrinsic.empty())
+      return ConfigValue::make_string("intrinsic:" + c.bar_length_intrinsic);
     return ConfigValue::make_number(c.tw.bar_half_length_kpc);
   };
   return f;

@@ -373,9 +373,8 @@ TwResult measure(const MapSet& maps, const TwOptions& options, bool extras) {
       res.phi_bar_source = res.phi_bar_deg ? "measured" : "none";
     }
     if (res.phi_bar_deg)
-      res.inner_extent_kpc =
-          projected_bar_extent_kpc(options.bar_half_length_kpc, *res.phi_bar_deg, res.incl_deg,
-                                   options.bar_ellipticity);
+      res.inner_extent_kpc = projected_bar_extent_kpc(options.bar_half_length_kpc, *res.phi_bar_deg,
+                                                      res.incl_deg, options.bar_ellipticity);
   } else {
     res.phi_bar_source = "none";
   }
@@ -386,7 +385,8 @@ TwResult measure(const MapSet& maps, const TwOptions& options, bool extras) {
     res.inner_rule = options.bar_ellipticity == 1.0
                          ? "|offset| <= a_bar |sin phi_bar| cos i = " + fmt_g(*res.inner_extent_kpc) + " kpc"
                          : "|offset| <= cos i sqrt(a^2 sin^2 phi_bar + b^2 cos^2 phi_bar), b = a (1 - " +
-                               fmt_g(options.bar_ellipticity) + ") = " + fmt_g(*res.inner_extent_kpc) + " kpc";
+                               fmt_g(options.bar_ellipticity) + ") = " + fmt_g(*res.inner_extent_kpc) +
+                               " kpc";
     for (auto& r : res.slits) r.inner = std::fabs(r.offset_kpc) <= *res.inner_extent_kpc * (1.0 + 1.0e-12);
   } else {
     // Data-driven only: profiles about the fixed Xc, Vsys.

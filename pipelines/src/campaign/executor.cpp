@@ -130,15 +130,8 @@ class ParticleCache {
 
   static mock::ParticleSet load(const RunConfig& c) {
     if (c.uses_model()) return mock::GalaxyModel(c.model).sample();  // already in the disk frame
-    mock::SnapshotReadOptions read;
-    read.format = mock::parse_snapshot_format(c.snapshot.format);
-    read.types = c.snapshot.types;
-    read.units.length_kpc = c.snapshot.units_length_kpc;
-    read.units.velocity_kms = c.snapshot.units_velocity_kms;
-    read.units.mass_msun = c.snapshot.units_mass_msun;
-    read.divide_by_h = c.snapshot.divide_by_h;
     mock::SnapshotInfo info;
-    mock::ParticleSet p = mock::read_snapshot(c.snapshot.path, read, &info);
+    mock::ParticleSet p = mock::read_snapshot(c.snapshot.path, detail::snapshot_read_options(c), &info);
     if (!info.selection_note.empty()) std::fprintf(stderr, "twmock: note: %s\n", info.selection_note.c_str());
     if (c.snapshot.centre && c.snapshot.align_bar) {
       mock::to_disk_frame(p);

@@ -9,9 +9,8 @@
 #include "twcore/error.hpp"
 
 namespace pipelines::detail {
-namespace {
 
-mock::SnapshotReadOptions read_options(const RunConfig& c) {
+mock::SnapshotReadOptions snapshot_read_options(const RunConfig& c) {
   mock::SnapshotReadOptions read;
   read.format = mock::parse_snapshot_format(c.snapshot.format);
   read.types = c.snapshot.types;
@@ -21,6 +20,8 @@ mock::SnapshotReadOptions read_options(const RunConfig& c) {
   read.divide_by_h = c.snapshot.divide_by_h;
   return read;
 }
+
+namespace {
 
 // "<stem>_<hash>": one directory per source, named for people, unique by the hash.
 std::string source_dir(const RunConfig& c) {
@@ -72,7 +73,7 @@ IntrinsicTruth compute_intrinsic_truth(const RunConfig& c, const mock::ParticleS
     IntrinsicInputs in;
     for (const auto& s : c.snapshot.series)
       for (const auto& f : expand_snapshot_glob(s)) in.snapshots.push_back(f);
-    in.read = read_options(c);
+    in.read = snapshot_read_options(c);
     in.method = mock::PatternSpeedMethod::series;
     try {
       const mock::IntrinsicReport series = run_intrinsic(in);

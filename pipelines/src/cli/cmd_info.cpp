@@ -11,6 +11,7 @@
 #include <vector>
 
 #include "cli/commands.hpp"
+#include "cli/snapshot_read_args.hpp"
 #include "mock/snapshot_io.hpp"
 #include "mock/snapshot_tools.hpp"
 #include "twcore/error.hpp"
@@ -22,11 +23,7 @@ namespace {
 
 struct InfoArgs {
   std::string snapshot;
-  std::string format = "auto";
-  std::vector<int> types;
-  bool no_h = false;
-  bool comoving = false;
-  std::optional<double> hubble, length_kpc, velocity_kms, mass_msun;
+  SnapshotReadArgs read;
   double velocity_radius_kpc = 2.0;
 };
 
@@ -120,15 +117,7 @@ void print_summary(const std::string& title, const mock::ParticleSet& p, double 
 }
 
 void run_info(const InfoArgs& a) {
-  mock::SnapshotReadOptions o;
-  o.format = mock::parse_snapshot_format(a.format);
-  o.types = a.types;
-  o.divide_by_h = !a.no_h;
-  o.comoving_to_physical = a.comoving;
-  o.hubble_param = a.hubble;
-  o.units.length_kpc = a.length_kpc;
-  o.units.velocity_kms = a.velocity_kms;
-  o.units.mass_msun = a.mass_msun;
+  const mock::SnapshotReadOptions o = a.read.options();
   mock::SnapshotInfo info;
   const mock::ParticleSet all = mock::read_snapshot(a.snapshot, o, &info);
 
@@ -172,16 +161,7 @@ void add_info_command(CLI::App& app) {
                   "Snapshot file: HDF5 (Gadget-4/AREPO/GIZMO/SWIFT), Gadget-2 binary (format 1 or 2; a\n"
                   "multi-file set by any of its names) or ASCII columns x y z vx vy vz m [type]")
       ->required();
-  cmd->add_option("--format", args->format, "auto (by content), hdf5, gadget2 or ascii")
-      ->capture_default_str();
-  cmd->add_option("--types", args->types, "Particle types, comma separated (default: those of 2,3,4 present)")
-      ->delimiter(',');
-  cmd->add_flag("--no-h", args->no_h, "Do not divide lengths and masses by h (HubbleParam)");
-  cmd->add_option("--hubble", args->hubble, "Use this h instead of the file's HubbleParam");
-  cmd->add_flag("--comoving", args->comoving, "Convert comoving to physical (multiply by a^a_scaling)");
-  cmd->add_option("--length-unit-kpc", args->length_kpc, "One code length unit in kpc (before h)");
-  cmd->add_option("--velocity-unit-kms", args->velocity_kms, "One code velocity unit in km/s");
-  cmd->add_option("--mass-unit-msun", args->mass_msun, "One code mass unit in Msun (before h)");
+  args->read.add_to(cmd);
   cmd->add_option("--velocity-radius-kpc", args->velocity_radius_kpc,
                   "Sphere about the centre for the systemic velocity")
       ->capture_default_str();

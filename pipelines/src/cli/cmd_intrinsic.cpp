@@ -11,6 +11,7 @@
 #include <vector>
 
 #include "cli/commands.hpp"
+#include "cli/snapshot_read_args.hpp"
 #include "pipelines/intrinsic.hpp"
 #include "twcore/error.hpp"
 #include "twcore/units.hpp"
@@ -23,11 +24,7 @@ struct IntrinsicArgs {
   std::vector<std::string> snapshots;
   std::string out = "out/intrinsic";
   std::string method = "auto";
-  std::string format = "auto";
-  std::vector<int> types;
-  bool no_h = false;
-  bool comoving = false;
-  std::optional<double> hubble, length_kpc, velocity_kms, mass_msun;
+  SnapshotReadArgs read;
   std::vector<double> times;
   std::optional<double> time_unit_gyr;
   std::string bar_length = "ellipse_min";
@@ -104,14 +101,7 @@ void print_summary(const mock::IntrinsicReport& r, const IntrinsicArgs& a,
 void run(const IntrinsicArgs& a) {
   IntrinsicInputs in;
   in.snapshots = a.snapshots;
-  in.read.format = mock::parse_snapshot_format(a.format);
-  in.read.types = a.types;
-  in.read.divide_by_h = !a.no_h;
-  in.read.comoving_to_physical = a.comoving;
-  in.read.hubble_param = a.hubble;
-  in.read.units.length_kpc = a.length_kpc;
-  in.read.units.velocity_kms = a.velocity_kms;
-  in.read.units.mass_msun = a.mass_msun;
+  in.read = a.read.options();
   in.times_gyr = a.times;
   in.time_unit_gyr = a.time_unit_gyr;
   in.method = mock::parse_pattern_speed_method(a.method);
@@ -155,16 +145,7 @@ void add_intrinsic_command(CLI::App& app) {
   cmd->add_option("--method", args->method,
                   "Pattern speed: auto (series with 2+ snapshots, else single), series, single")
       ->capture_default_str();
-  cmd->add_option("--format", args->format, "auto (by content), hdf5, gadget2 or ascii")
-      ->capture_default_str();
-  cmd->add_option("--types", args->types, "Particle types, comma separated (default: those of 2,3,4 present)")
-      ->delimiter(',');
-  cmd->add_flag("--no-h", args->no_h, "Do not divide lengths and masses by h (HubbleParam)");
-  cmd->add_option("--hubble", args->hubble, "Use this h instead of the file's HubbleParam");
-  cmd->add_flag("--comoving", args->comoving, "Convert comoving to physical (multiply by a^a_scaling)");
-  cmd->add_option("--length-unit-kpc", args->length_kpc, "One code length unit in kpc (before h)");
-  cmd->add_option("--velocity-unit-kms", args->velocity_kms, "One code velocity unit in km/s");
-  cmd->add_option("--mass-unit-msun", args->mass_msun, "One code mass unit in Msun (before h)");
+  args->read.add_to(cmd);
   cmd->add_option("--times", args->times,
                   "The snapshots' times in Gyr, comma separated (default: the headers')")
       ->delimiter(',');

@@ -310,11 +310,15 @@ class PipelineExecutor : public TaskExecutor {
       times["write_maps"] += seconds_since(t0);
     }
 
-    t0 = Clock::now();
     twcore::TwOptions tw = c.tw;
     tw.phi_bar_deg = c.view.phi_bar_deg;  // known for a mock: sets the projected bar extent
-    if (c.uses_intrinsic()) detail::apply_intrinsic_truth(*cache_->truth(c, settings_), c, tw, result);
+    if (c.uses_intrinsic()) {
+      t0 = Clock::now();  // once per source, the first time; a lookup after
+      detail::apply_intrinsic_truth(*cache_->truth(c, settings_), c, tw, result);
+      times["intrinsic"] += seconds_since(t0);
+    }
     result.bar_half_length_kpc = tw.bar_half_length_kpc;
+    t0 = Clock::now();
     try {
       const twcore::TwResult r = twcore::measure_tw(maps, tw);
       fill(result, r, c);

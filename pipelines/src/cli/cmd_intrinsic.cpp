@@ -175,11 +175,16 @@ void add_intrinsic_command(CLI::App& app) {
                 "Rotation curve with the asymmetric-drift correction (default: the mean azimuthal velocity)");
   cmd->add_flag("--all-modes", args->all_modes,
                 "profiles.csv with the m = 1, 3, 4 amplitudes and phases too");
-  cmd->callback([args] {
+  cmd->callback([args, cmd] {
+    // The invocation as given (every option the user set), for intrinsic.json.
     args->command_line = "twmock intrinsic";
     for (const auto& s : args->snapshots) args->command_line += " " + s;
-    args->command_line += " --out " + args->out;
-    if (args->method != "auto") args->command_line += " --method " + args->method;
+    for (const CLI::Option* opt : cmd->get_options()) {
+      if (opt->get_positional() || opt->count() == 0) continue;
+      args->command_line += " " + opt->get_name();
+      if (opt->get_expected_min() > 0)
+        for (const std::string& r : opt->results()) args->command_line += " " + r;
+    }
     run(*args);
   });
 }

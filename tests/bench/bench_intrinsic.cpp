@@ -2,7 +2,7 @@
 // on one core: the executable end to end (wall and CPU of the child), then
 // its stages in process (read, centre, Fourier profile, isophotes, rotation
 // curve and single-snapshot pattern speed, Re, files). Best of 3.
-// Usage: bench_intrinsic [twmock executable] [n_particles]
+// Usage: bench_intrinsic [n_particles] [twmock executable] (default: the twmock of this build tree)
 #include <omp.h>
 #include <sys/resource.h>
 #include <unistd.h>
@@ -49,9 +49,10 @@ double children_cpu() {
 }  // namespace
 
 int main(int argc, char** argv) {
-  const std::string exe = argc > 1 ? argv[1] : "build/pipelines/twmock";
   mock::GalaxyModelParams params;
-  if (argc > 2) params.n_particles = std::atoll(argv[2]);
+  if (argc > 1) params.n_particles = std::atoll(argv[1]);
+  const std::string exe =
+      argc > 2 ? argv[2] : (fs::path(argv[0]).parent_path() / ".." / ".." / "pipelines" / "twmock").string();
   const fs::path dir = fs::temp_directory_path() / ("bench_intrinsic_" + std::to_string(::getpid()));
   fs::create_directories(dir);
   const fs::path snap = dir / "galaxy.hdf5";

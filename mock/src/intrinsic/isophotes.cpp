@@ -3,6 +3,7 @@
 // written here from the paper, with the centre held fixed).
 #include <algorithm>
 #include <cmath>
+#include <limits>
 #include <numbers>
 
 #include "intrinsic/intrinsic_detail.hpp"
@@ -182,7 +183,9 @@ std::vector<Isophote> fit_isophotes(const FaceOnImage& img, const IsophoteOption
     iso.pa_rad = best_pa;
     eps = best_eps;
     pa = best_pa;
-    if (best_score == std::numeric_limits<double>::infinity()) break;  // beyond the image or a rising profile
+    // No declining isophote here (a local bump, or beyond the image): skip it,
+    // keeping the previous geometry for the next.
+    if (best_score == std::numeric_limits<double>::infinity()) continue;
     out.push_back(iso);
   }
   return out;

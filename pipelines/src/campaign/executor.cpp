@@ -17,6 +17,7 @@
 #include "mock/observe.hpp"
 #include "mock/photometry.hpp"
 #include "mock/recast.hpp"
+#include "mock/response_model.hpp"
 #include "mock/snapshot_io.hpp"
 #include "mock/snapshot_tools.hpp"
 #include "mock/voronoi.hpp"
@@ -129,7 +130,7 @@ class ParticleCache {
   }
 
   static mock::ParticleSet load(const RunConfig& c) {
-    if (c.uses_model()) return mock::GalaxyModel(c.model).sample();  // already in the disk frame
+    if (c.uses_model()) return mock::sample_builtin_galaxy(c.model);  // already in the disk frame
     mock::SnapshotInfo info;
     mock::ParticleSet p = mock::read_snapshot(c.snapshot.path, detail::snapshot_read_options(c), &info);
     if (!info.selection_note.empty()) std::fprintf(stderr, "twmock: note: %s\n", info.selection_note.c_str());
@@ -311,7 +312,9 @@ class PipelineExecutor : public TaskExecutor {
     }
 
     twcore::TwOptions tw = c.tw;
-    tw.phi_bar_deg = c.view.phi_bar_deg;  // known for a mock: sets the projected bar extent
+    // Known for a mock: sets the projected bar extent. A bar is the same bar
+    // after a half turn, so view.phi_bar (any angle) is passed modulo 180.
+    tw.phi_bar_deg = c.view.phi_bar_deg - 180.0 * std::floor(c.view.phi_bar_deg / 180.0);
     if (c.uses_intrinsic()) {
       t0 = Clock::now();  // once per source, the first time; a lookup after
       detail::apply_intrinsic_truth(*cache_->truth(c, settings_), c, tw, result);

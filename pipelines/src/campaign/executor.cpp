@@ -6,10 +6,12 @@
 #include <algorithm>
 #include <chrono>
 #include <cmath>
+#include <cstdio>
 #include <list>
 #include <mutex>
 #include <set>
 
+#include "intrinsic_truth.hpp"
 #include "mock/cube.hpp"
 #include "mock/galaxy_model.hpp"
 #include "mock/observe.hpp"
@@ -33,7 +35,30 @@ namespace pipelines {
 class ParticleCache {
  public:
   // The particles of a task's source, in the disk frame.
-  std::shared_ptr<const mock::ParticleSet> get(const RunConfig& config) {
+  std::shared_ptr<const mock::ParticleSet> get(const RunConfig& config) { return entry(config)->particles; }
+
+  // The intrinsic truth of a task's source, computed once (its files under
+  // out_dir/intrinsic/) and kept with the particles.
+  std::shared_ptr<const detail::IntrinsicTruth> truth(const RunConfig& config,
+                                                      const ExecutorSettings& settings) {
+    const std::shared_ptr<Entry> e = entry(config);
+    std::lock_guard<std::mutex> lock(e->mutex);
+    if (!e->truth)
+      e->truth = std::make_shared<const detail::IntrinsicTruth>(detail::compute_intrinsic_truth(
+          config, *e->particles, settings.out_dir, settings.version, settings.git_hash));
+    return e->truth;
+  }
+
+ private:
+  struct Entry {
+    std::string key;
+    std::mutex mutex;
+    std::shared_ptr<const mock::ParticleSet> particles;
+    std::shared_ptr<const detail::IntrinsicTruth> truth;
+  };
+
+  // The source's entry, its particles loaded.
+  std::shared_ptr<Entry> entry(const RunConfig& config) {
     const std::string key = source_key(config);
     std::shared_ptr<Entry> entry;
     {
@@ -60,15 +85,8 @@ class ParticleCache {
       sort_for_locality(p);
       entry->particles = std::make_shared<const mock::ParticleSet>(std::move(p));
     }
-    return entry->particles;
+    return entry;
   }
-
- private:
-  struct Entry {
-    std::string key;
-    std::mutex mutex;
-    std::shared_ptr<const mock::ParticleSet> particles;
-  };
 
   static std::string source_key(const RunConfig& config) {
     std::string key;
@@ -113,14 +131,9 @@ class ParticleCache {
 
   static mock::ParticleSet load(const RunConfig& c) {
     if (c.uses_model()) return mock::sample_builtin_galaxy(c.model);  // already in the disk frame
-    mock::SnapshotReadOptions read;
-    read.format = mock::parse_snapshot_format(c.snapshot.format);
-    read.types = c.snapshot.types;
-    read.units.length_kpc = c.snapshot.units_length_kpc;
-    read.units.velocity_kms = c.snapshot.units_velocity_kms;
-    read.units.mass_msun = c.snapshot.units_mass_msun;
-    read.divide_by_h = c.snapshot.divide_by_h;
-    mock::ParticleSet p = mock::read_snapshot(c.snapshot.path, read);
+    mock::SnapshotInfo info;
+    mock::ParticleSet p = mock::read_snapshot(c.snapshot.path, detail::snapshot_read_options(c), &info);
+    if (!info.selection_note.empty()) std::fprintf(stderr, "twmock: note: %s\n", info.selection_note.c_str());
     if (c.snapshot.centre && c.snapshot.align_bar) {
       mock::to_disk_frame(p);
     } else if (c.snapshot.centre) {
@@ -298,11 +311,17 @@ class PipelineExecutor : public TaskExecutor {
       times["write_maps"] += seconds_since(t0);
     }
 
-    t0 = Clock::now();
     twcore::TwOptions tw = c.tw;
     // Known for a mock: sets the projected bar extent. A bar is the same bar
     // after a half turn, so view.phi_bar (any angle) is passed modulo 180.
     tw.phi_bar_deg = c.view.phi_bar_deg - 180.0 * std::floor(c.view.phi_bar_deg / 180.0);
+    if (c.uses_intrinsic()) {
+      t0 = Clock::now();  // once per source, the first time; a lookup after
+      detail::apply_intrinsic_truth(*cache_->truth(c, settings_), c, tw, result);
+      times["intrinsic"] += seconds_since(t0);
+    }
+    result.bar_half_length_kpc = tw.bar_half_length_kpc;
+    t0 = Clock::now();
     try {
       const twcore::TwResult r = twcore::measure_tw(maps, tw);
       fill(result, r, c);

@@ -4,13 +4,15 @@
 #include "pipelines/executor.hpp"
 
 #include <algorithm>
-#include <map>
 #include <chrono>
 #include <cmath>
+#include <cstdio>
 #include <list>
+#include <map>
 #include <mutex>
 #include <set>
 
+#include "intrinsic_truth.hpp"
 #include "mock/cube.hpp"
 #include "mock/galaxy_model.hpp"
 #include "mock/observe.hpp"
@@ -34,7 +36,40 @@ namespace pipelines {
 class ParticleCache {
  public:
   // The particles of a task's source, in the disk frame.
-  std::shared_ptr<const mock::ParticleSet> get(const RunConfig& config) {
+  std::shared_ptr<const mock::ParticleSet> get(const RunConfig& config) { return entry(config)->particles; }
+
+  // The intrinsic truth of a task's source, computed once (its files under
+  // out_dir/intrinsic/) and kept with the particles.
+  std::shared_ptr<const detail::IntrinsicTruth> truth(const RunConfig& config,
+                                                      const ExecutorSettings& settings) {
+    const std::shared_ptr<Entry> e = entry(config);
+    std::lock_guard<std::mutex> lock(e->mutex);
+    if (!e->truth)
+      e->truth = std::make_shared<const detail::IntrinsicTruth>(detail::compute_intrinsic_truth(
+          config, *e->particles, settings.out_dir, settings.version, settings.git_hash));
+    return e->truth;
+  }
+
+  // A source's header (before anything is written): the reader's checks.
+  // Returns its number of particles.
+  static double check(const RunConfig& c) {
+    if (c.uses_model()) return static_cast<double>(c.model.n_particles);
+    const mock::SnapshotInfo info = mock::read_snapshot_info(c.snapshot.path, detail::snapshot_read_options(c));
+    double n = 0.0;
+    for (const int t : info.types) n += static_cast<double>(info.npart[static_cast<std::size_t>(t)]);
+    return n;
+  }
+
+ private:
+  struct Entry {
+    std::string key;
+    std::mutex mutex;
+    std::shared_ptr<const mock::ParticleSet> particles;
+    std::shared_ptr<const detail::IntrinsicTruth> truth;
+  };
+
+  // The source's entry, its particles loaded.
+  std::shared_ptr<Entry> entry(const RunConfig& config) {
     const std::string key = source_key(config);
     std::shared_ptr<Entry> entry;
     {
@@ -61,25 +96,8 @@ class ParticleCache {
       sort_for_locality(p);
       entry->particles = std::make_shared<const mock::ParticleSet>(std::move(p));
     }
-    return entry->particles;
+    return entry;
   }
-
-  // A source's header (before anything is written): the reader's checks.
-  // Returns its number of particles.
-  static double check(const RunConfig& c) {
-    if (c.uses_model()) return static_cast<double>(c.model.n_particles);
-    const mock::SnapshotInfo info = mock::read_snapshot_info(c.snapshot.path, read_options(c));
-    double n = 0.0;
-    for (const int t : info.types) n += static_cast<double>(info.npart[static_cast<std::size_t>(t)]);
-    return n;
-  }
-
- private:
-  struct Entry {
-    std::string key;
-    std::mutex mutex;
-    std::shared_ptr<const mock::ParticleSet> particles;
-  };
 
   static std::string source_key(const RunConfig& config) {
     std::string key;
@@ -122,20 +140,11 @@ class ParticleCache {
     permute(p.type);
   }
 
-  static mock::SnapshotReadOptions read_options(const RunConfig& c) {
-    mock::SnapshotReadOptions read;
-    read.format = mock::parse_snapshot_format(c.snapshot.format);
-    read.types = c.snapshot.types;
-    read.units.length_kpc = c.snapshot.units_length_kpc;
-    read.units.velocity_kms = c.snapshot.units_velocity_kms;
-    read.units.mass_msun = c.snapshot.units_mass_msun;
-    read.divide_by_h = c.snapshot.divide_by_h;
-    return read;
-  }
-
   static mock::ParticleSet load(const RunConfig& c) {
     if (c.uses_model()) return mock::sample_builtin_galaxy(c.model);  // already in the disk frame
-    mock::ParticleSet p = mock::read_snapshot(c.snapshot.path, read_options(c));
+    mock::SnapshotInfo info;
+    mock::ParticleSet p = mock::read_snapshot(c.snapshot.path, detail::snapshot_read_options(c), &info);
+    if (!info.selection_note.empty()) std::fprintf(stderr, "twmock: note: %s\n", info.selection_note.c_str());
     try {
       to_frame(p, c);
     } catch (const twcore::Error& e) {
@@ -355,11 +364,17 @@ class PipelineExecutor : public TaskExecutor {
       times["write_maps"] += seconds_since(t0);
     }
 
-    t0 = Clock::now();
     twcore::TwOptions tw = c.tw;
     // Known for a mock: sets the projected bar extent. A bar is the same bar
     // after a half turn, so view.phi_bar (any angle) is passed modulo 180.
     tw.phi_bar_deg = c.view.phi_bar_deg - 180.0 * std::floor(c.view.phi_bar_deg / 180.0);
+    if (c.uses_intrinsic()) {
+      t0 = Clock::now();  // once per source, the first time; a lookup after
+      detail::apply_intrinsic_truth(*cache_->truth(c, settings_), c, tw, result);
+      times["intrinsic"] += seconds_since(t0);
+    }
+    result.bar_half_length_kpc = tw.bar_half_length_kpc;
+    t0 = Clock::now();
     try {
       const twcore::TwResult r = twcore::measure_tw(maps, tw);
       fill(result, r, c);

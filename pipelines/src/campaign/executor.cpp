@@ -8,6 +8,7 @@
 #include <cmath>
 #include <cstdio>
 #include <list>
+#include <map>
 #include <mutex>
 #include <set>
 
@@ -47,6 +48,16 @@ class ParticleCache {
       e->truth = std::make_shared<const detail::IntrinsicTruth>(detail::compute_intrinsic_truth(
           config, *e->particles, settings.out_dir, settings.version, settings.git_hash));
     return e->truth;
+  }
+
+  // A source's header (before anything is written): the reader's checks.
+  // Returns its number of particles.
+  static double check(const RunConfig& c) {
+    if (c.uses_model()) return static_cast<double>(c.model.n_particles);
+    const mock::SnapshotInfo info = mock::read_snapshot_info(c.snapshot.path, detail::snapshot_read_options(c));
+    double n = 0.0;
+    for (const int t : info.types) n += static_cast<double>(info.npart[static_cast<std::size_t>(t)]);
+    return n;
   }
 
  private:
@@ -134,6 +145,16 @@ class ParticleCache {
     mock::SnapshotInfo info;
     mock::ParticleSet p = mock::read_snapshot(c.snapshot.path, detail::snapshot_read_options(c), &info);
     if (!info.selection_note.empty()) std::fprintf(stderr, "twmock: note: %s\n", info.selection_note.c_str());
+    try {
+      to_frame(p, c);
+    } catch (const twcore::Error& e) {
+      // The centring and bar steps know no file: name it here.
+      throw twcore::InputError(c.snapshot.path + ": " + e.what());
+    }
+    return p;
+  }
+
+  static void to_frame(mock::ParticleSet& p, const RunConfig& c) {
     if (c.snapshot.centre && c.snapshot.align_bar) {
       mock::to_disk_frame(p);
     } else if (c.snapshot.centre) {
@@ -144,7 +165,6 @@ class ParticleCache {
       const mock::A2Annulus peak = mock::a2_maximum(p, 10.0, 20);
       mock::align_bar(p, peak.n > 0 ? peak.r_outer_kpc : 5.0);
     }
-    return p;
   }
 
   std::mutex mutex_;
@@ -208,6 +228,39 @@ class PipelineExecutor : public TaskExecutor {
   // Plans every map FFT of the campaign now, from `stored` wisdom if given:
   // one zero-flux convolution per distinct fine grid and seeing (the plans
   // depend on shapes only), then FFTW's wisdom for the other processes.
+  // Every snapshot's header and every group's fine grid, before the output
+  // directory is touched.
+  // Also the memory a run needs at least (one executor; each thread holds
+  // its own fine grid): the cache's two largest sources (~64 bytes per
+  // particle: the set, its sort keys and a copy while it is permuted) and
+  // the largest fine grid (~128 bytes per pixel: the maps, the integer
+  // deposits and the padded FFT arrays; measured ~120 at 2000-4500 pixels
+  // per side).
+  void check(const CampaignPlan& plan) override {
+    std::map<std::string, double> particles;  // per source key
+    double largest_grid = 0.0;
+    for (const TaskGroup& g : plan.groups) {
+      const RunConfig& c = plan.tasks[g.first].config;
+      const std::string key = c.uses_model() ? "model " + std::to_string(c.model.n_particles) : c.snapshot.path;
+      if (!particles.count(key)) particles[key] = ParticleCache::check(c);
+      std::vector<mock::PsfOptions> psfs;
+      for (std::size_t k = g.first; k < g.last; ++k) psfs.push_back(plan.tasks[k].config.observation.psf);
+      const double n = mock::make_fine_grid(c.observation, psfs).n_fine();
+      largest_grid = std::max(largest_grid, n * n);
+    }
+    std::vector<double> counts;
+    for (const auto& [key, n] : particles) counts.push_back(n);
+    std::sort(counts.rbegin(), counts.rend());
+    const double n_particles = counts.empty() ? 0.0 : counts[0] + (counts.size() > 1 ? counts[1] : 0.0);
+    const double need = 64.0 * n_particles + 128.0 * largest_grid;
+    const double available = available_memory_bytes();
+    if (need > available)
+      throw twcore::ConfigError(plan.config.source + ": the run needs at least " + gigabytes(need) + " of memory (" +
+                                twcore::format_number(n_particles) + " particles, a fine grid of " +
+                                twcore::format_number(std::sqrt(largest_grid)) + "^2 pixels), more than the " +
+                                gigabytes(available) + " available");
+  }
+
   std::string prepare(const CampaignPlan& plan, const std::string& stored) override {
     if (!settings_.measure_fft) return {};  // FFTW_ESTIMATE plans are the same in every process
     if (!stored.empty()) mock::PsfConvolver::import_wisdom(stored);

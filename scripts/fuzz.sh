@@ -14,6 +14,9 @@ cd "$root"
 scripts/install-deps.sh
 build=${FUZZ_BUILD_DIR:-build-fuzz}
 seconds=${FUZZ_SECONDS:-60}
+# A fixed seed by default, so that CI explores the same inputs on every run
+# (FUZZ_SEED=0 lets libFuzzer pick one).
+fuzz_seed=${FUZZ_SEED:-1}
 jobs=${JOBS:-$(nproc)}
 all=(config hdf5 hdf5_built gadget2 ascii fits)
 targets=("$@")
@@ -35,7 +38,7 @@ for t in "${targets[@]}"; do
   echo "fuzz: $t for $seconds s (log $log)"
   # -malloc_limit_mb: one allocation above 1 GB from an input of at most
   # -max_len bytes is a memory blow-up; -timeout: a hang.
-  if ! "$build/tests/fuzz_$t" "$build/corpus/$t" "tests/fuzz/corpus/$t" -max_total_time="$seconds" \
+  if ! "$build/tests/fuzz_$t" "$build/corpus/$t" "tests/fuzz/corpus/$t" -max_total_time="$seconds" -seed="$fuzz_seed" \
       -timeout=10 -rss_limit_mb=2560 -malloc_limit_mb=1024 -max_len=65536 -print_final_stats=1 \
       -artifact_prefix="$build/findings/$t/" > "$log" 2>&1; then
     echo "fuzz: $t: FINDING, see $log and $build/findings/$t/"

@@ -14,6 +14,7 @@ set(TWMOCK_SANITIZE "" CACHE STRING "Semicolon list of sanitizers, e.g. address;
 option(TWMOCK_BUILD_TESTS "Build the Catch2 tests" ON)
 option(TWMOCK_BUILD_BENCH "Build the benchmarks under tests/bench" ON)
 option(TWMOCK_FUZZ "Build the libFuzzer targets fuzz_* (clang; scripts/fuzz.sh)" OFF)
+option(TWMOCK_WITH_PYTHON "Build the Python package (python/; ON when pybind11 is found)" ON)
 
 # Warnings on, zero in our code; never -ffast-math (it removes NaN checks).
 add_compile_options(-Wall -Wextra -Wshadow)
@@ -63,6 +64,24 @@ include(cmake/TwmockComponent.cmake)
 add_subdirectory(twcore)
 add_subdirectory(mock)
 add_subdirectory(pipelines)
+
+if(TWMOCK_WITH_PYTHON)
+  # For Debian's /usr/bin/python3 (numpy, matplotlib, astropy), not the first python3 on PATH.
+  if(NOT Python_EXECUTABLE AND EXISTS /usr/bin/python3)
+    set(Python_EXECUTABLE /usr/bin/python3)
+  endif()
+  find_package(Python 3 COMPONENTS Interpreter Development.Module)
+  set(PYBIND11_FINDPYTHON ON)
+  if(Python_FOUND)
+    find_package(pybind11 CONFIG QUIET)
+  endif()
+  if(pybind11_FOUND)
+    add_subdirectory(python)
+  else()
+    message(STATUS "pybind11 or Python development files not found: building without the Python package")
+    set(TWMOCK_WITH_PYTHON OFF)
+  endif()
+endif()
 
 if(TWMOCK_BUILD_TESTS)
   enable_testing()

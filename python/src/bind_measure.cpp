@@ -1,0 +1,92 @@
+// twmock.measure: the TW method on a Maps object with the tw: section's keys,
+// and the map-dependent choices `twmock measure` makes when a key is not
+// given (pipelines/src/cli/cmd_measure.cpp, run_measure): the slit width is
+// the whole number of spaxels nearest 1.2", the footprint aligned where whole
+// spaxel rows tile the slits and exact otherwise. The tables are twcore's
+// (results_table, slits_table): new columns reach Python by themselves.
+#include <pybind11/stl.h>
+
+#include "maps.hpp"
+#include "module.hpp"
+#include "twcore/csv_table.hpp"
+#include "twcore/error.hpp"
+#include "twcore/pa_diagnostic.hpp"
+#include "twcore/slits.hpp"
+#include "twcore/tw_method.hpp"
+#include "twcore/tw_tables.hpp"
+
+namespace twmock_python {
+
+namespace {
+
+// The PA diagnostic's table, with the columns `twmock measure` writes to pa_scan.csv.
+std::string pa_csv(const twcore::PaDiagnostic& d) {
+  twcore::CsvTable t({"dpa_deg", "pa_disk_deg", "omega_p", "n_slits", "s_pairs", "s_mean", "s_sum",
+                      "goodness_pairs", "goodness_mean", "goodness_sum", "status", "reason"});
+  for (const auto& p : d.trials)
+    t.add_row({p.dpa_deg, p.pa_disk_deg, p.omega_p, p.n_slits, p.s_pairs, p.s_mean, p.s_sum, p.goodness_pairs,
+               p.goodness_mean, p.goodness_sum, twcore::to_string(p.status), p.reason});
+  return t.to_string();
+}
+
+py::object opt(const std::optional<double>& v) { return v ? py::object(py::float_(*v)) : py::object(py::none()); }
+
+}  // namespace
+
+void bind_measure(py::module_& m) {
+  m.def(
+      "_measure",
+      [](const Maps& maps, const std::vector<std::string>& sets, bool width_given, bool footprint_given,
+         int threads) {
+        const pipelines::RunConfig c = resolve_config(sets, "twmock.measure");
+        twcore::TwOptions o = c.tw;
+        const twcore::MapSet& ms = *maps.maps;
+        if (!ms.geometry.incl_deg)
+          throw twcore::ConfigError("twmock.measure: the maps have no inclination: set maps.incl_deg (or give "
+                                    "incl_deg to read_maps / Maps.from_arrays)");
+        if (!width_given) o.slit_width_arcsec = twcore::default_slit_width_arcsec(ms.geometry.spaxel_arcsec);
+        if (!footprint_given) {
+          const bool tiles = twcore::aligned_footprint_tiles(ms, o.slit_width_arcsec);
+          o.footprint = tiles && !c.pa_scan.enabled ? twcore::SlitFootprint::aligned : twcore::SlitFootprint::exact;
+        }
+        o.validate("tw");
+        twcore::TwResult r;
+        std::string pa;
+        {
+          py::gil_scoped_release release;
+          ThreadsGuard guard(threads);
+          r = twcore::measure_tw(ms, o);
+          if (c.pa_scan.enabled) pa = pa_csv(twcore::pa_diagnostic(ms, o, c.pa_scan.range));
+        }
+        py::dict d;
+        d["results_csv"] = twcore::results_table(r).to_string();
+        d["slits_csv"] = twcore::slits_table(r).to_string();
+        d["pa_scan_csv"] = pa;
+        py::dict fit;
+        fit["xc_kpc"] = r.xc_vsys.xc_kpc;
+        fit["vsys_kms"] = r.xc_vsys.vsys_kms;
+        fit["status"] = twcore::to_string(r.xc_vsys.status);
+        fit["reason"] = r.xc_vsys.reason;
+        d["xc_vsys"] = fit;
+        d["footprint"] = twcore::to_string(r.footprint);
+        d["slit_width_arcsec"] = o.slit_width_arcsec;
+        d["incl_deg"] = r.incl_deg;
+        d["pa_disk_deg"] = r.pa_disk_deg;
+        d["phi_bar_deg"] = opt(r.phi_bar_deg);
+        d["phi_bar_source"] = r.phi_bar_source;
+        d["inner_extent_kpc"] = opt(r.inner_extent_kpc);
+        d["inner_rule"] = r.inner_rule;
+        py::dict two;
+        two["status"] = twcore::to_string(r.two_pattern.status);
+        two["reason"] = r.two_pattern.reason;
+        two["omega_inner"] = opt(r.two_pattern.omega_inner);
+        two["omega_outer"] = opt(r.two_pattern.omega_outer);
+        two["break_offset_arcsec"] = opt(r.two_pattern.break_offset_arcsec);
+        two["preferred"] = r.two_pattern.preferred;
+        d["two_pattern"] = two;
+        return d;
+      },
+      py::arg("maps"), py::arg("sets"), py::arg("width_given"), py::arg("footprint_given"), py::arg("threads") = 0);
+}
+
+}  // namespace twmock_python

@@ -1,0 +1,262 @@
+// twmock.Snapshot: read_snapshot, make_galaxy, from_arrays, and the disk
+// frame (centring, prograde spin, bar along +x) as methods. The particle
+// arrays are numpy views of the set (no copy); arrays given by Python are
+// converted once into the set's float columns, as a file reader does.
+#include <pybind11/numpy.h>
+#include <pybind11/stl.h>
+
+#include <cmath>
+
+#include "intrinsic_truth.hpp"  // pipelines' snapshot.* -> SnapshotReadOptions
+#include "mock/response_model.hpp"
+#include "mock/snapshot_io.hpp"
+#include "mock/snapshot_tools.hpp"
+#include "module.hpp"
+#include "snapshot.hpp"
+#include "twcore/error.hpp"
+
+namespace twmock_python {
+
+namespace {
+
+// The disk frame as the campaign executor makes it from snapshot.centre and
+// snapshot.align_bar (pipelines/src/campaign/executor.cpp, ParticleCache::
+// to_frame; tests/python/test_cli_equality.py pins the two together).
+void to_frame(mock::ParticleSet& p, bool centre, bool align_bar) {
+  if (centre && align_bar) {
+    mock::to_disk_frame(p);
+  } else if (centre) {
+    const mock::Vec3 c = mock::find_centre(p);
+    mock::recentre(p, c, mock::systemic_velocity(p, c, 2.0));
+    mock::make_prograde(p);
+  } else if (align_bar) {
+    const mock::A2Annulus peak = mock::a2_maximum(p, 10.0, 20);
+    mock::align_bar(p, peak.n > 0 ? peak.r_outer_kpc : 5.0);
+  }
+}
+
+// Column k of an (n, 3) array, or a 1-D array of n values, into `out`;
+// strided reads, so views and any float dtype need no intermediate copy.
+template <class T>
+void copy_column(const py::array& a, int column, std::vector<float>& out, std::size_t n) {
+  const auto* base = static_cast<const char*>(a.data());
+  const py::ssize_t s0 = a.strides(0);
+  const py::ssize_t s1 = a.ndim() == 2 ? a.strides(1) : 0;
+  out.resize(n);
+  for (std::size_t i = 0; i < n; ++i)
+    out[i] = static_cast<float>(*reinterpret_cast<const T*>(base + static_cast<py::ssize_t>(i) * s0 + column * s1));
+}
+
+void fill_column(const py::array& a, int column, std::vector<float>& out, std::size_t n) {
+  const char kind = a.dtype().kind();
+  if (kind == 'f' && a.itemsize() == 4) return copy_column<float>(a, column, out, n);
+  if (kind == 'f' && a.itemsize() == 8) return copy_column<double>(a, column, out, n);
+  // Other dtypes (integers, float16, long double): through float64.
+  const py::array_t<double> d = py::array_t<double>::ensure(a);
+  if (!d) throw twcore::ConfigError("cannot convert an array of dtype " + py::str(a.dtype()).cast<std::string>() +
+                                    " to float");
+  copy_column<double>(d, column, out, n);
+}
+
+// Every value finite and the masses >= 0, as the file readers require (one
+// line naming the array, the value and the particle).
+void check_particles(const mock::ParticleSet& p) {
+  const char* names[] = {"pos[:, 0]", "pos[:, 1]", "pos[:, 2]", "vel[:, 0]", "vel[:, 1]", "vel[:, 2]", "mass"};
+  const std::vector<float>* cols[] = {&p.x, &p.y, &p.z, &p.vx, &p.vy, &p.vz, &p.mass};
+  for (int k = 0; k < 7; ++k) {
+    const std::vector<float>& v = *cols[k];
+    for (std::size_t i = 0; i < v.size(); ++i) {
+      if (!std::isfinite(v[i]))
+        throw twcore::ConfigError(std::string("Snapshot.from_arrays: ") + names[k] + ": non-finite value " +
+                                  std::to_string(v[i]) + " (particle " + std::to_string(i) + ")");
+      if (k == 6 && v[i] < 0.0f)
+        throw twcore::ConfigError("Snapshot.from_arrays: mass: negative mass " + std::to_string(v[i]) +
+                                  " (particle " + std::to_string(i) + ")");
+    }
+  }
+}
+
+Snapshot from_arrays(const py::array& pos, const py::array& vel, const py::object& mass, const py::object& type) {
+  auto shape_of = [](const py::array& a) {
+    std::string s = "(";
+    for (py::ssize_t k = 0; k < a.ndim(); ++k) s += (k ? ", " : "") + std::to_string(a.shape(k));
+    return s + (a.ndim() == 1 ? ",)" : ")");
+  };
+  for (const auto& [a, name] : {std::pair{pos, "pos"}, std::pair{vel, "vel"}}) {
+    if (a.ndim() != 2 || a.shape(1) != 3)
+      throw twcore::ConfigError(std::string("Snapshot.from_arrays: ") + name + " has shape " + shape_of(a) +
+                                ": expected (N, 3) (kpc, km/s)");
+  }
+  const auto n = static_cast<std::size_t>(pos.shape(0));
+  if (static_cast<std::size_t>(vel.shape(0)) != n)
+    throw twcore::ConfigError("Snapshot.from_arrays: vel has " + std::to_string(vel.shape(0)) +
+                              " rows but pos has " + std::to_string(n));
+  if (n == 0) throw twcore::ConfigError("Snapshot.from_arrays: no particles (pos has 0 rows)");
+  Snapshot s;
+  s.source = "arrays";
+  mock::ParticleSet& p = *s.particles;
+  std::vector<float>* pc[] = {&p.x, &p.y, &p.z};
+  std::vector<float>* vc[] = {&p.vx, &p.vy, &p.vz};
+  for (int k = 0; k < 3; ++k) {
+    fill_column(pos, k, *pc[k], n);
+    fill_column(vel, k, *vc[k], n);
+  }
+  const py::array m = py::array::ensure(mass);
+  if (m.ndim() == 0) {
+    p.mass.assign(n, static_cast<float>(mass.cast<double>()));
+  } else {
+    if (m.ndim() != 1 || static_cast<std::size_t>(m.shape(0)) != n)
+      throw twcore::ConfigError("Snapshot.from_arrays: mass has shape " + shape_of(m) + ": expected (" +
+                                std::to_string(n) + ",) or one number (Msun)");
+    fill_column(m, 0, p.mass, n);
+  }
+  if (type.is_none()) {
+    p.type.assign(n, 4);  // stars
+  } else {
+    const py::array_t<int> t = py::array_t<int, py::array::forcecast>::ensure(type);
+    if (t.ndim() == 0) {
+      p.type.assign(n, static_cast<std::uint8_t>(type.cast<int>()));
+    } else {
+      if (t.ndim() != 1 || static_cast<std::size_t>(t.shape(0)) != n)
+        throw twcore::ConfigError("Snapshot.from_arrays: type has shape " + shape_of(t) + ": expected (" +
+                                  std::to_string(n) + ",)");
+      p.type.resize(n);
+      for (std::size_t i = 0; i < n; ++i) {
+        const int v = t.at(static_cast<py::ssize_t>(i));
+        if (v < 0 || v > 5)
+          throw twcore::ConfigError("Snapshot.from_arrays: type = " + std::to_string(v) + " (particle " +
+                                    std::to_string(i) + "): expected a Gadget type 0 to 5");
+        p.type[i] = static_cast<std::uint8_t>(v);
+      }
+    }
+  }
+  check_particles(p);
+  return s;
+}
+
+py::dict vec3(const mock::Vec3& v) {
+  py::dict d;
+  d["x"] = v.x;
+  d["y"] = v.y;
+  d["z"] = v.z;
+  return d;
+}
+
+}  // namespace
+
+void bind_snapshot(py::module_& m) {
+  py::class_<Snapshot> snap(m, "Snapshot", "A particle set in kpc, km/s, Msun (float columns).");
+  auto column = [](std::vector<float> mock::ParticleSet::*member) {
+    return [member](py::object self) {
+      Snapshot& s = self.cast<Snapshot&>();
+      std::vector<float>& c = (*s.particles).*member;
+      return py::array_t<float>({static_cast<py::ssize_t>(c.size())}, {static_cast<py::ssize_t>(sizeof(float))},
+                                c.data(), self);
+    };
+  };
+  snap.def_property_readonly("x", column(&mock::ParticleSet::x), "kpc (a view, no copy)")
+      .def_property_readonly("y", column(&mock::ParticleSet::y), "kpc")
+      .def_property_readonly("z", column(&mock::ParticleSet::z), "kpc")
+      .def_property_readonly("vx", column(&mock::ParticleSet::vx), "km/s")
+      .def_property_readonly("vy", column(&mock::ParticleSet::vy), "km/s")
+      .def_property_readonly("vz", column(&mock::ParticleSet::vz), "km/s")
+      .def_property_readonly("mass", column(&mock::ParticleSet::mass), "Msun")
+      .def_property_readonly("type",
+                             [](py::object self) {
+                               std::vector<std::uint8_t>& c = self.cast<Snapshot&>().particles->type;
+                               return py::array_t<std::uint8_t>({static_cast<py::ssize_t>(c.size())}, {1},
+                                                                c.data(), self);
+                             })
+      .def("__len__", [](const Snapshot& s) { return s.particles->size(); })
+      .def_readwrite("omega_true", &Snapshot::omega_true, "true pattern speed [km/s/kpc], None when unknown")
+      .def_readonly("source", &Snapshot::source)
+      .def_readonly("notes", &Snapshot::notes)
+      .def("__repr__",
+           [](const Snapshot& s) {
+             return "<twmock.Snapshot of " + std::to_string(s.particles->size()) + " particles from " + s.source +
+                    ">";
+           })
+      .def_static(
+          "_from_arrays",
+          [](const py::array& pos, const py::array& vel, const py::object& mass, const py::object& type) {
+            return from_arrays(pos, vel, mass, type);
+          },
+          py::arg("pos"), py::arg("vel"), py::arg("mass"), py::arg("type") = py::none())
+      .def(
+          "to_disk_frame",
+          [](Snapshot& s) {
+            mock::DiskFrameReport r;
+            {
+              py::gil_scoped_release release;
+              r = mock::to_disk_frame(*s.particles);
+            }
+            py::dict d;
+            d["centre_kpc"] = vec3(r.centre);
+            d["velocity_kms"] = vec3(r.velocity);
+            d["flipped"] = r.flipped;
+            d["bar_radius_kpc"] = r.bar_radius_kpc;
+            d["rotation_deg"] = r.rotation_rad * 180.0 / M_PI;
+            return d;
+          },
+          "Centre (shrinking spheres), make prograde and align the bar with +x, in place.")
+      .def(
+          "centre",
+          [](Snapshot& s) {
+            py::gil_scoped_release release;
+            to_frame(*s.particles, true, false);
+          },
+          "Centre on the particles and make the disk prograde, in place (snapshot.centre without align_bar).")
+      .def(
+          "align_bar",
+          [](Snapshot& s) {
+            py::gil_scoped_release release;
+            to_frame(*s.particles, false, true);
+          },
+          "Rotate about z so that the bar lies along +x, in place (snapshot.align_bar without centre).")
+      .def(
+          "write_hdf5",
+          [](const Snapshot& s, const std::string& path) {
+            py::gil_scoped_release release;
+            mock::write_snapshot_hdf5(*s.particles, path);
+          },
+          py::arg("path"), "Write a Gadget-style HDF5 snapshot (what twmock make-galaxy writes).");
+
+  m.def(
+      "_read_snapshot",
+      [](const std::vector<std::string>& sets, int threads) {
+        const pipelines::RunConfig c = resolve_config(sets, "twmock.read_snapshot");
+        Snapshot s;
+        s.source = c.snapshot.path;
+        s.omega_true = c.snapshot.omega_true;
+        {
+          py::gil_scoped_release release;
+          ThreadsGuard guard(threads);
+          mock::SnapshotInfo info;
+          *s.particles = mock::read_snapshot(c.snapshot.path, pipelines::detail::snapshot_read_options(c), &info);
+          if (!info.selection_note.empty()) s.notes.push_back(info.selection_note);
+          try {
+            to_frame(*s.particles, c.snapshot.centre, c.snapshot.align_bar);
+          } catch (const twcore::Error& e) {
+            // As the executor says it: the centring and bar steps know no file.
+            throw twcore::InputError(c.snapshot.path + ": " + e.what());
+          }
+        }
+        return s;
+      },
+      py::arg("sets"), py::arg("threads") = 0);
+  m.def(
+      "_make_galaxy",
+      [](const std::vector<std::string>& sets, int threads) {
+        const pipelines::RunConfig c = resolve_config(sets, "twmock.make_galaxy");  // model.validate("model")
+        Snapshot s;
+        s.source = "model";
+        s.omega_true = c.model.omega_bar_kms_kpc;
+        py::gil_scoped_release release;
+        ThreadsGuard guard(threads);
+        *s.particles = mock::sample_builtin_galaxy(c.model);  // already in the disk frame
+        return s;
+      },
+      py::arg("sets"), py::arg("threads") = 0);
+}
+
+}  // namespace twmock_python

@@ -4,6 +4,7 @@
 // = Y_grid, column ix = X_grid, as astropy shows a FITS image.
 #include <pybind11/numpy.h>
 #include <pybind11/stl.h>
+#include <pybind11/stl/filesystem.h>
 
 #include <algorithm>
 #include <cmath>
@@ -237,7 +238,7 @@ void bind_maps(py::module_& m) {
                              "what read_maps resolved (layout, centre, PA, Vsys, distance and their sources)")
       .def(
           "to_fits",
-          [](const Maps& s, const std::string& path, std::optional<std::pair<double, double>> centre_sky) {
+          [](const Maps& s, const std::filesystem::path& path, std::optional<std::pair<double, double>> centre_sky) {
             twcore::FitsWriteOptions o;
             if (centre_sky) o.centre_sky = twcore::SkyCoord{centre_sky->first, centre_sky->second};
             py::gil_scoped_release release;

@@ -4,6 +4,7 @@
 // converted once into the set's float columns, as a file reader does.
 #include <pybind11/numpy.h>
 #include <pybind11/stl.h>
+#include <pybind11/stl/filesystem.h>
 
 #include <cmath>
 
@@ -215,7 +216,7 @@ void bind_snapshot(py::module_& m) {
           "Rotate about z so that the bar lies along +x, in place (snapshot.align_bar without centre).")
       .def(
           "write_hdf5",
-          [](const Snapshot& s, const std::string& path) {
+          [](const Snapshot& s, const std::filesystem::path& path) {
             py::gil_scoped_release release;
             mock::write_snapshot_hdf5(*s.particles, path);
           },

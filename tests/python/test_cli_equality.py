@@ -1,0 +1,134 @@
+"""The module's numbers are the command line's, bit for bit, on the same
+inputs: observe + measure against a `twmock run` task, and measure against
+`twmock measure` on the same FITS file. FFTW_ESTIMATE plans on both sides
+(--fft-estimate): FFTW_MEASURE plans are chosen by timing and may differ in
+the last bit between processes (docs/OUTPUTS.md)."""
+
+import csv
+import io
+
+import numpy as np
+
+import twmock
+from conftest import N_PARTICLES, cli
+
+METHOD_COLUMNS = ["n_slits", "omega_p", "omega_err", "xc", "vsys", "status", "reason"]
+
+
+def read_csv(path):
+    with open(path, encoding="utf-8") as f:
+        return list(csv.DictReader(f))
+
+
+def cell(value):
+    """A Python value as twmock's CSV writes it: shortest round-trip text, '' for a missing number."""
+    if isinstance(value, str):
+        return value
+    if isinstance(value, (int, np.integer)):
+        return str(int(value))
+    if np.isnan(value):
+        return ""
+    return repr(float(value))
+
+
+def run_cli(twmock_bin, tmp_path, sets):
+    out = tmp_path / "run"
+    # No config file: every key by --set, as the Python call gives them.
+    args = ["run", str(tmp_path / "empty.yaml"), "--out", str(out), "--fft-estimate", "--quiet"]
+    (tmp_path / "empty.yaml").write_text("{}\n")
+    for s in sets:
+        args += ["--set", s]
+    cli(twmock_bin, *args)
+    return read_csv(out / "results.csv"), read_csv(out / "slits.csv")
+
+
+def compare_task(results, slits, task, measurement):
+    rows = [r for r in results if r["task"] == str(task)]
+    assert [r["method"] for r in rows] == [m for m in measurement.methods if m in {r["method"] for r in rows}]
+    for row in rows:
+        mine = measurement[row["method"]]
+        for col in METHOD_COLUMNS:
+            assert cell(mine[col]) == row[col], (row["method"], col, mine[col], row[col])
+    # slits.csv: the task's rows, the columns of `twmock measure`'s slits.csv.
+    cli_slits = [r for r in slits if r["task"] == str(task)]
+    mine = list(csv.DictReader(io.StringIO(measurement.slits_csv)))
+    assert len(cli_slits) == len(mine) > 0
+    for a, b in zip(cli_slits, mine):
+        for col in b:
+            assert a[col] == b[col], (col, a[col], b[col])
+
+
+def test_observe_measure_equal_twmock_run(twmock_bin, tmp_path, galaxy):
+    # Two views, each its own task group (one projection per view and seeing).
+    # Without noise: a campaign task's noise seed mixes its swept view keys
+    # (pipelines::task_seed), a single observe() call has none to mix.
+    sets = [
+        f"model.n_particles={N_PARTICLES}",
+        "view.phi_bar=[30, 60]",
+        "view.incl=50",
+        "observation.psf.fwhm_arcsec=1.5",
+        "observation.noise.enabled=false",
+        "tw.methods=[tw_average, tw_fit]",
+    ]
+    results, slits = run_cli(twmock_bin, tmp_path, sets)
+    for task, phi_bar in enumerate([30, 60]):
+        maps = twmock.observe(galaxy, phi_bar=phi_bar, incl=50, psf={"fwhm_arcsec": 1.5}, noise={"enabled": False})
+        m = twmock.measure(maps, methods=["tw_average", "tw_fit"])
+        compare_task(results, slits, task, m)
+        # The rows are a measurement, not a wall of empty cells.
+        assert np.isfinite(m["tw_fit"]["omega_p"])
+
+
+def test_noise_and_binning_equal_twmock_run(twmock_bin, tmp_path, galaxy):
+    # One task: its noise seed is the base seed's hash with no swept keys, on both sides.
+    sets = [
+        f"model.n_particles={N_PARTICLES}",
+        "view.phi_bar=45",
+        "view.incl=45",
+        "observation.noise.enabled=true",
+        "observation.noise.seed=7",
+        "observation.binning.target_sn=20",
+        "tw.methods=[tw_average, tw_fit]",
+        "tw.slits=all",
+    ]
+    results, slits = run_cli(twmock_bin, tmp_path, sets)
+    maps = twmock.observe(galaxy, phi_bar=45, incl=45, noise={"enabled": True, "seed": 7}, binning={"target_sn": 20})
+    assert maps.binid is not None and maps.n_bins > 1
+    m = twmock.measure(maps, methods=["tw_average", "tw_fit"], slits="all")
+    compare_task(results, slits, 0, m)
+
+
+def test_measure_equals_twmock_measure(twmock_bin, tmp_path, galaxy):
+    maps = twmock.observe(galaxy, phi_bar=30, incl=60, psf={"fwhm_arcsec": 1.0}, noise={"enabled": True})
+    path = tmp_path / "maps.fits"
+    maps.to_fits(path)
+    out = tmp_path / "measure"
+    cli(twmock_bin, "measure", str(path), "--methods", "tw_average,tw_fit", "--out", str(out))
+    m = twmock.measure(twmock.read_maps(path), methods=["tw_average", "tw_fit"])
+    # slits.csv: the same text; results.csv: the same cells, before the geometry columns `measure` appends.
+    assert (out / "slits.csv").read_text() == m.slits_csv
+    cli_rows = read_csv(out / "results.csv")
+    mine = list(csv.DictReader(io.StringIO(m.results_csv)))
+    assert len(cli_rows) == len(mine) == 3  # tw_average, tw_fit, tw_fit_odr
+    for a, b in zip(cli_rows, mine):
+        for col in b:
+            assert a[col] == b[col], (col, a[col], b[col])
+    # And on the maps in memory (the FITS round trip is exact: BITPIX -64).
+    direct = twmock.measure(maps, methods=["tw_average", "tw_fit"])
+    assert direct.results_csv == m.results_csv
+
+
+def test_run_equals_twmock_run(twmock_bin, tmp_path):
+    sets = [f"model.n_particles={N_PARTICLES}", "view.incl=[40, 60]", "tw.methods=[tw_fit]"]
+    results, _ = run_cli(twmock_bin, tmp_path, sets)
+    r = twmock.run(
+        {"model": {"n_particles": N_PARTICLES}, "view": {"incl": [40, 60]}, "tw": {"methods": ["tw_fit"]}},
+        out=tmp_path / "py",
+        fft_estimate=True,
+    )
+    mine = r.results
+    assert len(mine) == len(results) == 2
+    for row, a in zip(mine, results):
+        assert float(row["incl"]) == float(a["incl"])
+        for col in ["task", "method", "omega_p", "omega_err", "status"]:
+            assert cell(row[col].item()) == a[col], col

@@ -1,0 +1,118 @@
+"""Arrays made in Python: any float dtype, non-contiguous views and NaN
+holes give the numbers the same values give from the library's own arrays.
+Equalities are exact: each conversion here is exact (float32 -> float64,
+a strided read), so any difference is a bug, not rounding."""
+
+import numpy as np
+import pytest
+
+import twmock
+
+METHODS = ["tw_average", "tw_fit"]
+
+
+def particle_arrays(g, dtype=np.float64):
+    pos = np.stack([g.x, g.y, g.z], axis=1).astype(dtype)
+    vel = np.stack([g.vx, g.vy, g.vz], axis=1).astype(dtype)
+    return pos, vel, np.asarray(g.mass, dtype=dtype)
+
+
+def same_maps(a, b):
+    assert a.shape == b.shape
+    np.testing.assert_array_equal(a.flux, b.flux)
+    np.testing.assert_array_equal(a.vel, b.vel)
+
+
+@pytest.fixture(scope="module")
+def view(galaxy):
+    return twmock.observe(galaxy, phi_bar=40, incl=50, psf={"fwhm_arcsec": 1.0}, noise={"enabled": False})
+
+
+def test_particle_columns_are_views(galaxy):
+    x = galaxy.x
+    assert x.dtype == np.float32 and len(x) == len(galaxy)
+    assert not x.flags.owndata  # a view of the C++ set, no copy
+
+
+@pytest.mark.parametrize("dtype", [np.float32, np.float64, np.longdouble])
+def test_snapshot_from_arrays_any_float_dtype(galaxy, view, dtype):
+    # The galaxy's own float32 values, in any wider dtype, are the same particles.
+    pos, vel, mass = particle_arrays(galaxy, dtype)
+    s = twmock.Snapshot.from_arrays(pos, vel, mass)
+    s.omega_true = galaxy.omega_true
+    same_maps(twmock.observe(s, phi_bar=40, incl=50, psf={"fwhm_arcsec": 1.0}, noise={"enabled": False}), view)
+
+
+def test_snapshot_from_arrays_non_contiguous(galaxy, view):
+    pos, vel, mass = particle_arrays(galaxy)
+    wide = np.zeros((len(galaxy), 7))
+    wide[:, [0, 2, 4]] = pos  # columns 0, 2, 4 of a wider table: strided
+    pos_view = wide[:, 0:6:2]
+    vel_f = np.asfortranarray(vel)  # column-major
+    assert not pos_view.flags.c_contiguous and not vel_f.flags.c_contiguous
+    s = twmock.Snapshot.from_arrays(pos_view, vel_f, mass[::1])
+    same_maps(twmock.observe(s, phi_bar=40, incl=50, psf={"fwhm_arcsec": 1.0}, noise={"enabled": False}), view)
+
+
+def test_snapshot_from_arrays_rejects_bad_input():
+    pos = np.zeros((3, 3))
+    with pytest.raises(ValueError, match=r"pos has shape \(3, 2\): expected \(N, 3\)"):
+        twmock.Snapshot.from_arrays(pos[:, :2], pos, 1.0)
+    bad = pos.copy()
+    bad[1, 2] = np.nan
+    with pytest.raises(ValueError, match=r"pos\[:, 2\]: non-finite value nan \(particle 1\)"):
+        twmock.Snapshot.from_arrays(bad, pos, 1.0)
+    with pytest.raises(ValueError, match=r"negative mass"):
+        twmock.Snapshot.from_arrays(pos, pos, np.array([1.0, -1.0, 1.0]))
+
+
+def from_view(m, **arrays):
+    flux = arrays.pop("flux", m.flux)
+    vel = arrays.pop("vel", m.vel)
+    return twmock.Maps.from_arrays(
+        flux, vel, spaxel_arcsec=m.spaxel_arcsec, distance_mpc=m.distance_mpc, incl_deg=50, **arrays
+    )
+
+
+def test_maps_from_arrays_equal_the_observed_maps(view):
+    direct = twmock.measure(view, methods=METHODS)
+    # The same arrays (centre: the middle of the odd grid, as a mock's).
+    assert from_view(view).centre_pix == view.centre_pix
+    assert twmock.measure(from_view(view), methods=METHODS).results_csv == direct.results_csv
+    # float32 values: the same as their exact float64 widening.
+    f32, v32 = view.flux.astype(np.float32), view.vel.astype(np.float32)
+    a = twmock.measure(from_view(view, flux=f32, vel=v32), methods=METHODS)
+    b = twmock.measure(from_view(view, flux=f32.astype(np.float64), vel=v32.astype(np.float64)), methods=METHODS)
+    assert a.results_csv == b.results_csv
+    # Non-contiguous views: a column-strided slice and a transposed (F-order) copy.
+    ny, nx = view.shape
+    wide = np.zeros((ny, 2 * nx))
+    wide[:, ::2] = view.flux
+    c = twmock.measure(from_view(view, flux=wide[:, ::2], vel=np.asfortranarray(view.vel)), methods=METHODS)
+    assert c.results_csv == direct.results_csv
+
+
+def test_maps_with_nans_are_masked(view):
+    flux = view.flux.copy()
+    vel = view.vel.copy()
+    ny, nx = view.shape
+    # A hole on the major axis (slits cross it) and NaN beyond a radius, as survey maps have.
+    yy, xx = np.mgrid[0:ny, 0:nx]
+    outside = (xx - (nx - 1) / 2) ** 2 + (yy - (ny - 1) / 2) ** 2 > (0.45 * nx) ** 2
+    hole = (abs(yy - (ny - 1) / 2) < 2) & (abs(xx - (nx - 1) / 2 - 10) < 2)
+    flux[outside] = np.nan
+    vel[hole] = np.nan
+    with_nan = from_view(view, flux=flux, vel=vel)
+    np.testing.assert_array_equal(with_nan.valid, ~(outside | hole))
+    m = twmock.measure(with_nan, methods=METHODS)
+    # The same as masking those spaxels explicitly (the NaNs never reach a sum).
+    masked = from_view(view, flux=np.where(outside, 0.0, view.flux), mask=outside | hole)
+    assert m.results_csv == twmock.measure(masked, methods=METHODS).results_csv
+    for method in METHODS:
+        assert np.isfinite(m[method]["omega_p"]), m[method]
+    # The slits crossing the hole stop at the masked spaxel, and say so.
+    assert "masked spaxel" in set(m.slits["length_limit"])
+
+
+def test_maps_views_share_memory(view):
+    assert not view.flux.flags.owndata and view.flux.shape == view.shape

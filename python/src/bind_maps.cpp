@@ -7,6 +7,7 @@
 #include <pybind11/stl/filesystem.h>
 
 #include <algorithm>
+#include <chrono>
 #include <cmath>
 #include <memory>
 
@@ -142,6 +143,22 @@ Maps from_arrays(const py::array& flux, const py::array& vel, double spaxel_arcs
 
 py::object opt(const std::optional<double>& v) { return v ? py::object(py::float_(*v)) : py::object(py::none()); }
 
+// The stages of the campaign executor's task (pipelines/src/campaign/
+// executor.cpp, run_task; tests/python/test_cli_equality.py pins the two
+// together): project + PSF + rebin (+ cube), then photometry and noise,
+// recasting, Voronoi binning.
+twcore::MapSet observe_view(const mock::ParticleSet& particles, const pipelines::RunConfig& c,
+                            std::optional<double> omega_true) {
+  mock::Projector projector;
+  twcore::MapSet maps = mock::observe(particles, c.view, c.observation, shared_convolver(), projector);
+  maps.provenance.omega_true_kms_kpc = omega_true;
+  mock::apply_photometry(maps, c.observation.noise);
+  if (c.observation.recast) maps = mock::recast_to_major_axis(maps);
+  if (c.observation.binning.target_sn > 0.0)
+    (void)mock::voronoi_bin_maps(maps, c.observation.binning, c.observation.noise);
+  return maps;
+}
+
 }  // namespace
 
 void bind_maps(py::module_& m) {
@@ -256,23 +273,31 @@ void bind_maps(py::module_& m) {
         const pipelines::RunConfig c = resolve_config(sets, "twmock.observe");
         Maps out;
         out.source = "observe";
-        twcore::MapSet& maps = *out.maps;
         const std::shared_ptr<const mock::ParticleSet> particles = snap.particles;  // alive while released
         py::gil_scoped_release release;
         ThreadsGuard guard(threads);
-        // The stages of the campaign executor's task (pipelines/src/campaign/
-        // executor.cpp, run_task): project + PSF + rebin (+ cube), then
-        // photometry and noise, recasting, Voronoi binning.
-        mock::Projector projector;
-        maps = mock::observe(*particles, c.view, c.observation, shared_convolver(), projector);
-        maps.provenance.omega_true_kms_kpc = snap.omega_true;
-        mock::apply_photometry(maps, c.observation.noise);
-        if (c.observation.recast) maps = mock::recast_to_major_axis(maps);
-        if (c.observation.binning.target_sn > 0.0)
-          (void)mock::voronoi_bin_maps(maps, c.observation.binning, c.observation.noise);
+        *out.maps = observe_view(*particles, c, snap.omega_true);
         return out;
       },
       py::arg("snapshot"), py::arg("sets"), py::arg("threads") = 0);
+  m.def(
+      "_bench_observe",
+      [](const Snapshot& snap, const std::vector<std::string>& sets, int threads, int reps) {
+        // The C++ cost of the views observe() makes, with no Python between
+        // them: the least wall time of `reps` (tests/python/bench_python.py).
+        const pipelines::RunConfig c = resolve_config(sets, "twmock.observe");
+        py::gil_scoped_release release;
+        ThreadsGuard guard(threads);
+        double best = 1e300;
+        for (int r = 0; r < reps; ++r) {
+          const auto t0 = std::chrono::steady_clock::now();
+          const twcore::MapSet maps = observe_view(*snap.particles, c, snap.omega_true);
+          best = std::min(best, std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count());
+          if (maps.flux.empty()) best = -1.0;  // keeps the work observable
+        }
+        return best;
+      },
+      py::arg("snapshot"), py::arg("sets"), py::arg("threads"), py::arg("reps"));
 
   m.def(
       "_read_maps",

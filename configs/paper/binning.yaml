@@ -1,5 +1,5 @@
 # Spatial (Voronoi) binning to increasing target S/N.
-# Zou, Shen, Bureau & Li, Sect. 4.3 (Figs. 9-11). Runs on the built-in galaxy, or on a snapshot:
+# Zou, Shen, Bureau & Li, Sect. 4.3 (Figs. 10-11). Runs on the built-in galaxy, or on a snapshot:
 #   twmock run configs/paper/binning.yaml --snapshot SNAP.hdf5 --out out/binning
 # With a snapshot, give snapshot.omega_true (--set snapshot.omega_true=...) for rel_error.
 view:

@@ -1,5 +1,5 @@
 # Convergence of the TW integrals with slit length.
-# Zou, Shen, Bureau & Li, Sect. 4.1 (Figs. 5-6). Runs on the built-in galaxy, or on a snapshot:
+# Zou, Shen, Bureau & Li, Sect. 4.1 (Fig. 8). Runs on the built-in galaxy, or on a snapshot:
 #   twmock run configs/paper/convergence.yaml --snapshot SNAP.hdf5 --out out/convergence
 # With a snapshot, give snapshot.omega_true (--set snapshot.omega_true=...) for rel_error.
 # The built-in galaxy as the paper's disk needs it here (docs/MODEL.md): radial

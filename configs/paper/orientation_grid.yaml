@@ -1,5 +1,5 @@
 # Bar orientation and inclination: the full 703-view grid.
-# Zou, Shen, Bureau & Li, Sect. 4.6 (Figs. 17-18). Runs on the built-in galaxy, or on a snapshot:
+# Zou, Shen, Bureau & Li, Sect. 4.6 (Figs. 15-16). Runs on the built-in galaxy, or on a snapshot:
 #   twmock run configs/paper/orientation_grid.yaml --snapshot SNAP.hdf5 --out out/orientation_grid
 # With a snapshot, give snapshot.omega_true (--set snapshot.omega_true=...) for rel_error.
 view:

@@ -1,6 +1,6 @@
 # Empirical PA diagnostic: scatter of the slit measurements against trial dPA (pa_scan.csv),
 # on mocks made with a known misalignment dPA (view.dpa).
-# Zou, Shen, Bureau & Li, Sect. 4.5.2 (Fig. 16). Runs on the built-in galaxy, or on a snapshot:
+# Zou, Shen, Bureau & Li, Sect. 4.5.2 (Fig. 14). Runs on the built-in galaxy, or on a snapshot:
 #   twmock run configs/paper/pa_diagnostic.yaml --snapshot SNAP.hdf5 --out out/pa_diagnostic
 # With a snapshot, give snapshot.omega_true (--set snapshot.omega_true=...) for rel_error.
 view:

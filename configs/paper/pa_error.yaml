@@ -1,5 +1,5 @@
 # Pattern-speed errors from an error in the disk PA.
-# Zou, Shen, Bureau & Li, Sect. 4.5.1 (Figs. 14-15). Runs on the built-in galaxy, or on a snapshot:
+# Zou, Shen, Bureau & Li, Sect. 4.5.1 (Fig. 13). Runs on the built-in galaxy, or on a snapshot:
 #   twmock run configs/paper/pa_error.yaml --snapshot SNAP.hdf5 --out out/pa_error
 # With a snapshot, give snapshot.omega_true (--set snapshot.omega_true=...) for rel_error.
 view:

@@ -1,5 +1,5 @@
 # Grid recasting: disk PA not on the grid axes, with and without recasting.
-# Zou, Shen, Bureau & Li, Sect. 4.4 (Figs. 12-13). Runs on the built-in galaxy, or on a snapshot:
+# Zou, Shen, Bureau & Li, Sect. 4.4 (Fig. 12). Runs on the built-in galaxy, or on a snapshot:
 #   twmock run configs/paper/recasting.yaml --snapshot SNAP.hdf5 --out out/recasting
 # With a snapshot, give snapshot.omega_true (--set snapshot.omega_true=...) for rel_error.
 view:

@@ -1,5 +1,5 @@
 # Spatial resolution: seeing FWHM 0-5 arcsec.
-# Zou, Shen, Bureau & Li, Sect. 4.8 (Figs. 20-21). Runs on the built-in galaxy, or on a snapshot:
+# Zou, Shen, Bureau & Li, Sect. 4.8 (Fig. 18). Runs on the built-in galaxy, or on a snapshot:
 #   twmock run configs/paper/seeing.yaml --snapshot SNAP.hdf5 --out out/seeing
 # With a snapshot, give snapshot.omega_true (--set snapshot.omega_true=...) for rel_error.
 view:

@@ -1,5 +1,5 @@
 # Pseudo-slit selection: slits crossing the bar only, or all slits.
-# Zou, Shen, Bureau & Li, Sect. 4.2 (Figs. 7-8). Runs on the built-in galaxy, or on a snapshot:
+# Zou, Shen, Bureau & Li, Sect. 4.2 (Fig. 9). Runs on the built-in galaxy, or on a snapshot:
 #   twmock run configs/paper/slit_selection.yaml --snapshot SNAP.hdf5 --out out/slit_selection
 # With a snapshot, give snapshot.omega_true (--set snapshot.omega_true=...) for rel_error.
 # The spiral population (Omega_s = 20.7, arms from 5 to 12 kpc, docs/MODEL.md)

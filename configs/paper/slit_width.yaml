@@ -1,5 +1,5 @@
 # Slit width.
-# Zou, Shen, Bureau & Li, Sect. 4.7 (Fig. 19). Runs on the built-in galaxy, or on a snapshot:
+# Zou, Shen, Bureau & Li, Sect. 4.7 (Fig. 17). Runs on the built-in galaxy, or on a snapshot:
 #   twmock run configs/paper/slit_width.yaml --snapshot SNAP.hdf5 --out out/slit_width
 # With a snapshot, give snapshot.omega_true (--set snapshot.omega_true=...) for rel_error.
 view:

@@ -1,5 +1,5 @@
 # Determining Xc and Vsys: fitted against fixed at the true centre.
-# Zou, Shen, Bureau & Li, Sect. 3.4 (Fig. 4). Runs on the built-in galaxy, or on a snapshot:
+# Zou, Shen, Bureau & Li, Sect. 3.4 (Figs. 6-7). Runs on the built-in galaxy, or on a snapshot:
 #   twmock run configs/paper/xc_vsys.yaml --snapshot SNAP.hdf5 --out out/xc_vsys
 # With a snapshot, give snapshot.omega_true (--set snapshot.omega_true=...) for rel_error.
 view:

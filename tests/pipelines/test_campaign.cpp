@@ -200,3 +200,30 @@ TEST_CASE("tw.pa_scan rows go to pa_scan.csv in task order and survive a stop + 
   run_campaign(plan_of({"view.phi_bar=[10, 20]"}), fake_factory(), o);
   CHECK_FALSE(std::filesystem::exists(dir / "off" / "pa_scan.csv"));
 }
+
+TEST_CASE("results.csv gives seeing 0 when there is no PSF, whatever psf.fwhm_arcsec says",
+          "[campaign][convention]") {
+  twmock_test::ScratchDir dir("runner-seeing");
+  RunOptions o;
+  o.quiet = true;
+  o.out_dir = dir / "run";
+  run_campaign(plan_of({"observation.psf.type=[none, gaussian]", "observation.psf.fwhm_arcsec=2"}),
+               fake_factory(), o);
+  std::istringstream csv(slurp(dir / "run" / "results.csv"));
+  std::string header, none_row, gauss_row;
+  std::getline(csv, header);
+  std::getline(csv, none_row);
+  std::getline(csv, gauss_row);
+  // The seeing column's position in the header gives the cell of each row.
+  auto cell = [&](const std::string& line) {
+    std::vector<std::string> h, r;
+    std::string s;
+    for (std::istringstream in(header); std::getline(in, s, ',');) h.push_back(s);
+    for (std::istringstream in(line); std::getline(in, s, ',');) r.push_back(s);
+    const auto at = std::find(h.begin(), h.end(), "seeing_fwhm") - h.begin();
+    REQUIRE(static_cast<std::size_t>(at) < r.size());
+    return r[static_cast<std::size_t>(at)];
+  };
+  CHECK(cell(none_row) == "0");
+  CHECK(cell(gauss_row) == "2");
+}

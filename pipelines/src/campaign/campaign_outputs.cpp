@@ -44,9 +44,10 @@ std::vector<std::string> parameter_cells(const CampaignPlan& plan, const Task& t
     if (!is_standard(plan.config.axes[a].path)) cells.push_back(plan.axis_label(t, a));
   const RunConfig& c = t.config;
   cells.push_back(c.uses_model() ? "model" : c.snapshot.path);
-  for (const double v :
-       {c.view.phi_bar_deg, c.view.incl_deg, c.view.pa_disk_deg, c.view.dpa_deg,
-        c.observation.psf.fwhm_arcsec, c.tw.slit_width_arcsec, c.observation.binning.target_sn})
+  // Without a PSF the seeing is 0, whatever psf.fwhm_arcsec says.
+  const double seeing = c.observation.psf.type == mock::PsfType::none ? 0.0 : c.observation.psf.fwhm_arcsec;
+  for (const double v : {c.view.phi_bar_deg, c.view.incl_deg, c.view.pa_disk_deg, c.view.dpa_deg, seeing,
+                         c.tw.slit_width_arcsec, c.observation.binning.target_sn})
     cells.push_back(format_number(v));
   return cells;
 }

@@ -5,6 +5,7 @@ inputs: observe + measure against a `twmock run` task, and measure against
 the last bit between processes (docs/OUTPUTS.md)."""
 
 import csv
+import json
 import io
 
 import numpy as np
@@ -132,3 +133,36 @@ def test_run_equals_twmock_run(twmock_bin, tmp_path):
         assert float(row["incl"]) == float(a["incl"])
         for col in ["task", "method", "omega_p", "omega_err", "status"]:
             assert cell(row[col].item()) == a[col], col
+
+
+def test_read_snapshot_observe_equal_twmock_run_snapshot(twmock_bin, tmp_path, galaxy):
+    # A file: read, centred and bar-aligned by read_snapshot as the campaign does it.
+    path = tmp_path / "galaxy.hdf5"
+    galaxy.write_hdf5(path)
+    (tmp_path / "empty.yaml").write_text("{}\n")
+    out = tmp_path / "run"
+    cli(twmock_bin, "run", str(tmp_path / "empty.yaml"), "--snapshot", str(path), "--out", str(out),
+        "--fft-estimate", "--quiet", "--set", "view.incl=55", "--set", "view.phi_bar=20",
+        "--set", "tw.methods=[tw_average, tw_fit]", "--set", "snapshot.omega_true=36.3")
+    results, slits = read_csv(out / "results.csv"), read_csv(out / "slits.csv")
+    snap = twmock.read_snapshot(path, omega_true=36.3)
+    assert snap.omega_true == 36.3
+    maps = twmock.observe(snap, incl=55, phi_bar=20)
+    compare_task(results, slits, 0, twmock.measure(maps, methods=["tw_average", "tw_fit"]))
+
+
+def test_intrinsic_equals_twmock_intrinsic(twmock_bin, tmp_path, galaxy):
+    path = tmp_path / "galaxy.hdf5"
+    galaxy.write_hdf5(path)
+    out = tmp_path / "intrinsic"
+    cli(twmock_bin, "intrinsic", str(path), "--out", str(out))
+    with open(out / "intrinsic.json", encoding="utf-8") as f:
+        expected = json.load(f)
+    mine = twmock.intrinsic(path, out=tmp_path / "py")
+    # Everything but how it was invoked.
+    for d in (expected, mine):
+        d.pop("command", None)
+        d.pop("notes", None)
+        d.get("provenance", {}).pop("command", None)
+    assert mine == expected
+    assert (tmp_path / "py" / "intrinsic.json").exists()

@@ -65,6 +65,11 @@ add_subdirectory(twcore)
 add_subdirectory(mock)
 add_subdirectory(pipelines)
 
+if(TWMOCK_WITH_PYTHON AND (TWMOCK_SANITIZE OR TWMOCK_FUZZ))
+  # An instrumented module cannot load into an uninstrumented python3.
+  message(STATUS "Sanitizer or fuzzing build: building without the Python package")
+  set(TWMOCK_WITH_PYTHON OFF)
+endif()
 if(TWMOCK_WITH_PYTHON)
   # For Debian's /usr/bin/python3 (numpy, matplotlib, astropy), not the first python3 on PATH.
   if(NOT Python_EXECUTABLE AND EXISTS /usr/bin/python3)

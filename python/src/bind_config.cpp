@@ -7,9 +7,9 @@
 #include <optional>
 
 #include "module.hpp"
+#include "pipelines/campaign.hpp"
 #include "pipelines/config_loader.hpp"
 #include "pipelines/config_schema.hpp"
-#include "pipelines/campaign.hpp"
 #include "pipelines/tasks.hpp"
 #include "twcore/error.hpp"
 
@@ -38,8 +38,8 @@ pipelines::RunConfig resolve_config(const std::vector<std::string>& sets, const 
   }
   if (!config.axes.empty()) {
     const auto& a = config.axes.front();
-    throw twcore::ConfigError(a.path + " is a sweep of " + std::to_string(a.values.size()) + " values: " +
-                              context + " takes one value (twmock.run runs sweeps)");
+    throw twcore::ConfigError(a.path + " is a sweep of " + std::to_string(a.values.size()) +
+                              " values: " + context + " takes one value (twmock.run runs sweeps)");
   }
   config.source = context;
   // The planner's checks (cross-key constraints, the fine grid's size) and
@@ -51,8 +51,8 @@ pipelines::RunConfig resolve_config(const std::vector<std::string>& sets, const 
 ThreadsGuard::ThreadsGuard(int threads) : previous_(omp_get_max_threads()), set_(threads > 0) {
   if (threads < 0) throw twcore::ConfigError("threads = " + std::to_string(threads) + ": must be >= 0");
   if (threads > pipelines::max_thread_count())
-    throw twcore::ConfigError("threads = " + std::to_string(threads) + ": must be <= " +
-                              std::to_string(pipelines::max_thread_count()) +
+    throw twcore::ConfigError("threads = " + std::to_string(threads) +
+                              ": must be <= " + std::to_string(pipelines::max_thread_count()) +
                               " (4 per hardware thread of this machine)");
   if (set_) omp_set_num_threads(threads);
 }

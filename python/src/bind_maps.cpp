@@ -17,10 +17,10 @@
 #include "mock/recast.hpp"
 #include "mock/voronoi.hpp"
 #include "module.hpp"
+#include "pipelines/config_schema.hpp"
 #include "snapshot.hpp"
 #include "twcore/error.hpp"
 #include "twcore/fits_io.hpp"
-#include "pipelines/config_schema.hpp"
 #include "twcore/tw_options.hpp"
 
 namespace twmock_python {
@@ -37,10 +37,10 @@ mock::PsfConvolver& shared_convolver() {
 }
 
 py::array image_view(const py::object& owner, twcore::Image& image) {
-  return py::array_t<double>({static_cast<py::ssize_t>(image.ny()), static_cast<py::ssize_t>(image.nx())},
-                             {static_cast<py::ssize_t>(sizeof(double) * image.nx()),
-                              static_cast<py::ssize_t>(sizeof(double))},
-                             image.data(), owner);
+  return py::array_t<double>(
+      {static_cast<py::ssize_t>(image.ny()), static_cast<py::ssize_t>(image.nx())},
+      {static_cast<py::ssize_t>(sizeof(double) * image.nx()), static_cast<py::ssize_t>(sizeof(double))},
+      image.data(), owner);
 }
 
 // An optional plane as a view, or None.
@@ -53,11 +53,12 @@ py::object optional_view(const py::object& owner, std::optional<twcore::Image>& 
 twcore::Image to_image(const py::array& a, const char* name, int nx, int ny, std::vector<std::uint8_t>& bad) {
   const py::array_t<double> d = py::array_t<double>::ensure(a);
   if (!d || d.ndim() != 2)
-    throw twcore::ConfigError(std::string("Maps.from_arrays: ") + name + ": expected a 2-D array of numbers (ny, nx)");
+    throw twcore::ConfigError(std::string("Maps.from_arrays: ") + name +
+                              ": expected a 2-D array of numbers (ny, nx)");
   if (d.shape(0) != ny || d.shape(1) != nx)
-    throw twcore::ConfigError(std::string("Maps.from_arrays: ") + name + " has shape (" + std::to_string(d.shape(0)) +
-                              ", " + std::to_string(d.shape(1)) + ") but flux has (" + std::to_string(ny) + ", " +
-                              std::to_string(nx) + ")");
+    throw twcore::ConfigError(std::string("Maps.from_arrays: ") + name + " has shape (" +
+                              std::to_string(d.shape(0)) + ", " + std::to_string(d.shape(1)) +
+                              ") but flux has (" + std::to_string(ny) + ", " + std::to_string(nx) + ")");
   twcore::Image out(nx, ny);
   const auto r = d.unchecked<2>();
   for (int iy = 0; iy < ny; ++iy) {
@@ -74,8 +75,9 @@ twcore::Image to_image(const py::array& a, const char* name, int nx, int ny, std
 }
 
 Maps from_arrays(const py::array& flux, const py::array& vel, double spaxel_arcsec, double distance_mpc,
-                 std::optional<double> incl_deg, double pa_disk_deg, std::optional<std::pair<double, double>> centre_pix,
-                 const py::object& sigma, const py::object& flux_err, const py::object& vel_err, const py::object& mask,
+                 std::optional<double> incl_deg, double pa_disk_deg,
+                 std::optional<std::pair<double, double>> centre_pix, const py::object& sigma,
+                 const py::object& flux_err, const py::object& vel_err, const py::object& mask,
                  const py::object& binid) {
   if (flux.ndim() != 2) throw twcore::ConfigError("Maps.from_arrays: flux: expected a 2-D array (ny, nx)");
   const int ny = static_cast<int>(flux.shape(0));
@@ -127,7 +129,8 @@ Maps from_arrays(const py::array& flux, const py::array& vel, double spaxel_arcs
   g.centre_x_pix = centre_pix ? centre_pix->first : 0.5 * (nx - 1);
   g.centre_y_pix = centre_pix ? centre_pix->second : 0.5 * (ny - 1);
   if (incl_deg && !(std::isfinite(*incl_deg) && *incl_deg >= 0.0 && *incl_deg <= 90.0))
-    throw twcore::ConfigError("Maps.from_arrays: incl_deg = " + std::to_string(*incl_deg) + ": must be in [0, 90]");
+    throw twcore::ConfigError("Maps.from_arrays: incl_deg = " + std::to_string(*incl_deg) +
+                              ": must be in [0, 90]");
   if (!std::isfinite(pa_disk_deg))
     throw twcore::ConfigError("Maps.from_arrays: pa_disk_deg: expected a finite angle");
   if (!(std::isfinite(g.centre_x_pix) && std::isfinite(g.centre_y_pix)))
@@ -141,7 +144,9 @@ Maps from_arrays(const py::array& flux, const py::array& vel, double spaxel_arcs
   return out;
 }
 
-py::object opt(const std::optional<double>& v) { return v ? py::object(py::float_(*v)) : py::object(py::none()); }
+py::object opt(const std::optional<double>& v) {
+  return v ? py::object(py::float_(*v)) : py::object(py::none());
+}
 
 // The stages of the campaign executor's task (pipelines/src/campaign/
 // executor.cpp, run_task; tests/python/test_cli_equality.py pins the two
@@ -163,54 +168,65 @@ twcore::MapSet observe_view(const mock::ParticleSet& particles, const pipelines:
 
 void bind_maps(py::module_& m) {
   py::class_<Maps> maps_class(m, "Maps", "A set of IFS maps on one spaxel grid (arrays of shape (ny, nx)).");
-  maps_class.def_property_readonly("flux", [](py::object self) { return image_view(self, self.cast<Maps&>().maps->flux); },
-                             "surface brightness per spaxel (FLUX)")
-      .def_property_readonly("vel", [](py::object self) { return image_view(self, self.cast<Maps&>().maps->velocity); },
-                             "line-of-sight velocity [km/s] (VEL)")
-      .def_property_readonly("sigma",
-                             [](py::object self) { return optional_view(self, self.cast<Maps&>().maps->dispersion); })
-      .def_property_readonly("flux_err",
-                             [](py::object self) { return optional_view(self, self.cast<Maps&>().maps->flux_err); })
-      .def_property_readonly("vel_err",
-                             [](py::object self) { return optional_view(self, self.cast<Maps&>().maps->velocity_err); })
+  maps_class
+      .def_property_readonly(
+          "flux", [](py::object self) { return image_view(self, self.cast<Maps&>().maps->flux); },
+          "surface brightness per spaxel (FLUX)")
+      .def_property_readonly(
+          "vel", [](py::object self) { return image_view(self, self.cast<Maps&>().maps->velocity); },
+          "line-of-sight velocity [km/s] (VEL)")
+      .def_property_readonly(
+          "sigma", [](py::object self) { return optional_view(self, self.cast<Maps&>().maps->dispersion); })
+      .def_property_readonly(
+          "flux_err", [](py::object self) { return optional_view(self, self.cast<Maps&>().maps->flux_err); })
+      .def_property_readonly(
+          "vel_err",
+          [](py::object self) { return optional_view(self, self.cast<Maps&>().maps->velocity_err); })
       .def_property_readonly("binid",
                              [](py::object self) -> py::object {
                                twcore::MapSet& s = *self.cast<Maps&>().maps;
                                if (!s.bin_id) return py::none();
-                               return py::array_t<int>({static_cast<py::ssize_t>(s.ny()), static_cast<py::ssize_t>(s.nx())},
-                                                       s.bin_id->data(), self);
+                               return py::array_t<int>(
+                                   {static_cast<py::ssize_t>(s.ny()), static_cast<py::ssize_t>(s.nx())},
+                                   s.bin_id->data(), self);
                              })
-      .def_property_readonly("valid",
-                             [](const Maps& self) {
-                               const twcore::MapSet& s = *self.maps;
-                               py::array_t<bool> v({s.ny(), s.nx()});
-                               auto w = v.mutable_unchecked<2>();
-                               for (int iy = 0; iy < s.ny(); ++iy)
-                                 for (int ix = 0; ix < s.nx(); ++ix) w(iy, ix) = s.valid(ix, iy);
-                               return v;
-                             },
-                             "True where the spaxel is used (a copy)")
-      .def_property_readonly("losvd",
-                             [](py::object self) -> py::object {
-                               auto& c = self.cast<Maps&>().maps->losvd;
-                               if (!c) return py::none();
-                               return py::array_t<double>({c->nchan, c->ny, c->nx}, c->data.data(), self);
-                             },
-                             "LOSVD cube (nchan, ny, nx), or None")
-      .def_property_readonly("shape", [](const Maps& s) { return py::make_tuple(s.maps->ny(), s.maps->nx()); })
+      .def_property_readonly(
+          "valid",
+          [](const Maps& self) {
+            const twcore::MapSet& s = *self.maps;
+            py::array_t<bool> v({s.ny(), s.nx()});
+            auto w = v.mutable_unchecked<2>();
+            for (int iy = 0; iy < s.ny(); ++iy)
+              for (int ix = 0; ix < s.nx(); ++ix) w(iy, ix) = s.valid(ix, iy);
+            return v;
+          },
+          "True where the spaxel is used (a copy)")
+      .def_property_readonly(
+          "losvd",
+          [](py::object self) -> py::object {
+            auto& c = self.cast<Maps&>().maps->losvd;
+            if (!c) return py::none();
+            return py::array_t<double>({c->nchan, c->ny, c->nx}, c->data.data(), self);
+          },
+          "LOSVD cube (nchan, ny, nx), or None")
+      .def_property_readonly("shape",
+                             [](const Maps& s) { return py::make_tuple(s.maps->ny(), s.maps->nx()); })
       .def_property_readonly("source", [](const Maps& s) { return s.source; })
       .def_property_readonly("n_bins", [](const Maps& s) { return s.maps->n_bins; })
       .def_property_readonly("flux_unit", [](const Maps& s) { return s.maps->flux_unit; })
       .def_property(
           "incl_deg", [](const Maps& s) { return s.maps->geometry.incl_deg; },
-          [](Maps& s, std::optional<double> v) { s.maps->geometry.incl_deg = v; }, "assumed inclination [deg]")
+          [](Maps& s, std::optional<double> v) { s.maps->geometry.incl_deg = v; },
+          "assumed inclination [deg]")
       .def_property(
           "pa_disk_deg", [](const Maps& s) { return s.maps->geometry.pa_disk_deg; },
           [](Maps& s, double v) { s.maps->geometry.pa_disk_deg = v; },
           "assumed disk PA on the grid [deg] from +Y_grid towards +X_grid (90: major axis on X_grid)")
       .def_property(
           "centre_pix",
-          [](const Maps& s) { return py::make_tuple(s.maps->geometry.centre_x_pix, s.maps->geometry.centre_y_pix); },
+          [](const Maps& s) {
+            return py::make_tuple(s.maps->geometry.centre_x_pix, s.maps->geometry.centre_y_pix);
+          },
           [](Maps& s, std::pair<double, double> c) {
             s.maps->geometry.centre_x_pix = c.first;
             s.maps->geometry.centre_y_pix = c.second;
@@ -219,43 +235,47 @@ void bind_maps(py::module_& m) {
       .def_property_readonly("spaxel_arcsec", [](const Maps& s) { return s.maps->geometry.spaxel_arcsec; })
       .def_property_readonly("distance_mpc", [](const Maps& s) { return s.maps->geometry.distance_mpc; })
       .def_property_readonly("spaxel_kpc", [](const Maps& s) { return s.maps->geometry.spaxel_kpc(); })
-      .def_property_readonly("provenance",
-                             [](const Maps& s) {
-                               const twcore::Provenance& p = s.maps->provenance;
-                               py::dict d;
-                               d["phi_bar_deg"] = opt(p.phi_bar_deg);
-                               d["incl_deg"] = opt(p.incl_deg);
-                               d["pa_disk_deg"] = opt(p.pa_disk_deg);
-                               d["dpa_deg"] = opt(p.dpa_deg);
-                               d["seeing_fwhm_arcsec"] = opt(p.seeing_fwhm_arcsec);
-                               d["omega_true_kms_kpc"] = opt(p.omega_true_kms_kpc);
-                               d["n_particles"] = p.n_particles ? py::object(py::int_(*p.n_particles)) : py::object(py::none());
-                               return d;
-                             },
-                             "how the mock was made (None for real data)")
-      .def_property_readonly("survey",
-                             [](const Maps& s) -> py::object {
-                               if (!s.survey) return py::none();
-                               const twcore::SurveyMaps& r = *s.survey;
-                               py::dict d;
-                               d["layout"] = twcore::to_string(r.layout);
-                               d["description"] = r.description;
-                               d["centre_source"] = r.centre_source;
-                               d["sky_pa_deg"] = opt(r.sky_pa_deg);
-                               d["pa_source"] = r.pa_source;
-                               d["vsys_subtracted_kms"] = r.vsys_kms;
-                               d["vsys_source"] = r.vsys_source;
-                               d["distance_source"] = r.distance_source;
-                               d["redshift"] = opt(r.redshift);
-                               d["n_masked"] = r.n_masked;
-                               d["notes"] = r.notes;
-                               if (r.centre_sky) d["centre_sky_deg"] = py::make_tuple(r.centre_sky->ra_deg, r.centre_sky->dec_deg);
-                               return d;
-                             },
-                             "what read_maps resolved (layout, centre, PA, Vsys, distance and their sources)")
+      .def_property_readonly(
+          "provenance",
+          [](const Maps& s) {
+            const twcore::Provenance& p = s.maps->provenance;
+            py::dict d;
+            d["phi_bar_deg"] = opt(p.phi_bar_deg);
+            d["incl_deg"] = opt(p.incl_deg);
+            d["pa_disk_deg"] = opt(p.pa_disk_deg);
+            d["dpa_deg"] = opt(p.dpa_deg);
+            d["seeing_fwhm_arcsec"] = opt(p.seeing_fwhm_arcsec);
+            d["omega_true_kms_kpc"] = opt(p.omega_true_kms_kpc);
+            d["n_particles"] = p.n_particles ? py::object(py::int_(*p.n_particles)) : py::object(py::none());
+            return d;
+          },
+          "how the mock was made (None for real data)")
+      .def_property_readonly(
+          "survey",
+          [](const Maps& s) -> py::object {
+            if (!s.survey) return py::none();
+            const twcore::SurveyMaps& r = *s.survey;
+            py::dict d;
+            d["layout"] = twcore::to_string(r.layout);
+            d["description"] = r.description;
+            d["centre_source"] = r.centre_source;
+            d["sky_pa_deg"] = opt(r.sky_pa_deg);
+            d["pa_source"] = r.pa_source;
+            d["vsys_subtracted_kms"] = r.vsys_kms;
+            d["vsys_source"] = r.vsys_source;
+            d["distance_source"] = r.distance_source;
+            d["redshift"] = opt(r.redshift);
+            d["n_masked"] = r.n_masked;
+            d["notes"] = r.notes;
+            if (r.centre_sky)
+              d["centre_sky_deg"] = py::make_tuple(r.centre_sky->ra_deg, r.centre_sky->dec_deg);
+            return d;
+          },
+          "what read_maps resolved (layout, centre, PA, Vsys, distance and their sources)")
       .def(
           "to_fits",
-          [](const Maps& s, const std::filesystem::path& path, std::optional<std::pair<double, double>> centre_sky) {
+          [](const Maps& s, const std::filesystem::path& path,
+             std::optional<std::pair<double, double>> centre_sky) {
             twcore::FitsWriteOptions o;
             if (centre_sky) o.centre_sky = twcore::SkyCoord{centre_sky->first, centre_sky->second};
             py::gil_scoped_release release;
@@ -265,7 +285,8 @@ void bind_maps(py::module_& m) {
           "Write the maps as twmock FITS (docs/FORMATS.md); centre_sky=(ra, dec) adds a celestial WCS.")
       .def_static("_from_arrays", &from_arrays, py::arg("flux"), py::arg("vel"), py::arg("spaxel_arcsec"),
                   py::arg("distance_mpc"), py::arg("incl_deg"), py::arg("pa_disk_deg"), py::arg("centre_pix"),
-                  py::arg("sigma"), py::arg("flux_err"), py::arg("vel_err"), py::arg("mask"), py::arg("binid"));
+                  py::arg("sigma"), py::arg("flux_err"), py::arg("vel_err"), py::arg("mask"),
+                  py::arg("binid"));
 
   m.def(
       "_observe",
@@ -306,13 +327,17 @@ void bind_maps(py::module_& m) {
         // FitsReadOptions) name their fields; messages name them the same way.
         twcore::SurveyReadOptions o;
         const twcore::TwOptions tw = resolve_config({}, "twmock.read_maps").tw;
-        o.vsys_tolerance_kms = std::min(std::fabs(tw.xc_vsys.vsys_min_kms), std::fabs(tw.xc_vsys.vsys_max_kms));
+        o.vsys_tolerance_kms =
+            std::min(std::fabs(tw.xc_vsys.vsys_min_kms), std::fabs(tw.xc_vsys.vsys_max_kms));
         twcore::FitsReadOptions& f = o.fits;
         const std::vector<std::string> names = {
-            "layout", "line", "mask_bits", "incl_deg", "sky_pa_deg", "pa_disk_deg", "centre_sky", "centre_pix",
-            "spaxel_arcsec", "distance_mpc", "vsys_kms", "vsys_tolerance_kms", "flux_ext", "velocity_ext",
-            "dispersion_ext", "flux_err_ext", "velocity_err_ext", "mask_ext", "binid_ext", "cube_ext",
-            "flux_plane", "velocity_plane", "binid_plane", "mask_plane", "errors_are_ivar"};
+            "layout",           "line",           "mask_bits",      "incl_deg",
+            "sky_pa_deg",       "pa_disk_deg",    "centre_sky",     "centre_pix",
+            "spaxel_arcsec",    "distance_mpc",   "vsys_kms",       "vsys_tolerance_kms",
+            "flux_ext",         "velocity_ext",   "dispersion_ext", "flux_err_ext",
+            "velocity_err_ext", "mask_ext",       "binid_ext",      "cube_ext",
+            "flux_plane",       "velocity_plane", "binid_plane",    "mask_plane",
+            "errors_are_ivar"};
         for (const auto& item : kw) {
           const std::string k = py::str(item.first);
           const py::handle v = item.second;
@@ -377,14 +402,14 @@ void bind_maps(py::module_& m) {
         }
         // Extension names given without layout: the layout is `user`, as with
         // the command's --flux-ext and the other extension flags.
-        for (const char* ext : {"flux_ext", "velocity_ext", "dispersion_ext", "flux_err_ext", "velocity_err_ext",
-                                "mask_ext", "binid_ext", "cube_ext", "flux_plane", "velocity_plane",
-                                "errors_are_ivar"}) {
+        for (const char* ext :
+             {"flux_ext", "velocity_ext", "dispersion_ext", "flux_err_ext", "velocity_err_ext", "mask_ext",
+              "binid_ext", "cube_ext", "flux_plane", "velocity_plane", "errors_are_ivar"}) {
           if (!kw.contains(ext) || kw[ext].is_none()) continue;
           if (o.layout && *o.layout != twcore::MapLayout::user)
             throw twcore::ConfigError(std::string("twmock.read_maps: ") + ext +
-                                      " names a map of layout 'user'; layout '" + twcore::to_string(*o.layout) +
-                                      "' knows its own extensions");
+                                      " names a map of layout 'user'; layout '" +
+                                      twcore::to_string(*o.layout) + "' knows its own extensions");
           o.layout = twcore::MapLayout::user;
         }
         Maps out;

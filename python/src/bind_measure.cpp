@@ -29,7 +29,9 @@ std::string pa_csv(const twcore::PaDiagnostic& d) {
   return t.to_string();
 }
 
-py::object opt(const std::optional<double>& v) { return v ? py::object(py::float_(*v)) : py::object(py::none()); }
+py::object opt(const std::optional<double>& v) {
+  return v ? py::object(py::float_(*v)) : py::object(py::none());
+}
 
 }  // namespace
 
@@ -42,12 +44,14 @@ void bind_measure(py::module_& m) {
         twcore::TwOptions o = c.tw;
         const twcore::MapSet& ms = *maps.maps;
         if (!ms.geometry.incl_deg)
-          throw twcore::ConfigError("twmock.measure: the maps have no inclination: set maps.incl_deg (or give "
-                                    "incl_deg to read_maps / Maps.from_arrays)");
+          throw twcore::ConfigError(
+              "twmock.measure: the maps have no inclination: set maps.incl_deg (or give "
+              "incl_deg to read_maps / Maps.from_arrays)");
         if (!width_given) o.slit_width_arcsec = twcore::default_slit_width_arcsec(ms.geometry.spaxel_arcsec);
         if (!footprint_given) {
           const bool tiles = twcore::aligned_footprint_tiles(ms, o.slit_width_arcsec);
-          o.footprint = tiles && !c.pa_scan.enabled ? twcore::SlitFootprint::aligned : twcore::SlitFootprint::exact;
+          o.footprint =
+              tiles && !c.pa_scan.enabled ? twcore::SlitFootprint::aligned : twcore::SlitFootprint::exact;
         }
         o.validate("tw");
         twcore::TwResult r;
@@ -86,7 +90,8 @@ void bind_measure(py::module_& m) {
         d["two_pattern"] = two;
         return d;
       },
-      py::arg("maps"), py::arg("sets"), py::arg("width_given"), py::arg("footprint_given"), py::arg("threads") = 0);
+      py::arg("maps"), py::arg("sets"), py::arg("width_given"), py::arg("footprint_given"),
+      py::arg("threads") = 0);
 }
 
 }  // namespace twmock_python

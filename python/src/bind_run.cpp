@@ -21,8 +21,8 @@ void bind_run(py::module_& m) {
   m.def(
       "_run",
       [](const std::optional<std::string>& config_path, const std::vector<std::string>& sets,
-         const std::vector<std::string>& snapshots, const std::string& out, bool resume, bool quiet, int threads,
-         const std::string& fft_wisdom, bool fft_estimate) {
+         const std::vector<std::string>& snapshots, const std::string& out, bool resume, bool quiet,
+         int threads, const std::string& fft_wisdom, bool fft_estimate) {
         pipelines::ConfigOverrides overrides;
         overrides.sets = sets;
         overrides.snapshots = snapshots;
@@ -74,27 +74,39 @@ void bind_run(py::module_& m) {
         in.read = pipelines::detail::snapshot_read_options(resolve_config(sets, "twmock.intrinsic"));
         mock::IntrinsicOptions& o = in.options;
         // Keyword arguments named as the options of `twmock intrinsic`.
-        const std::vector<std::string> names = {"method",       "times_gyr",          "time_unit_gyr",
-                                                "bar_length",   "omega_region",       "annulus_width_kpc",
-                                                "r_max_kpc",    "min_a2",             "phase_tolerance_deg",
-                                                "a2_fraction",  "asymmetric_drift",   "all_modes"};
+        const std::vector<std::string> names = {"method",      "times_gyr",        "time_unit_gyr",
+                                                "bar_length",  "omega_region",     "annulus_width_kpc",
+                                                "r_max_kpc",   "min_a2",           "phase_tolerance_deg",
+                                                "a2_fraction", "asymmetric_drift", "all_modes"};
         bool all_modes = false;
         for (const auto& item : kw) {
           const std::string k = py::str(item.first);
           const py::handle v = item.second;
           if (v.is_none()) continue;
-          if (k == "method") in.method = mock::parse_pattern_speed_method(v.cast<std::string>());
-          else if (k == "times_gyr") in.times_gyr = v.cast<std::vector<double>>();
-          else if (k == "time_unit_gyr") in.time_unit_gyr = v.cast<double>();
-          else if (k == "bar_length") o.bar_length_criterion = v.cast<std::string>();
-          else if (k == "omega_region") o.omega_region = v.cast<std::string>();
-          else if (k == "annulus_width_kpc") o.annulus_width_kpc = v.cast<double>();
-          else if (k == "r_max_kpc") o.r_max_kpc = v.cast<double>();
-          else if (k == "min_a2") o.bar.min_a2 = v.cast<double>();
-          else if (k == "phase_tolerance_deg") o.length.phase_tolerance_deg = v.cast<double>();
-          else if (k == "a2_fraction") o.length.a2_fraction = v.cast<double>();
-          else if (k == "asymmetric_drift") o.asymmetric_drift = v.cast<bool>();
-          else if (k == "all_modes") all_modes = v.cast<bool>();
+          if (k == "method")
+            in.method = mock::parse_pattern_speed_method(v.cast<std::string>());
+          else if (k == "times_gyr")
+            in.times_gyr = v.cast<std::vector<double>>();
+          else if (k == "time_unit_gyr")
+            in.time_unit_gyr = v.cast<double>();
+          else if (k == "bar_length")
+            o.bar_length_criterion = v.cast<std::string>();
+          else if (k == "omega_region")
+            o.omega_region = v.cast<std::string>();
+          else if (k == "annulus_width_kpc")
+            o.annulus_width_kpc = v.cast<double>();
+          else if (k == "r_max_kpc")
+            o.r_max_kpc = v.cast<double>();
+          else if (k == "min_a2")
+            o.bar.min_a2 = v.cast<double>();
+          else if (k == "phase_tolerance_deg")
+            o.length.phase_tolerance_deg = v.cast<double>();
+          else if (k == "a2_fraction")
+            o.length.a2_fraction = v.cast<double>();
+          else if (k == "asymmetric_drift")
+            o.asymmetric_drift = v.cast<bool>();
+          else if (k == "all_modes")
+            all_modes = v.cast<bool>();
           else
             throw twcore::ConfigError("twmock.intrinsic: unknown keyword '" + k + "'" +
                                       pipelines::did_you_mean(k, names));

@@ -45,7 +45,8 @@ void copy_column(const py::array& a, int column, std::vector<float>& out, std::s
   const py::ssize_t s1 = a.ndim() == 2 ? a.strides(1) : 0;
   out.resize(n);
   for (std::size_t i = 0; i < n; ++i)
-    out[i] = static_cast<float>(*reinterpret_cast<const T*>(base + static_cast<py::ssize_t>(i) * s0 + column * s1));
+    out[i] = static_cast<float>(
+        *reinterpret_cast<const T*>(base + static_cast<py::ssize_t>(i) * s0 + column * s1));
 }
 
 void fill_column(const py::array& a, int column, std::vector<float>& out, std::size_t n) {
@@ -54,15 +55,17 @@ void fill_column(const py::array& a, int column, std::vector<float>& out, std::s
   if (kind == 'f' && a.itemsize() == 8) return copy_column<double>(a, column, out, n);
   // Other dtypes (integers, float16, long double): through float64.
   const py::array_t<double> d = py::array_t<double>::ensure(a);
-  if (!d) throw twcore::ConfigError("cannot convert an array of dtype " + py::str(a.dtype()).cast<std::string>() +
-                                    " to float");
+  if (!d)
+    throw twcore::ConfigError("cannot convert an array of dtype " + py::str(a.dtype()).cast<std::string>() +
+                              " to float");
   copy_column<double>(d, column, out, n);
 }
 
 // Every value finite and the masses >= 0, as the file readers require (one
 // line naming the array, the value and the particle).
 void check_particles(const mock::ParticleSet& p) {
-  const char* names[] = {"pos[:, 0]", "pos[:, 1]", "pos[:, 2]", "vel[:, 0]", "vel[:, 1]", "vel[:, 2]", "mass"};
+  const char* names[] = {"pos[:, 0]", "pos[:, 1]", "pos[:, 2]", "vel[:, 0]",
+                         "vel[:, 1]", "vel[:, 2]", "mass"};
   const std::vector<float>* cols[] = {&p.x, &p.y, &p.z, &p.vx, &p.vy, &p.vz, &p.mass};
   for (int k = 0; k < 7; ++k) {
     const std::vector<float>& v = *cols[k];
@@ -77,7 +80,8 @@ void check_particles(const mock::ParticleSet& p) {
   }
 }
 
-Snapshot from_arrays(const py::array& pos, const py::array& vel, const py::object& mass, const py::object& type) {
+Snapshot from_arrays(const py::array& pos, const py::array& vel, const py::object& mass,
+                     const py::object& type) {
   auto shape_of = [](const py::array& a) {
     std::string s = "(";
     for (py::ssize_t k = 0; k < a.ndim(); ++k) s += (k ? ", " : "") + std::to_string(a.shape(k));
@@ -151,8 +155,8 @@ void bind_snapshot(py::module_& m) {
     return [member](py::object self) {
       Snapshot& s = self.cast<Snapshot&>();
       std::vector<float>& c = (*s.particles).*member;
-      return py::array_t<float>({static_cast<py::ssize_t>(c.size())}, {static_cast<py::ssize_t>(sizeof(float))},
-                                c.data(), self);
+      return py::array_t<float>({static_cast<py::ssize_t>(c.size())},
+                                {static_cast<py::ssize_t>(sizeof(float))}, c.data(), self);
     };
   };
   snap.def_property_readonly("x", column(&mock::ParticleSet::x), "kpc (a view, no copy)")
@@ -174,8 +178,8 @@ void bind_snapshot(py::module_& m) {
       .def_readonly("notes", &Snapshot::notes)
       .def("__repr__",
            [](const Snapshot& s) {
-             return "<twmock.Snapshot of " + std::to_string(s.particles->size()) + " particles from " + s.source +
-                    ">";
+             return "<twmock.Snapshot of " + std::to_string(s.particles->size()) + " particles from " +
+                    s.source + ">";
            })
       .def_static(
           "_from_arrays",
@@ -233,7 +237,8 @@ void bind_snapshot(py::module_& m) {
           py::gil_scoped_release release;
           ThreadsGuard guard(threads);
           mock::SnapshotInfo info;
-          *s.particles = mock::read_snapshot(c.snapshot.path, pipelines::detail::snapshot_read_options(c), &info);
+          *s.particles =
+              mock::read_snapshot(c.snapshot.path, pipelines::detail::snapshot_read_options(c), &info);
           if (!info.selection_note.empty()) s.notes.push_back(info.selection_note);
           try {
             to_frame(*s.particles, c.snapshot.centre, c.snapshot.align_bar);

@@ -23,6 +23,10 @@ void bind_run(py::module_& m) {
       [](const std::optional<std::string>& config_path, const std::vector<std::string>& sets,
          const std::vector<std::string>& snapshots, const std::string& out, bool resume, bool quiet,
          int threads, const std::string& fft_wisdom, bool fft_estimate) {
+        if (threads < 0 || threads > pipelines::max_thread_count())
+          throw twcore::ConfigError("threads = " + std::to_string(threads) + ": expected 0 (all cores) to " +
+                                    std::to_string(pipelines::max_thread_count()) +
+                                    " (4 per hardware thread of this machine)");
         pipelines::ConfigOverrides overrides;
         overrides.sets = sets;
         overrides.snapshots = snapshots;

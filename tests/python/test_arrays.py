@@ -116,3 +116,15 @@ def test_maps_with_nans_are_masked(view):
 
 def test_maps_views_share_memory(view):
     assert not view.flux.flags.owndata and view.flux.shape == view.shape
+
+
+def test_to_disk_frame_is_read_snapshots_frame(galaxy, tmp_path):
+    # read_snapshot centres and aligns as the campaign does; from_arrays + to_disk_frame() is the same step.
+    path = tmp_path / "g.hdf5"
+    galaxy.write_hdf5(path)
+    read = twmock.read_snapshot(path)
+    s = twmock.Snapshot.from_arrays(*particle_arrays(galaxy))
+    report = s.to_disk_frame()
+    assert set(report) >= {"centre_kpc", "velocity_kms", "flipped", "rotation_deg"}
+    for c in ("x", "y", "z", "vx", "vy", "vz", "mass"):
+        np.testing.assert_array_equal(getattr(s, c), getattr(read, c))

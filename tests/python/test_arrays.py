@@ -122,9 +122,13 @@ def test_to_disk_frame_is_read_snapshots_frame(galaxy, tmp_path):
     # read_snapshot centres and aligns as the campaign does; from_arrays + to_disk_frame() is the same step.
     path = tmp_path / "g.hdf5"
     galaxy.write_hdf5(path)
+    # read_snapshot then keeps the campaign's particle order (Morton, particle_order.hpp): compare as sets.
     read = twmock.read_snapshot(path)
     s = twmock.Snapshot.from_arrays(*particle_arrays(galaxy))
     report = s.to_disk_frame()
     assert set(report) >= {"centre_kpc", "velocity_kms", "flipped", "rotation_deg"}
-    for c in ("x", "y", "z", "vx", "vy", "vz", "mass"):
-        np.testing.assert_array_equal(getattr(s, c), getattr(read, c))
+    cols = ("x", "y", "z", "vx", "vy", "vz", "mass")
+    order = lambda snap: np.lexsort([getattr(snap, c) for c in cols])  # noqa: E731
+    a, b = order(s), order(read)
+    for c in cols:
+        np.testing.assert_array_equal(getattr(s, c)[a], getattr(read, c)[b])

@@ -153,14 +153,16 @@ py::object opt(const std::optional<double>& v) {
 // together): project + PSF + rebin (+ cube), then photometry and noise,
 // recasting, Voronoi binning.
 twcore::MapSet observe_view(const mock::ParticleSet& particles, const pipelines::RunConfig& c,
-                            std::optional<double> omega_true) {
+                            std::optional<double> omega_true, std::optional<mock::VoronoiResult>* bins = nullptr) {
   mock::Projector projector;
   twcore::MapSet maps = mock::observe(particles, c.view, c.observation, shared_convolver(), projector);
   maps.provenance.omega_true_kms_kpc = omega_true;
   mock::apply_photometry(maps, c.observation.noise);
   if (c.observation.recast) maps = mock::recast_to_major_axis(maps);
-  if (c.observation.binning.target_sn > 0.0)
-    (void)mock::voronoi_bin_maps(maps, c.observation.binning, c.observation.noise);
+  if (c.observation.binning.target_sn > 0.0) {
+    mock::VoronoiResult b = mock::voronoi_bin_maps(maps, c.observation.binning, c.observation.noise);
+    if (bins) *bins = std::move(b);
+  }
   return maps;
 }
 
@@ -291,13 +293,17 @@ void bind_maps(py::module_& m) {
   m.def(
       "_observe",
       [](const Snapshot& snap, const std::vector<std::string>& sets, int threads) {
-        const pipelines::RunConfig c = resolve_config(sets, "twmock.observe");
+        auto observed = std::make_shared<Observation>();
+        observed->config = resolve_config(sets, "twmock.observe");
+        observed->particles = snap.particles;  // alive while released, and for the resamplings
         Maps out;
         out.source = "observe";
-        const std::shared_ptr<const mock::ParticleSet> particles = snap.particles;  // alive while released
-        py::gil_scoped_release release;
-        ThreadsGuard guard(threads);
-        *out.maps = observe_view(*particles, c, snap.omega_true);
+        {
+          py::gil_scoped_release release;
+          ThreadsGuard guard(threads);
+          *out.maps = observe_view(*observed->particles, observed->config, snap.omega_true, &observed->bins);
+        }
+        out.observed = std::move(observed);
         return out;
       },
       py::arg("snapshot"), py::arg("sets"), py::arg("threads") = 0);

@@ -6,6 +6,8 @@
 // (results_table, slits_table): new columns reach Python by themselves.
 #include <pybind11/stl.h>
 
+#include <cmath>
+
 #include "maps.hpp"
 #include "module.hpp"
 #include "twcore/csv_table.hpp"
@@ -47,6 +49,12 @@ void bind_measure(py::module_& m) {
           throw twcore::ConfigError(
               "twmock.measure: the maps have no inclination: set maps.incl_deg (or give "
               "incl_deg to read_maps / Maps.from_arrays)");
+        if (maps.observed && !o.phi_bar_deg) {
+          // As the executor measures its task: the view's bar angle, a bar
+          // being the same after a half turn (modulo 180).
+          const double phi = maps.observed->config.view.phi_bar_deg;
+          o.phi_bar_deg = phi - 180.0 * std::floor(phi / 180.0);
+        }
         if (!width_given) o.slit_width_arcsec = twcore::default_slit_width_arcsec(ms.geometry.spaxel_arcsec);
         if (!footprint_given) {
           const bool tiles = twcore::aligned_footprint_tiles(ms, o.slit_width_arcsec);

@@ -5,12 +5,25 @@
 #include <optional>
 #include <string>
 
+#include "mock/particles.hpp"
+#include "mock/voronoi.hpp"
+#include "pipelines/run_config.hpp"
 #include "twcore/survey_maps.hpp"
 
 namespace twmock_python {
 
+// How observe() made a map set: what the campaign executor knows of a task
+// when it measures it (the view's bar angle; the particles and the grid for
+// the particle resamplings of the error bars).
+struct Observation {
+  std::shared_ptr<const mock::ParticleSet> particles;
+  pipelines::RunConfig config;
+  std::optional<mock::VoronoiResult> bins;
+};
+
 struct Maps {
   std::shared_ptr<twcore::MapSet> maps = std::make_shared<twcore::MapSet>();
+  std::shared_ptr<const Observation> observed;  // observe() only
   std::optional<twcore::SurveyMaps> survey;  // read_maps only (its .maps is moved into `maps`)
   std::string source;                        // the file, "observe", or "arrays"
 };

@@ -60,19 +60,19 @@ def compare_task(results, slits, task, measurement):
 
 
 def test_observe_measure_equal_twmock_run(twmock_bin, tmp_path, galaxy):
-    # Two views, each its own task group (one projection per view and seeing).
+    # Three views, each its own task group (one projection per view and seeing).
     # Without noise: a campaign task's noise seed mixes its swept view keys
     # (pipelines::task_seed), a single observe() call has none to mix.
     sets = [
         f"model.n_particles={N_PARTICLES}",
-        "view.phi_bar=[30, 60]",
+        "view.phi_bar=[30, 60, 210]",  # 210: a bar is the same after a half turn
         "view.incl=50",
         "observation.psf.fwhm_arcsec=1.5",
         "observation.noise.enabled=false",
         "tw.methods=[tw_average, tw_fit]",
     ]
     results, slits = run_cli(twmock_bin, tmp_path, sets)
-    for task, phi_bar in enumerate([30, 60]):
+    for task, phi_bar in enumerate([30, 60, 210]):
         maps = twmock.observe(galaxy, phi_bar=phi_bar, incl=50, psf={"fwhm_arcsec": 1.5}, noise={"enabled": False})
         m = twmock.measure(maps, methods=["tw_average", "tw_fit"])
         compare_task(results, slits, task, m)
@@ -159,10 +159,10 @@ def test_intrinsic_equals_twmock_intrinsic(twmock_bin, tmp_path, galaxy):
     with open(out / "intrinsic.json", encoding="utf-8") as f:
         expected = json.load(f)
     mine = twmock.intrinsic(path, out=tmp_path / "py")
-    # Everything but how it was invoked.
+    # Everything but how it was invoked and by which build (the module and the
+    # executable may be built at different commits of a working tree).
     for d in (expected, mine):
-        d.pop("command", None)
-        d.pop("notes", None)
-        d.get("provenance", {}).pop("command", None)
+        for k in ("command", "notes", "git_hash", "version"):
+            d.pop(k, None)
     assert mine == expected
     assert (tmp_path / "py" / "intrinsic.json").exists()

@@ -103,6 +103,19 @@ TEST_CASE("a task the libraries reject is named by its parameters", "[campaign][
   CHECK_THROWS_WITH(plan_of({"tw.methods=[mk]"}), Contains("observation.cube.enabled"));
 }
 
+TEST_CASE("slits the aligned footprint cannot lay are refused when the campaign is planned",
+          "[campaign][input]") {
+  // 0.5" spaxels, centre on a spaxel centre: 1.5" (3 spaxels) tiles, 1.25"
+  // (2.5 spaxels) does not; the message names
+  // the task, and nothing has been written yet.
+  CHECK_THROWS_WITH(plan_of({"observation.spaxel_arcsec=0.5", "tw.slit_width_arcsec=[1.5, 1.25]"}),
+                    Contains("tw.slit_width_arcsec=1.25") && Contains("cannot tile"));
+  // The grid's major axis on Y with aligned slits; fine once recast.
+  CHECK_THROWS_WITH(plan_of({"view.pa_disk=0"}), Contains("aligned slits need the major axis on X_grid"));
+  CHECK_NOTHROW(plan_of({"view.pa_disk=0", "observation.recast=true"}));
+  CHECK_NOTHROW(plan_of({"observation.spaxel_arcsec=0.5", "tw.slit_width_arcsec=1.25", "tw.footprint=exact"}));
+}
+
 TEST_CASE("journal entries round-trip and a cut-short entry is dropped", "[campaign]") {
   twmock_test::ScratchDir dir("journal");
   GroupRows g;

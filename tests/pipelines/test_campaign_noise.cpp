@@ -27,7 +27,8 @@ CampaignPlan plan_of(const std::vector<std::string>& sets) {
 
 TEST_CASE("the noise seed hashes the map-making keys only", "[campaign][property]") {
   const auto plan = plan_of({"view.phi_bar=[30, 45]", "observation.binning.target_sn=[0, 200, 400]",
-                             "observation.recast=[false, true]", "tw.slit_width_arcsec=[0.8, 1.2]"});
+                             "observation.recast=[false, true]", "tw.slit_width_arcsec=[0.8, 1.2]",
+                             "tw.footprint=exact"});  // 0.8" = 2 spaxels about a spaxel centre: not aligned
   REQUIRE(plan.tasks.size() == 24);
   std::map<double, std::set<unsigned long long>> seeds;  // phi_bar -> noise seeds of its tasks
   for (const auto& t : plan.tasks) seeds[t.config.view.phi_bar_deg].insert(t.config.observation.noise.seed);

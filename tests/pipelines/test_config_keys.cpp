@@ -57,6 +57,9 @@ TEST_CASE("every number the loader accepts passes the libraries' validate() when
       {"tw.pa_scan.step_deg", "1e5 trials"},              //
       {"output.ra_deg", "give both"},                     // the sky centre: both or neither
       {"output.dec_deg", "give both"},                    //
+      {"view.pa_disk", "major axis on X_grid"},           // aligned slits: the major axis on a grid axis
+      {"tw.slit_width_arcsec", "cannot tile"},            // aligned slits: whole spaxel rows
+      {"observation.spaxel_arcsec", "cannot tile"},       //
   };
   int n_probed = 0;
   for (const Field& f : config_schema()) {
@@ -77,12 +80,11 @@ TEST_CASE("every number the loader accepts passes the libraries' validate() when
         message = e.what();
       }
       if (message.empty()) continue;
-      const auto it =
-          std::find_if(cross.begin(), cross.end(), [&](const auto& p) { return p.first == f.path; });
-      // Only a cross-key rule may reject what the loader accepted.
+      // Only a cross-key rule of this key may reject what the loader accepted.
       CAPTURE(message);
-      REQUIRE(it != cross.end());
-      CHECK_THAT(message, Contains(it->second));
+      CHECK(std::any_of(cross.begin(), cross.end(), [&](const auto& p) {
+        return p.first == f.path && message.find(p.second) != std::string::npos;
+      }));
     }
   }
   CHECK(n_probed > 500);  // the probe really covered the schema

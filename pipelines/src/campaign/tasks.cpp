@@ -10,6 +10,7 @@
 #include "mock/fine_grid.hpp"
 #include "pipelines/config_schema.hpp"
 #include "twcore/error.hpp"
+#include "twcore/slits.hpp"
 
 namespace pipelines {
 
@@ -144,8 +145,15 @@ CampaignPlan plan_campaign(const CampaignConfig& config) {
     try {
       if (t.config.uses_model()) t.config.model.validate("model");
       t.config.observation.validate("observation");
-      (void)mock::make_fine_grid(t.config.observation);  // the grid's size, before any output exists
+      const mock::FineGrid grid = mock::make_fine_grid(t.config.observation);  // its size, before any output
       t.config.tw.validate("tw");
+      // The slits' footprint on the grid the maps will have (a recast grid of
+      // the square mock keeps its size, with the major axis on X).
+      twcore::SkyGeometry geometry;
+      geometry.spaxel_arcsec = grid.spaxel_arcsec;
+      geometry.centre_x_pix = geometry.centre_y_pix = grid.centre_spaxel();
+      geometry.pa_disk_deg = t.config.observation.recast ? 90.0 : t.config.view.pa_disk_deg;
+      twcore::check_slit_footprint(geometry, t.config.tw);
       if (t.config.pa_scan.enabled) {
         t.config.pa_scan.range.validate("tw.pa_scan");
         // The trial major axes are turned off the grid's X axis.

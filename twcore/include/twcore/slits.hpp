@@ -93,6 +93,11 @@ struct SlitSums {
 // Throws ConfigError for an aligned footprint that cannot tile spaxel rows.
 std::vector<SlitSpec> slit_layout(const MapSet& maps, const TwOptions& options);
 
+// The checks slit_layout makes of the grid before it lays slits (aligned
+// footprint: major axis on X_grid, whole spaxel rows); a campaign makes them
+// when it is planned, from the geometry its maps will have.
+void check_slit_footprint(const SkyGeometry& geometry, const TwOptions& options);
+
 // Whether the aligned footprint tiles whole spaxel rows for slits of this
 // width on these maps: the major axis on X_grid (PA_disk = +/-90 deg), the
 // width a whole number of spaxels, and every edge on a spaxel edge (pairs

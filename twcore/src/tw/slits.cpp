@@ -7,6 +7,7 @@
 #include <string>
 
 #include "twcore/conventions.hpp"
+#include "twcore/csv_table.hpp"  // format_number
 #include "twcore/error.hpp"
 #include "twcore/units.hpp"
 
@@ -114,18 +115,34 @@ const char* to_string(SlitFootprint footprint) {
   return "exact";
 }
 
+void check_slit_footprint(const SkyGeometry& g, const TwOptions& options) {
+  if (options.footprint != SlitFootprint::aligned) return;
+  if (!major_axis_on_x(g.pa_disk_deg)) {
+    throw ConfigError(
+        "tw.footprint = aligned: PA_disk = " + std::to_string(g.pa_disk_deg) +
+        " deg: aligned slits need the major axis on X_grid (PA_disk = +/-90 deg); use footprint "
+        "irregular or exact, or recast the grid");
+  }
+  if (options.slits == SlitSelection::list) return;  // explicit offsets: the user's rows
+  const double w = options.slit_width_arcsec;
+  const RowTiling tiling = row_tiling(w / g.spaxel_arcsec, g.centre_y_pix);
+  if (!tiling.central && !tiling.touching) {
+    throw ConfigError("tw.footprint = aligned: slit width " + format_number(w) + " arcsec (" +
+                      format_number(w / g.spaxel_arcsec) + " spaxels) with the centre at y = " +
+                      format_number(g.centre_y_pix) +
+                      " pix cannot tile whole spaxel rows symmetrically about the major axis: use a "
+                      "width that is a whole number of spaxels with the centre on a spaxel centre or "
+                      "edge, or footprint irregular or exact");
+  }
+}
+
 std::vector<SlitSpec> slit_layout(const MapSet& maps, const TwOptions& options) {
   const auto& g = maps.geometry;
   const double w = options.slit_width_arcsec;
   const double sp = g.spaxel_arcsec;
   std::vector<SlitSpec> out;
 
-  if (options.footprint == SlitFootprint::aligned && !major_axis_on_x(g.pa_disk_deg)) {
-    throw ConfigError(
-        "tw.footprint = aligned: PA_disk = " + std::to_string(g.pa_disk_deg) +
-        " deg: aligned slits need the major axis on X_grid (PA_disk = +/-90 deg); use footprint "
-        "irregular or exact, or recast the grid");
-  }
+  check_slit_footprint(g, options);
 
   if (options.slits == SlitSelection::list) {
     std::vector<double> abs_offsets;
@@ -142,16 +159,6 @@ std::vector<SlitSpec> slit_layout(const MapSet& maps, const TwOptions& options) 
   } else {
     const RowTiling tiling = row_tiling(w / sp, g.centre_y_pix);
     double first = 0.5 * w;
-    if (options.footprint == SlitFootprint::aligned) {
-      if (!tiling.central && !tiling.touching) {
-        throw ConfigError("tw.footprint = aligned: slit width " + std::to_string(w) + " arcsec (" +
-                          std::to_string(w / sp) +
-                          " spaxels) with the centre at y = " + std::to_string(g.centre_y_pix) +
-                          " pix cannot tile whole spaxel rows symmetrically about the major axis: use a "
-                          "width that is a whole number of spaxels with the centre on a spaxel centre or "
-                          "edge, or footprint irregular or exact");
-      }
-    }
     if (tiling.central) first = w;
     const double angle = major_axis_angle_rad(g.pa_disk_deg);
     const int max_pairs = options.n_slit_pairs > 0 ? options.n_slit_pairs : 100000;

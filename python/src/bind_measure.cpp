@@ -42,8 +42,16 @@ void bind_measure(py::module_& m) {
       "_measure",
       [](const Maps& maps, const std::vector<std::string>& sets, bool width_given, bool footprint_given,
          int threads) {
-        const pipelines::RunConfig c = resolve_config(sets, "twmock.measure");
+        // The planner checks an aligned footprint against the config's own
+        // grid; here the grid is the maps', checked when the slits are laid
+        // (twcore::check_slit_footprint, the same check): plan with exact
+        // slits, then take the footprint given.
+        std::vector<std::string> planning = sets;
+        planning.push_back("tw.footprint=exact");
+        const pipelines::RunConfig c = resolve_config(planning, "twmock.measure");
         twcore::TwOptions o = c.tw;
+        for (const auto& s : sets)
+          if (s.rfind("tw.footprint=", 0) == 0) o.footprint = resolve_config({s}, "twmock.measure").tw.footprint;
         const twcore::MapSet& ms = *maps.maps;
         if (!ms.geometry.incl_deg)
           throw twcore::ConfigError(

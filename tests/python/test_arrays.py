@@ -132,3 +132,16 @@ def test_to_disk_frame_is_read_snapshots_frame(galaxy, tmp_path):
     a, b = order(s), order(read)
     for c in cols:
         np.testing.assert_array_equal(getattr(s, c)[a], getattr(read, c)[b])
+
+
+def test_slit_footprint_checked_against_the_maps_grid():
+    # 0.5" spaxels, centre on a spaxel centre: 1.5" slits (3 rows) tile, 0.75" do not (exact
+    # chosen; aligned asked for is refused with twcore's message).
+    n = 51
+    flux = np.ones((n, n))
+    vel = np.tile(np.linspace(-50.0, 50.0, n), (n, 1))
+    m = twmock.Maps.from_arrays(flux, vel, spaxel_arcsec=0.5, distance_mpc=50, incl_deg=45)
+    assert twmock.measure(m, slit_width_arcsec=1.5, footprint="aligned").footprint == "aligned"
+    assert twmock.measure(m, slit_width_arcsec=0.75).footprint == "exact"
+    with pytest.raises(ValueError, match=r"tw.footprint = aligned: slit width 0.75 arcsec \(1.5 spaxels\)"):
+        twmock.measure(m, slit_width_arcsec=0.75, footprint="aligned")

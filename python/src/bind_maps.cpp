@@ -153,7 +153,8 @@ py::object opt(const std::optional<double>& v) {
 // together): project + PSF + rebin (+ cube), then photometry and noise,
 // recasting, Voronoi binning.
 twcore::MapSet observe_view(const mock::ParticleSet& particles, const pipelines::RunConfig& c,
-                            std::optional<double> omega_true, std::optional<mock::VoronoiResult>* bins = nullptr) {
+                            std::optional<double> omega_true,
+                            std::optional<mock::VoronoiResult>* bins = nullptr) {
   mock::Projector projector;
   twcore::MapSet maps = mock::observe(particles, c.view, c.observation, shared_convolver(), projector);
   maps.provenance.omega_true_kms_kpc = omega_true;

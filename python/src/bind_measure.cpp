@@ -51,7 +51,8 @@ void bind_measure(py::module_& m) {
         const pipelines::RunConfig c = resolve_config(planning, "twmock.measure");
         twcore::TwOptions o = c.tw;
         for (const auto& s : sets)
-          if (s.rfind("tw.footprint=", 0) == 0) o.footprint = resolve_config({s}, "twmock.measure").tw.footprint;
+          if (s.rfind("tw.footprint=", 0) == 0)
+            o.footprint = resolve_config({s}, "twmock.measure").tw.footprint;
         const twcore::MapSet& ms = *maps.maps;
         if (!ms.geometry.incl_deg)
           throw twcore::ConfigError(

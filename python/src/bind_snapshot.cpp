@@ -140,6 +140,27 @@ Snapshot from_arrays(const py::array& pos, const py::array& vel, const py::objec
   return s;
 }
 
+// A read-only numpy view of one column of the snapshot's particle set; the
+// view owns a reference to that set, so it stays valid whatever happens to
+// the Snapshot (a frame change then works on a copy: see detach()).
+template <class T>
+py::array particle_view(const Snapshot& s, const std::vector<T>& column) {
+  auto* owner = new std::shared_ptr<const mock::ParticleSet>(s.particles);
+  py::capsule keep(owner, [](void* p) { delete static_cast<std::shared_ptr<const mock::ParticleSet>*>(p); });
+  py::array a = py::array_t<T>({static_cast<py::ssize_t>(column.size())},
+                               {static_cast<py::ssize_t>(sizeof(T))}, column.data(), keep);
+  py::detail::array_proxy(a.ptr())->flags &= ~py::detail::npy_api::NPY_ARRAY_WRITEABLE_;
+  return a;
+}
+
+// Before a frame change in place: particles shared with Maps (observe()
+// keeps them for the error bars' resamplings) or with views are copied
+// first, so that what was observed is never moved after the fact.
+mock::ParticleSet& detach(Snapshot& s) {
+  if (s.particles.use_count() > 1) s.particles = std::make_shared<mock::ParticleSet>(*s.particles);
+  return *s.particles;
+}
+
 py::dict vec3(const mock::Vec3& v) {
   py::dict d;
   d["x"] = v.x;
@@ -152,27 +173,17 @@ py::dict vec3(const mock::Vec3& v) {
 
 void bind_snapshot(py::module_& m) {
   py::class_<Snapshot> snap(m, "Snapshot", "A particle set in kpc, km/s, Msun (float columns).");
-  auto column = [](std::vector<float> mock::ParticleSet::*member) {
-    return [member](py::object self) {
-      Snapshot& s = self.cast<Snapshot&>();
-      std::vector<float>& c = (*s.particles).*member;
-      return py::array_t<float>({static_cast<py::ssize_t>(c.size())},
-                                {static_cast<py::ssize_t>(sizeof(float))}, c.data(), self);
-    };
+  auto column = [](auto member) {
+    return [member](const Snapshot& s) { return particle_view(s, (*s.particles).*member); };
   };
-  snap.def_property_readonly("x", column(&mock::ParticleSet::x), "kpc (a view, no copy)")
+  snap.def_property_readonly("x", column(&mock::ParticleSet::x), "kpc (a read-only view, no copy)")
       .def_property_readonly("y", column(&mock::ParticleSet::y), "kpc")
       .def_property_readonly("z", column(&mock::ParticleSet::z), "kpc")
       .def_property_readonly("vx", column(&mock::ParticleSet::vx), "km/s")
       .def_property_readonly("vy", column(&mock::ParticleSet::vy), "km/s")
       .def_property_readonly("vz", column(&mock::ParticleSet::vz), "km/s")
       .def_property_readonly("mass", column(&mock::ParticleSet::mass), "Msun")
-      .def_property_readonly("type",
-                             [](py::object self) {
-                               std::vector<std::uint8_t>& c = self.cast<Snapshot&>().particles->type;
-                               return py::array_t<std::uint8_t>({static_cast<py::ssize_t>(c.size())}, {1},
-                                                                c.data(), self);
-                             })
+      .def_property_readonly("type", column(&mock::ParticleSet::type), "Gadget particle type")
       .def("__len__", [](const Snapshot& s) { return s.particles->size(); })
       .def_readwrite("omega_true", &Snapshot::omega_true, "true pattern speed [km/s/kpc], None when unknown")
       .def_readonly("source", &Snapshot::source)
@@ -193,8 +204,9 @@ void bind_snapshot(py::module_& m) {
           [](Snapshot& s) {
             mock::DiskFrameReport r;
             {
+              mock::ParticleSet& p = detach(s);
               py::gil_scoped_release release;
-              r = mock::to_disk_frame(*s.particles);
+              r = mock::to_disk_frame(p);
             }
             py::dict d;
             d["centre_kpc"] = vec3(r.centre);
@@ -208,15 +220,17 @@ void bind_snapshot(py::module_& m) {
       .def(
           "centre",
           [](Snapshot& s) {
+            mock::ParticleSet& p = detach(s);
             py::gil_scoped_release release;
-            to_frame(*s.particles, true, false);
+            to_frame(p, true, false);
           },
           "Centre on the particles and make the disk prograde, in place (snapshot.centre without align_bar).")
       .def(
           "align_bar",
           [](Snapshot& s) {
+            mock::ParticleSet& p = detach(s);
             py::gil_scoped_release release;
-            to_frame(*s.particles, false, true);
+            to_frame(p, false, true);
           },
           "Rotate about z so that the bar lies along +x, in place (snapshot.align_bar without centre).")
       .def(

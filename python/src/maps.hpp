@@ -24,8 +24,8 @@ struct Observation {
 struct Maps {
   std::shared_ptr<twcore::MapSet> maps = std::make_shared<twcore::MapSet>();
   std::shared_ptr<const Observation> observed;  // observe() only
-  std::optional<twcore::SurveyMaps> survey;  // read_maps only (its .maps is moved into `maps`)
-  std::string source;                        // the file, "observe", or "arrays"
+  std::optional<twcore::SurveyMaps> survey;     // read_maps only (its .maps is moved into `maps`)
+  std::string source;                           // the file, "observe", or "arrays"
 };
 
 }  // namespace twmock_python

@@ -145,3 +145,15 @@ def test_slit_footprint_checked_against_the_maps_grid():
     assert twmock.measure(m, slit_width_arcsec=0.75).footprint == "exact"
     with pytest.raises(ValueError, match=r"tw.footprint = aligned: slit width 0.75 arcsec \(1.5 spaxels\)"):
         twmock.measure(m, slit_width_arcsec=0.75, footprint="aligned")
+
+
+def test_frame_change_never_moves_observed_particles(galaxy):
+    pos, vel, mass = particle_arrays(galaxy)
+    s = twmock.Snapshot.from_arrays(pos + 1.0, vel, mass)  # off centre by 1 kpc
+    x_before = s.x
+    assert not x_before.flags.writeable  # read-only views: particles change only through the methods
+    twmock.observe(s, incl=45)
+    s.to_disk_frame()
+    # The earlier view (and the maps' particles) keep the observed set; the snapshot moved.
+    np.testing.assert_array_equal(x_before, (pos[:, 0] + 1.0).astype(np.float32))
+    assert abs(float(np.median(s.x))) < 0.1 < abs(float(np.median(x_before)))

@@ -348,6 +348,12 @@ std::vector<int> to_bin_ids(const FitsHandle& f, const ImageHdu& hdu, const std:
   std::vector<int> ids(values.size());
   for (std::size_t k = 0; k < values.size(); ++k) {
     const double v = values[k];
+    // NaN is a float image's "no value": in no bin (PHANGS-MUSE BIN_ID, GIST
+    // BINID maps outside the coverage).
+    if (std::isnan(v)) {
+      ids[k] = -1;
+      continue;
+    }
     if (!std::isfinite(v) || v != std::floor(v) || v < std::numeric_limits<int>::min() ||
         v > std::numeric_limits<int>::max()) {
       throw InputError(f.name() + ": HDU " + hdu.name + ": value at pixel " + std::to_string(k) +

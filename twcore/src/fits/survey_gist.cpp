@@ -343,7 +343,12 @@ LayoutRead read_images(const RunFiles& run, const SurveyReadOptions& options) {
 }  // namespace
 
 LayoutRead read_gist(const std::filesystem::path& path, const SurveyReadOptions& options) {
-  const RunFiles run = run_files(path);
+  RunFiles run;
+  try {
+    run = run_files(path);
+  } catch (const InputError& e) {
+    throw InputError(std::string(e.what()) + " (" + layout_label(options, MapLayout::gist) + ")");
+  }
   return run.images ? read_images(run, options) : read_tables(run);
 }
 

@@ -44,6 +44,10 @@ LayoutRead read_user(const std::filesystem::path& path, const SurveyReadOptions&
 // Resolves centre, PA, inclination, spaxel, distance and Vsys (survey_geometry.cpp).
 SurveyMaps resolve_geometry(LayoutRead&& read, const SurveyReadOptions& options);
 
+// "--layout manga-dap" when the user gave the layout, "layout manga-dap (told
+// from the file's content)" when it was detected: messages name what was typed.
+std::string layout_label(const SurveyReadOptions& options, MapLayout layout);
+
 // Helpers over an open file.
 std::string hdu_label(int number);                             // "#3"
 std::string header_text(const FitsHandle& f, int hdu_number);  // 80-character cards

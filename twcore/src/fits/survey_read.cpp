@@ -44,6 +44,11 @@ MapLayout parse_layout(const std::string& name, const std::string& what) {
 
 namespace detail {
 
+std::string layout_label(const SurveyReadOptions& options, MapLayout layout) {
+  if (options.layout) return options.fits.name_of("layout") + " " + to_string(layout);
+  return std::string("layout ") + to_string(layout) + " (told from the file's content)";
+}
+
 namespace {
 
 std::string upper(std::string s) {
@@ -72,6 +77,17 @@ bool has_phangs_line(const FitsHandle& f) {
 // twmock's own mocks: read_maps with the header cards, plus a celestial WCS
 // when the mock was written with RA/Dec.
 LayoutRead read_twmock(const std::filesystem::path& path, const SurveyReadOptions& options) {
+  probe_fits_file(path);
+  {
+    const FitsHandle f = FitsHandle::open_read(path);
+    for (const char* ext : {"FLUX", "VEL"}) {
+      if (!has_hdu(f, ext, IMAGE_HDU)) {
+        throw InputError(path.string() + ": " + layout_label(options, MapLayout::twmock) +
+                         ": no image extension " + ext +
+                         " (a twmock mock has FLUX, VEL, ...; docs/FORMATS.md); the file has: " + list_hdus(f));
+      }
+    }
+  }
   FitsReadOptions fo;
   fo.option_names = options.fits.option_names;
   LayoutRead r;
@@ -134,18 +150,28 @@ LayoutRead read_phangs(const std::filesystem::path& path, const SurveyReadOption
   probe_fits_file(path);
   FitsHandle f = FitsHandle::open_read(path);
   if (!has_hdu(f, "V_STARS", IMAGE_HDU) && !has_phangs_line(f)) {
-    throw InputError(path.string() + ": " + options.fits.name_of("layout") +
-                     " phangs: no image extension V_STARS or <LINE>_VEL (a PHANGS-MUSE MAPS file has FLUX, "
+    throw InputError(path.string() + ": " + layout_label(options, MapLayout::phangs) +
+                     ": no image extension V_STARS or <LINE>_VEL (a PHANGS-MUSE MAPS file has FLUX, "
                      "V_STARS, ...); the file has: " +
                      list_hdus(f));
   }
   FitsReadOptions fo;
   fo.option_names = options.fits.option_names;
   fo.mask_ext = "";
-  fo.binid_ext = has_hdu(f, "BINID", IMAGE_HDU) ? "BINID" : "";
+  // The public DR1 MAPS name the Voronoi bins BIN_ID.
+  fo.binid_ext = has_hdu(f, "BIN_ID", IMAGE_HDU) ? "BIN_ID" : has_hdu(f, "BINID", IMAGE_HDU) ? "BINID" : "";
   fo.cube_ext = "";
   std::string what;
   if (options.line.empty()) {
+    if (!has_hdu(f, "FLUX", IMAGE_HDU)) {
+      // The public DR1 MAPS carry the stellar kinematics without a stellar
+      // flux image (Emsellem et al. 2022, Sect. 6; their IMAGES products have it).
+      throw InputError(path.string() + ": " + layout_label(options, MapLayout::phangs) +
+                       ": V_STARS but no FLUX image: the TW integrals weight the velocities by the stellar "
+                       "surface brightness, which PHANGS-MUSE DR1 MAPS do not carry; add the white-light (or "
+                       "stellar-mass) image of the same grid as an extension FLUX, or give " +
+                       options.fits.name_of("line") + " HA6562 for the gas");
+    }
     fo.flux_ext = "FLUX";
     fo.velocity_ext = "V_STARS";
     fo.velocity_err_ext = "FORM_ERR_V_STARS";
@@ -215,6 +241,11 @@ SurveyMaps read_survey_maps(const std::filesystem::path& path, const SurveyReadO
   if (!options.mask_bits.empty() && layout != MapLayout::manga_dap) {
     throw ConfigError(options.fits.name_of("mask_bits") + ": mask bits apply to MaNGA DAP bitmasks; " +
                       path.string() + " is read as layout " + to_string(layout));
+  }
+  std::error_code ec;
+  if (layout != MapLayout::gist && std::filesystem::is_directory(path, ec)) {
+    throw ConfigError(path.string() + ": a directory (a GIST run is read as one), but " +
+                      detail::layout_label(options, layout) + " reads one FITS file: give the file");
   }
   detail::LayoutRead read;
   switch (layout) {

@@ -60,6 +60,14 @@ class CelestialWcs {
   double spaxel_arcsec(PixelPoint p) const;
   bool east_left_of_north(PixelPoint p) const;
 
+  // The local Jacobian at pixel p: the (East, North) tangent-plane offsets in
+  // arcsec of one pixel step along +x ({east, north}[0]) and +y ([1]).
+  struct Steps {
+    double east[2] = {0.0, 0.0};
+    double north[2] = {0.0, 0.0};
+  };
+  Steps sky_steps_arcsec(PixelPoint p) const;
+
   // PA_disk (deg, in (-180, 180]) on this grid of the direction whose sky PA
   // (North through East, deg) is sky_pa_deg, at pixel p; and the inverse.
   double pa_disk_from_sky_pa(double sky_pa_deg, PixelPoint p) const;

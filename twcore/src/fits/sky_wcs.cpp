@@ -205,15 +205,25 @@ std::pair<double, double> tangent_plane_arcsec(SkyCoord c, SkyCoord q) {
 
 }  // namespace
 
-double CelestialWcs::spaxel_arcsec(PixelPoint p) const {
-  // Area of the pixel from its unit steps on the tangent plane at p.
+CelestialWcs::Steps CelestialWcs::sky_steps_arcsec(PixelPoint p) const {
+  // Symmetric half-pixel steps on the tangent plane at p.
   const SkyCoord c = pixel_to_sky(p);
   const auto [ex, nx] = tangent_plane_arcsec(c, pixel_to_sky({p.x + 0.5, p.y}));
   const auto [wx, sx] = tangent_plane_arcsec(c, pixel_to_sky({p.x - 0.5, p.y}));
   const auto [ey, ny] = tangent_plane_arcsec(c, pixel_to_sky({p.x, p.y + 0.5}));
   const auto [wy, sy] = tangent_plane_arcsec(c, pixel_to_sky({p.x, p.y - 0.5}));
-  const double ux = ex - wx, uy = nx - sx, vx = ey - wy, vy = ny - sy;
-  return std::sqrt(std::fabs(ux * vy - uy * vx));
+  Steps s;
+  s.east[0] = ex - wx;
+  s.north[0] = nx - sx;
+  s.east[1] = ey - wy;
+  s.north[1] = ny - sy;
+  return s;
+}
+
+double CelestialWcs::spaxel_arcsec(PixelPoint p) const {
+  // Area of the pixel from its unit steps on the tangent plane at p.
+  const Steps s = sky_steps_arcsec(p);
+  return std::sqrt(std::fabs(s.east[0] * s.north[1] - s.north[0] * s.east[1]));
 }
 
 namespace {

@@ -6,6 +6,7 @@
 // emission-line models, spectral indices; -1 = in no bin); bitmasks of
 // MANGA_DAPPIXMASK whose bit 30 is DONOTUSE; velocities relative to the input
 // redshift cz = SCINPVEL (primary header), where OBJRA/OBJDEC give the galaxy.
+#include <algorithm>
 #include <array>
 #include <cctype>
 #include <cmath>
@@ -75,10 +76,16 @@ int line_channel(const FitsHandle& f, const std::string& ext, const std::string&
                    "); the lines are: " + (names.empty() ? "(no C<n> cards)" : names));
 }
 
-// Pixel where both channels of SPX_SKYCOO ("sky-right offsets -- +x toward
-// +RA and +y toward +DEC -- of each spaxel from the galaxy center", arcsec)
-// vanish, by a least-squares plane through each channel.
-std::optional<PixelPoint> skycoo_zero(const FitsHandle& f, long nx, long ny) {
+// SPX_SKYCOO ("sky-right offsets -- +x toward +RA and +y toward +DEC -- of
+// each spaxel from the galaxy center", arcsec) as a least-squares plane per
+// channel: the pixel where both vanish, and the (East, North) arcsec of one
+// pixel step along +x and +y -- a WCS of its own, checked against the header's.
+struct SkycooPlane {
+  PixelPoint zero;
+  CelestialWcs::Steps steps;
+};
+
+std::optional<SkycooPlane> skycoo_plane(const FitsHandle& f, long nx, long ny) {
   if (!has_hdu(f, "SPX_SKYCOO", IMAGE_HDU)) return std::nullopt;
   std::array<std::array<double, 3>, 2> coef{};
   for (int ch = 0; ch < 2; ++ch) {
@@ -114,7 +121,43 @@ std::optional<PixelPoint> skycoo_zero(const FitsHandle& f, long nx, long ny) {
   const double a1 = coef[0][1], a2 = coef[0][2], b1 = coef[1][1], b2 = coef[1][2];
   const double det = a1 * b2 - a2 * b1;
   if (!(std::fabs(det) > 0.0)) return std::nullopt;
-  return PixelPoint{(-coef[0][0] * b2 + a2 * coef[1][0]) / det, (-a1 * coef[1][0] + coef[0][0] * b1) / det};
+  SkycooPlane p;
+  p.zero = {(-coef[0][0] * b2 + a2 * coef[1][0]) / det, (-a1 * coef[1][0] + coef[0][0] * b1) / det};
+  p.steps.east[0] = a1;
+  p.steps.east[1] = a2;
+  p.steps.north[0] = b1;
+  p.steps.north[1] = b2;
+  return p;
+}
+
+std::string num(double v) {
+  char buf[32];
+  std::snprintf(buf, sizeof(buf), "%.3g", v);
+  return buf;
+}
+
+// SPX_SKYCOO and the header WCS describe the same sky: a pixel step must be
+// the same (East, North) offset in both. 1% of a spaxel (0.6 deg of rotation)
+// is far above the DAP's float32 offsets and its small-angle formula (~1e-7
+// over a bundle), far below a PA error that matters.
+void check_skycoo_against_wcs(const std::string& where, const SkycooPlane& p, const CelestialWcs& wcs,
+                              const std::string& wcs_hdu) {
+  const CelestialWcs::Steps w = wcs.sky_steps_arcsec(p.zero);
+  const double side = std::sqrt(std::fabs(w.east[0] * w.north[1] - w.north[0] * w.east[1]));
+  double worst = 0.0;
+  for (int k = 0; k < 2; ++k) {
+    worst = std::max({worst, std::fabs(w.east[k] - p.steps.east[k]), std::fabs(w.north[k] - p.steps.north[k])});
+  }
+  if (!(worst <= 0.01 * side)) {
+    const double turn_w = std::atan2(w.north[1], w.east[1]), turn_s = std::atan2(p.steps.north[1], p.steps.east[1]);
+    double turn = (turn_s - turn_w) * 180.0 / 3.14159265358979323846;
+    turn = std::remainder(turn, 360.0);
+    throw InputError(where + ": SPX_SKYCOO and the celestial WCS of " + wcs_hdu +
+                     " disagree on the sky direction of a pixel step (by " + num(worst / side) +
+                     " spaxel; the +y axis " + num(turn) +
+                     " deg apart): the file contradicts itself and a sky PA cannot be put on the grid; give " +
+                     "--pa-grid (PA_disk on the grid) with --centre-pix");
+  }
 }
 
 }  // namespace
@@ -122,7 +165,7 @@ std::optional<PixelPoint> skycoo_zero(const FitsHandle& f, long nx, long ny) {
 LayoutRead read_manga_dap(const std::filesystem::path& path, const SurveyReadOptions& options) {
   probe_fits_file(path);
   FitsHandle f = FitsHandle::open_read(path);
-  const std::string flag_layout = options.fits.name_of("layout") + " manga-dap";
+  const std::string flag_layout = layout_label(options, MapLayout::manga_dap);
   for (const char* ext : {"STELLAR_VEL", "SPX_MFLUX"}) {
     if (!has_hdu(f, ext, IMAGE_HDU)) {
       throw InputError(path.string() + ": " + flag_layout + ": no image extension " + ext +
@@ -170,6 +213,19 @@ LayoutRead read_manga_dap(const std::filesystem::path& path, const SurveyReadOpt
     what = "gas kinematics EMLINE_GVEL channel " + std::to_string(k + 1) + " (" + options.line +
            "), flux EMLINE_GFLUX, BINID channel 3 (emission-line models)";
   }
+  // The data model gives every property its _IVAR and _MASK (and the data
+  // HDU names them in ERRDATA / QUALDATA): a DAP file without them was cut
+  // short or stripped, and read on would silently drop the DONOTUSE mask
+  // (a foreground star, the edge of the bundle) and the errors.
+  for (const std::string& ext : {fo.velocity_err_ext, fo.mask_ext, fo.flux_err_ext}) {
+    if (!has_hdu(f, ext, IMAGE_HDU)) {
+      throw InputError(path.string() + ": " + flag_layout + ": no image extension " + ext +
+                       " (the DAP data model has [property], [property]_IVAR and [property]_MASK): the file is "
+                       "incomplete (truncated, or extensions removed); the file has: " +
+                       list_hdus(f) + "; to read it anyway name the maps with " + options.fits.name_of("layout") +
+                       " user");
+    }
+  }
   MapPlanes planes = read_planes(f, fo);
   LayoutRead r;
   r.layout = MapLayout::manga_dap;
@@ -200,9 +256,10 @@ LayoutRead read_manga_dap(const std::filesystem::path& path, const SurveyReadOpt
     r.object = SkyCoord{*ra, *dec};
     r.object_source = "OBJRA/OBJDEC";
   }
-  if (const auto zero = skycoo_zero(f, m.nx(), m.ny())) {
-    r.centre = zero;
+  if (const auto plane = skycoo_plane(f, m.nx(), m.ny())) {
+    r.centre = plane->zero;
     r.centre_source = "SPX_SKYCOO = (0, 0)";
+    if (r.wcs) check_skycoo_against_wcs(path.string(), *plane, *r.wcs, planes.velocity_ext);
   }
   if (const auto cz = primary_number(f, "SCINPVEL")) {
     r.redshift = *cz / c_kms;

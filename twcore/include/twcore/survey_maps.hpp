@@ -89,8 +89,9 @@ SurveyMaps read_survey_maps(const std::filesystem::path& path, const SurveyReadO
 MapLayout detect_layout(const std::filesystem::path& path);
 
 // Systemic velocity from point-symmetric pairs of valid spaxels about the
-// centre, (V(c + d) + V(c - d)) / 2 weighted by the smaller flux of the two
-// (exact for a point-symmetric disk); nullopt with no valid pair.
+// centre: the median of (V(c + d) + V(c - d)) / 2 weighted by the smaller flux
+// of the two (exact for a point-symmetric disk, robust to a bright outlier);
+// nullopt with no valid pair.
 std::optional<double> estimate_systemic_velocity(const MapSet& maps);
 
 // Angular-diameter distance (Mpc) at redshift z in the flat LambdaCDM of

@@ -1,9 +1,11 @@
 // The geometry of a survey map set, resolved once: centre, PA, inclination,
 // spaxel, distance and systemic velocity, each from the user's option, else
 // the layout's header, and each with its source said.
+#include <algorithm>
 #include <cmath>
 #include <string>
 #include <utility>
+#include <vector>
 
 #include "fits/survey_internal.hpp"
 #include "twcore/error.hpp"
@@ -44,7 +46,8 @@ bool sample(const MapSet& m, const Image& img, double x, double y, double& out) 
 
 std::optional<double> estimate_systemic_velocity(const MapSet& m) {
   const double cx = m.geometry.centre_x_pix, cy = m.geometry.centre_y_pix;
-  double sw = 0.0, swv = 0.0;
+  std::vector<std::pair<double, double>> pairs;  // (pair mean velocity, weight)
+  double sw = 0.0;
   for (int iy = 0; iy < m.ny(); ++iy) {
     for (int ix = 0; ix < m.nx(); ++ix) {
       const double fa = m.flux(ix, iy);
@@ -55,12 +58,20 @@ std::optional<double> estimate_systemic_velocity(const MapSet& m) {
       // (V(c + d) + V(c - d)) / 2 is Vsys for a point-symmetric velocity
       // field; the smaller flux of the pair weights it (paper-style light weighting).
       const double w = std::min(fa, fb);
+      pairs.emplace_back(0.5 * (m.velocity(ix, iy) + vb), w);
       sw += w;
-      swv += w * 0.5 * (m.velocity(ix, iy) + vb);
     }
   }
   if (!(sw > 0.0)) return std::nullopt;
-  return swv / sw;
+  // The weighted median, not the mean: a bright unmasked outlier (a
+  // foreground star at V ~ -cz) would drag a mean by tens of km/s.
+  std::sort(pairs.begin(), pairs.end());
+  double acc = 0.0;
+  for (const auto& [v, w] : pairs) {
+    acc += w;
+    if (acc >= 0.5 * sw) return v;
+  }
+  return pairs.back().first;
 }
 
 double angular_diameter_distance_mpc(double z) {
@@ -180,6 +191,16 @@ SurveyMaps resolve_geometry(LayoutRead&& read, const SurveyReadOptions& options)
     if (out.wcs) {
       g.pa_disk_deg = out.wcs->pa_disk_from_sky_pa(*options.sky_pa_deg, c);
       out.pa_source = name("sky_pa_deg") + " (sky, North through East) through the WCS";
+      // A sky PA on a grid axis (90 on a North-up map) comes back off it by
+      // the projection's meridian convergence, ~1e-5 deg near the tangent
+      // point: far below any PA's precision, but enough to keep whole spaxel
+      // rows (footprint aligned) from tiling. Within 1e-3 deg (a 2e-5
+      // spaxel shift at 1000 spaxels) the grid axis is taken.
+      const double axis = 90.0 * std::round(g.pa_disk_deg / 90.0);
+      if (std::fabs(g.pa_disk_deg - axis) < 1.0e-3 && g.pa_disk_deg != axis) {
+        g.pa_disk_deg = axis == 0.0 ? 0.0 : axis;
+        out.pa_source += " (on the grid axis to < 0.001 deg: taken on it)";
+      }
     } else if (twmock) {
       // twmock's grid is (East, North) by convention (sky_wcs.hpp).
       g.pa_disk_deg = *options.sky_pa_deg;
@@ -231,6 +252,17 @@ SurveyMaps resolve_geometry(LayoutRead&& read, const SurveyReadOptions& options)
   if (options.vsys_kms) {
     vsys = *options.vsys_kms;
     out.vsys_source = name("vsys_kms") + " (the TW fit refines the rest)";
+    // The TW fit searches Vsys only within its range of the value given: a
+    // value the map's own symmetric pairs put further away biases every slit.
+    if (out.vsys_estimate_kms && std::fabs(vsys - *out.vsys_estimate_kms) > options.vsys_tolerance_kms) {
+      throw ConfigError(name("vsys_kms") + " " + num(vsys) + ": the velocities of " + where +
+                        " are point-symmetric about " + num(*out.vsys_estimate_kms) +
+                        " km/s (spaxel pairs about the centre), " +
+                        num(std::fabs(vsys - *out.vsys_estimate_kms), 3) +
+                        " km/s away, beyond the TW fit's Vsys range (+/-" + num(options.vsys_tolerance_kms) +
+                        " km/s, tw.xc_vsys.vsys_range_kms): give a value within it, omit " +
+                        name("vsys_kms") + " (the reader subtracts its estimate), or check the centre");
+    }
   } else if (out.vsys_estimate_kms && std::fabs(*out.vsys_estimate_kms) > options.vsys_tolerance_kms) {
     vsys = *out.vsys_estimate_kms;
     const bool absolute = std::fabs(vsys) > 500.0;

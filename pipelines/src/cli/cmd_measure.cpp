@@ -421,6 +421,15 @@ void run_measure(const MeasureArgs& a) {
     rethrow_as_typed(e, setup);
   }
 
+  // A geometry the data contradict (twcore::SurveyMaps::geometry_flag) flags every row.
+  if (!survey.geometry_flag.empty()) {
+    for (auto& m : result.methods) {
+      if (m.status == twcore::TwStatus::undefined) continue;
+      m.reason = m.status == twcore::TwStatus::ok ? survey.geometry_flag : m.reason + "; " + survey.geometry_flag;
+      m.status = twcore::TwStatus::flagged;
+    }
+  }
+
   // Every table is complete before anything is written; each file goes
   // through a temporary name.
   const std::string results = results_with_geometry(result, survey);

@@ -75,6 +75,9 @@ struct SurveyMaps {
   std::optional<double> redshift;
   int n_masked = 0;  // spaxels masked (mask bits, ivar <= 0, non-finite values, outside bins)
   std::vector<std::string> notes;
+  // Non-empty when the geometry contradicts the data (the PA far from the
+  // velocity field's own major axis): every result row is flagged with it.
+  std::string geometry_flag;
 };
 
 // Reads `path` (a file, or a GIST run directory) with the layout given or
@@ -93,6 +96,16 @@ MapLayout detect_layout(const std::filesystem::path& path);
 // of the two (exact for a point-symmetric disk, robust to a bright outlier);
 // nullopt with no valid pair.
 std::optional<double> estimate_systemic_velocity(const MapSet& maps);
+
+// The kinematic major axis about the map's centre, from the velocity field's
+// mirror symmetries (V even about the major axis, odd about the minor axis),
+// 1-deg scan refined by a parabola; nullopt with fewer than 20 mirror pairs.
+struct KinematicAxis {
+  double grid_angle_deg = 0.0;  // receding half, from +X_grid counterclockwise, [0, 360)
+  double contrast = 1.0;        // mismatch on the axis / across it: << 1 for a rotating disk
+  long n_pairs = 0;
+};
+std::optional<KinematicAxis> kinematic_major_axis(const MapSet& maps);
 
 // Angular-diameter distance (Mpc) at redshift z in the flat LambdaCDM of
 // Planck 2018 (H0 = 67.7 km/s/Mpc, Omega_m = 0.31; Planck Collaboration 2020,

@@ -74,6 +74,79 @@ std::optional<double> estimate_systemic_velocity(const MapSet& m) {
   return pairs.back().first;
 }
 
+std::optional<KinematicAxis> kinematic_major_axis(const MapSet& m) {
+  const double cx = m.geometry.centre_x_pix, cy = m.geometry.centre_y_pix;
+  struct Spaxel {
+    double dx, dy, v;
+  };
+  std::vector<Spaxel> sp;
+  for (int iy = 0; iy < m.ny(); ++iy)
+    for (int ix = 0; ix < m.nx(); ++ix)
+      if (m.valid(ix, iy) && m.flux(ix, iy) > 0.0) sp.push_back({ix - cx, iy - cy, m.velocity(ix, iy)});
+  if (sp.size() < 20) return std::nullopt;
+  // A regular subsample bounds the cost on mosaics (1e6 spaxels): ~2e4 points
+  // define a mirror axis to far better than a degree.
+  const std::size_t stride = std::max<std::size_t>(1, sp.size() / 20000);
+  const double deg = 3.14159265358979323846 / 180.0;
+  // Mean absolute mismatch of the two mirror symmetries of a rotating disk:
+  // V is even about the major axis and odd about the minor axis (both hold
+  // for circular and for bar-driven m = 2 streaming up to the bar's twist).
+  // Only pairs whose mirror spaxel has data enter, so the field's shape and
+  // holes do not bias the axis.
+  const auto mismatch = [&](double theta_deg) {
+    const double c = std::cos(theta_deg * deg), s = std::sin(theta_deg * deg);
+    double sum = 0.0;
+    long n = 0;
+    for (std::size_t k = 0; k < sp.size(); k += stride) {
+      const Spaxel& p = sp[k];
+      const double a = p.dx * c + p.dy * s, b = -p.dx * s + p.dy * c;
+      double v = 0.0;
+      // Mirror about the axis: (a, -b); about the perpendicular: (-a, b).
+      if (sample(m, m.velocity, cx + a * c + b * s, cy + a * s - b * c, v)) {
+        sum += std::fabs(p.v - v);
+        ++n;
+      }
+      if (sample(m, m.velocity, cx - a * c - b * s, cy - a * s + b * c, v)) {
+        sum += std::fabs(p.v + v);
+        ++n;
+      }
+    }
+    return std::make_pair(n > 0 ? sum / static_cast<double>(n) : 0.0, n);
+  };
+  int best = -1;
+  double best_cost = 0.0;
+  std::vector<double> cost(180);
+  long pairs = 0;
+  for (int t = 0; t < 180; ++t) {
+    const auto [c, n] = mismatch(t);
+    cost[static_cast<std::size_t>(t)] = c;
+    if (n > 0 && (best < 0 || c < best_cost)) {
+      best_cost = c;
+      best = t;
+      pairs = n;
+    }
+  }
+  if (pairs < 20) return std::nullopt;
+  // Parabola through the minimum and its neighbours (period 180 deg).
+  const double cm = cost[static_cast<std::size_t>((best + 179) % 180)],
+               cp = cost[static_cast<std::size_t>((best + 1) % 180)];
+  const double curv = cm + cp - 2.0 * best_cost;
+  double axis = best;
+  if (curv > 0.0) axis += std::max(-0.5, std::min(0.5, 0.5 * (cm - cp) / curv));
+  // Contrast: the mismatch on the best axis against the axis 90 deg away,
+  // where a rotating disk mirrors V onto -V (mismatch ~ 2 |V|).
+  const double across = cost[static_cast<std::size_t>((best + 90) % 180)];
+  KinematicAxis k;
+  k.contrast = across > 0.0 ? best_cost / across : 1.0;
+  // The receding half: V > 0 along it (velocities relative to Vsys).
+  const double c = std::cos(axis * deg), s = std::sin(axis * deg);
+  double side = 0.0;
+  for (const Spaxel& p : sp) side += p.v * (p.dx * c + p.dy * s);
+  k.grid_angle_deg = std::fmod(side >= 0.0 ? axis + 360.0 : axis + 180.0, 360.0);
+  k.n_pairs = pairs;
+  return k;
+}
+
 double angular_diameter_distance_mpc(double z) {
   if (!(std::isfinite(z) && z > 0.0 && z < 20.0)) {
     throw InputError("redshift z = " + num(z) +
@@ -94,6 +167,48 @@ double angular_diameter_distance_mpc(double z) {
 }
 
 namespace detail {
+
+namespace {
+
+double wrap180(double a) {
+  a = std::fmod(a, 360.0);
+  if (a <= -180.0) a += 360.0;
+  if (a > 180.0) a -= 360.0;
+  return a;
+}
+
+// The PA used against the velocity field's own major axis. A disk's
+// kinematic and photometric PAs agree to within ~20 deg even in strongly
+// barred galaxies (Barrera-Ballesteros et al. 2014, A&A 568, A70), and the
+// TW method assumes the disk PA: an axis more than 45 deg from the
+// kinematic one (the approaching half, the minor axis, a PA of the other
+// handedness) flags every row; it is not an error, since the check is a
+// heuristic and the user may know better.
+void check_pa_against_kinematics(SurveyMaps& out) {
+  const auto k = kinematic_major_axis(out.maps);
+  // Contrast 0.5: the mismatch on the axis is at most half that across it;
+  // a field without a clear rotation (face-on, noise) is not judged.
+  if (!k || !(k->contrast < 0.5)) {
+    out.notes.push_back("kinematic PA: not determined (no clear rotation about the centre)");
+    return;
+  }
+  const SkyGeometry& g = out.maps.geometry;
+  const double kin_disk = wrap180(90.0 - k->grid_angle_deg);  // conventions.hpp
+  std::string where = "PA_disk " + num(kin_disk, 4);
+  if (out.wcs) {
+    where = "PA " + num(out.wcs->sky_pa_from_pa_disk(kin_disk, {g.centre_x_pix, g.centre_y_pix}), 4) +
+            " (North through East; " + where + ")";
+  }
+  const double off = std::fabs(wrap180(g.pa_disk_deg - kin_disk));
+  out.notes.push_back("kinematic PA of the receding half (the velocity field's mirror symmetry): " + where +
+                      "; the PA used is " + num(off, 3) + " deg from it");
+  if (off <= 45.0) return;
+  out.geometry_flag = "PA " + num(off, 3) + " deg from the velocity field's receding half at " + where +
+                      (off > 135.0 ? " (the approaching half given?)" : "") +
+                      ": not the disk's major axis (--pa is North through East, receding half)";
+}
+
+}  // namespace
 
 SurveyMaps resolve_geometry(LayoutRead&& read, const SurveyReadOptions& options) {
   const auto name = [&](const char* field) { return options.fits.name_of(field); };
@@ -286,6 +401,7 @@ SurveyMaps resolve_geometry(LayoutRead&& read, const SurveyReadOptions& options)
   }
   out.n_masked = count_masked(m);
   m.validate(where);
+  check_pa_against_kinematics(out);
   return out;
 }
 

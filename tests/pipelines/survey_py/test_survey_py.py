@@ -184,15 +184,23 @@ def v_dap_clean(ctx):
         ctx.check("width 1\" (2 spaxels)" in r[1], "default slit 2 whole 0.5\" spaxels")
 
 
-def v_dap_approaching_half(ctx):
+def v_dap_pa_not_kinematic(ctx):
     # The receding half at PA 30; PA 210 names the approaching half: the sign
     # of Omega_p flips (the convention is pinned by this).
+    # Every row is flagged: the velocity field's receding half is 180 deg away.
     path, field, phi, w = dap(ctx)
     code, out, err, rows = ctx.measure(path, ONE_LINER + " --pa 210")
     ctx.check(code == 0, "exit 0")
-    if rows:
-        om = column(rows, "omega_p")
+    for m in rows and ("tw_average", "tw_fit"):
+        om = float(rows[m]["omega_p"])
         ctx.check(abs(om / -OMEGA_B - 1) < TRUTH_TOL, "Omega_p %.4f is -Omega_b" % om)
+        ctx.check(rows[m]["status"] == "flagged" and "approaching half" in rows[m]["reason"],
+                  "%s flagged: the approaching half" % m)
+    # The minor axis (PA 120; before the check: -312 +- 110 km/s/kpc, ok).
+    code, out, err, rows = ctx.measure(path, ONE_LINER + " --pa 120")
+    for m in rows and ("tw_average", "tw_fit"):
+        ctx.check(rows[m]["status"] == "flagged" and "receding half" in rows[m]["reason"],
+                  "%s flagged: PA 90 deg from the kinematic axis" % m)
 
 
 def v_dap_star_masked(ctx):

@@ -36,6 +36,13 @@ struct TaskResult {
   std::vector<std::vector<std::string>> slit_rows;     // cells for TaskExecutor::slit_columns()
   std::vector<std::vector<std::string>> profile_rows;  // cells for TaskExecutor::profile_columns()
   std::vector<std::vector<std::string>> pa_rows;       // cells for pa_scan_columns() (tw.pa_scan)
+  // The simulation's own truth, when the executor measured it (keys set to
+  // intrinsic, docs/INTRINSIC.md); otherwise the rows use the task's.
+  std::optional<double> omega_true;
+  std::string omega_true_source;              // intrinsic:series | intrinsic:single | intrinsic (failed)
+  std::optional<double> bar_half_length_kpc;  // the one the inner slits used
+  std::optional<double> re_kpc;
+  std::string truth_note;  // appended to the rows' reason (why a truth is missing)
 };
 
 // Seconds spent per stage ("load", "project", "psf", "observe", "tw", ...).
@@ -54,10 +61,19 @@ class TaskExecutor {
   // timing) is the stored one. Returns the state to store with the run and
   // hand to the MPI ranks. The default keeps no state.
   virtual std::string prepare(const CampaignPlan& /*plan*/, const std::string& stored) { return stored; }
+  // Called before the output directory is touched: checks what the plan's
+  // groups will read and build (snapshot headers, grids), so that a bad
+  // input is refused before anything is written. The default checks nothing.
+  virtual void check(const CampaignPlan& /*plan*/) {}
   virtual std::vector<std::string> slit_columns() const = 0;
   virtual std::vector<std::string> profile_columns() const = 0;
 };
 using ExecutorFactory = std::function<std::unique_ptr<TaskExecutor>()>;
+
+// The most threads a run uses: 4 per hardware thread (at least 4, at most
+// 1024). More only divide the same cores, each with its own projection
+// buffers, and 1e5 overflowed libgomp's stack.
+int max_thread_count();
 
 struct RunOptions {
   std::filesystem::path out_dir;

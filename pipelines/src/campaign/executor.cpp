@@ -6,10 +6,13 @@
 #include <algorithm>
 #include <chrono>
 #include <cmath>
+#include <cstdio>
 #include <list>
+#include <map>
 #include <mutex>
 #include <set>
 
+#include "intrinsic_truth.hpp"
 #include "mock/cube.hpp"
 #include "mock/galaxy_model.hpp"
 #include "mock/observe.hpp"
@@ -33,7 +36,40 @@ namespace pipelines {
 class ParticleCache {
  public:
   // The particles of a task's source, in the disk frame.
-  std::shared_ptr<const mock::ParticleSet> get(const RunConfig& config) {
+  std::shared_ptr<const mock::ParticleSet> get(const RunConfig& config) { return entry(config)->particles; }
+
+  // The intrinsic truth of a task's source, computed once (its files under
+  // out_dir/intrinsic/) and kept with the particles.
+  std::shared_ptr<const detail::IntrinsicTruth> truth(const RunConfig& config,
+                                                      const ExecutorSettings& settings) {
+    const std::shared_ptr<Entry> e = entry(config);
+    std::lock_guard<std::mutex> lock(e->mutex);
+    if (!e->truth)
+      e->truth = std::make_shared<const detail::IntrinsicTruth>(detail::compute_intrinsic_truth(
+          config, *e->particles, settings.out_dir, settings.version, settings.git_hash));
+    return e->truth;
+  }
+
+  // A source's header (before anything is written): the reader's checks.
+  // Returns its number of particles.
+  static double check(const RunConfig& c) {
+    if (c.uses_model()) return static_cast<double>(c.model.n_particles);
+    const mock::SnapshotInfo info = mock::read_snapshot_info(c.snapshot.path, detail::snapshot_read_options(c));
+    double n = 0.0;
+    for (const int t : info.types) n += static_cast<double>(info.npart[static_cast<std::size_t>(t)]);
+    return n;
+  }
+
+ private:
+  struct Entry {
+    std::string key;
+    std::mutex mutex;
+    std::shared_ptr<const mock::ParticleSet> particles;
+    std::shared_ptr<const detail::IntrinsicTruth> truth;
+  };
+
+  // The source's entry, its particles loaded.
+  std::shared_ptr<Entry> entry(const RunConfig& config) {
     const std::string key = source_key(config);
     std::shared_ptr<Entry> entry;
     {
@@ -60,15 +96,8 @@ class ParticleCache {
       sort_for_locality(p);
       entry->particles = std::make_shared<const mock::ParticleSet>(std::move(p));
     }
-    return entry->particles;
+    return entry;
   }
-
- private:
-  struct Entry {
-    std::string key;
-    std::mutex mutex;
-    std::shared_ptr<const mock::ParticleSet> particles;
-  };
 
   static std::string source_key(const RunConfig& config) {
     std::string key;
@@ -113,14 +142,19 @@ class ParticleCache {
 
   static mock::ParticleSet load(const RunConfig& c) {
     if (c.uses_model()) return mock::sample_builtin_galaxy(c.model);  // already in the disk frame
-    mock::SnapshotReadOptions read;
-    read.format = mock::parse_snapshot_format(c.snapshot.format);
-    read.types = c.snapshot.types;
-    read.units.length_kpc = c.snapshot.units_length_kpc;
-    read.units.velocity_kms = c.snapshot.units_velocity_kms;
-    read.units.mass_msun = c.snapshot.units_mass_msun;
-    read.divide_by_h = c.snapshot.divide_by_h;
-    mock::ParticleSet p = mock::read_snapshot(c.snapshot.path, read);
+    mock::SnapshotInfo info;
+    mock::ParticleSet p = mock::read_snapshot(c.snapshot.path, detail::snapshot_read_options(c), &info);
+    if (!info.selection_note.empty()) std::fprintf(stderr, "twmock: note: %s\n", info.selection_note.c_str());
+    try {
+      to_frame(p, c);
+    } catch (const twcore::Error& e) {
+      // The centring and bar steps know no file: name it here.
+      throw twcore::InputError(c.snapshot.path + ": " + e.what());
+    }
+    return p;
+  }
+
+  static void to_frame(mock::ParticleSet& p, const RunConfig& c) {
     if (c.snapshot.centre && c.snapshot.align_bar) {
       mock::to_disk_frame(p);
     } else if (c.snapshot.centre) {
@@ -131,7 +165,6 @@ class ParticleCache {
       const mock::A2Annulus peak = mock::a2_maximum(p, 10.0, 20);
       mock::align_bar(p, peak.n > 0 ? peak.r_outer_kpc : 5.0);
     }
-    return p;
   }
 
   std::mutex mutex_;
@@ -195,6 +228,39 @@ class PipelineExecutor : public TaskExecutor {
   // Plans every map FFT of the campaign now, from `stored` wisdom if given:
   // one zero-flux convolution per distinct fine grid and seeing (the plans
   // depend on shapes only), then FFTW's wisdom for the other processes.
+  // Every snapshot's header and every group's fine grid, before the output
+  // directory is touched.
+  // Also the memory a run needs at least (one executor; each thread holds
+  // its own fine grid): the cache's two largest sources (~64 bytes per
+  // particle: the set, its sort keys and a copy while it is permuted) and
+  // the largest fine grid (~128 bytes per pixel: the maps, the integer
+  // deposits and the padded FFT arrays; measured ~120 at 2000-4500 pixels
+  // per side).
+  void check(const CampaignPlan& plan) override {
+    std::map<std::string, double> particles;  // per source key
+    double largest_grid = 0.0;
+    for (const TaskGroup& g : plan.groups) {
+      const RunConfig& c = plan.tasks[g.first].config;
+      const std::string key = c.uses_model() ? "model " + std::to_string(c.model.n_particles) : c.snapshot.path;
+      if (!particles.count(key)) particles[key] = ParticleCache::check(c);
+      std::vector<mock::PsfOptions> psfs;
+      for (std::size_t k = g.first; k < g.last; ++k) psfs.push_back(plan.tasks[k].config.observation.psf);
+      const double n = mock::make_fine_grid(c.observation, psfs).n_fine();
+      largest_grid = std::max(largest_grid, n * n);
+    }
+    std::vector<double> counts;
+    for (const auto& [key, n] : particles) counts.push_back(n);
+    std::sort(counts.rbegin(), counts.rend());
+    const double n_particles = counts.empty() ? 0.0 : counts[0] + (counts.size() > 1 ? counts[1] : 0.0);
+    const double need = 64.0 * n_particles + 128.0 * largest_grid;
+    const double available = available_memory_bytes();
+    if (need > available)
+      throw twcore::ConfigError(plan.config.source + ": the run needs at least " + gigabytes(need) + " of memory (" +
+                                twcore::format_number(n_particles) + " particles, a fine grid of " +
+                                twcore::format_number(std::sqrt(largest_grid)) + "^2 pixels), more than the " +
+                                gigabytes(available) + " available");
+  }
+
   std::string prepare(const CampaignPlan& plan, const std::string& stored) override {
     if (!settings_.measure_fft) return {};  // FFTW_ESTIMATE plans are the same in every process
     if (!stored.empty()) mock::PsfConvolver::import_wisdom(stored);
@@ -298,11 +364,17 @@ class PipelineExecutor : public TaskExecutor {
       times["write_maps"] += seconds_since(t0);
     }
 
-    t0 = Clock::now();
     twcore::TwOptions tw = c.tw;
     // Known for a mock: sets the projected bar extent. A bar is the same bar
     // after a half turn, so view.phi_bar (any angle) is passed modulo 180.
     tw.phi_bar_deg = c.view.phi_bar_deg - 180.0 * std::floor(c.view.phi_bar_deg / 180.0);
+    if (c.uses_intrinsic()) {
+      t0 = Clock::now();  // once per source, the first time; a lookup after
+      detail::apply_intrinsic_truth(*cache_->truth(c, settings_), c, tw, result);
+      times["intrinsic"] += seconds_since(t0);
+    }
+    result.bar_half_length_kpc = tw.bar_half_length_kpc;
+    t0 = Clock::now();
     try {
       const twcore::TwResult r = twcore::measure_tw(maps, tw);
       fill(result, r, c);

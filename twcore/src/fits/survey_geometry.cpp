@@ -7,6 +7,7 @@
 #include <utility>
 #include <vector>
 
+#include "fits/fits_sanity.hpp"
 #include "fits/survey_internal.hpp"
 #include "twcore/error.hpp"
 #include "twcore/survey_maps.hpp"
@@ -401,6 +402,7 @@ SurveyMaps resolve_geometry(LayoutRead&& read, const SurveyReadOptions& options)
   }
   out.n_masked = count_masked(m);
   m.validate(where);
+  check_map_values(m, where);
   check_pa_against_kinematics(out);
   return out;
 }

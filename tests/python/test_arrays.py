@@ -157,3 +157,10 @@ def test_frame_change_never_moves_observed_particles(galaxy):
     # The earlier view (and the maps' particles) keep the observed set; the snapshot moved.
     np.testing.assert_array_equal(x_before, (pos[:, 0] + 1.0).astype(np.float32))
     assert abs(float(np.median(s.x))) < 0.1 < abs(float(np.median(x_before)))
+
+
+def test_to_pandas(view):
+    pandas = pytest.importorskip("pandas")  # Debian's python3-pandas is not a dependency
+    results, slits = twmock.measure(view, methods=METHODS).to_pandas()
+    assert isinstance(results, pandas.DataFrame) and list(results["method"])[:2] == METHODS
+    assert len(slits) > 0

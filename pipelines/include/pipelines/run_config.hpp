@@ -4,12 +4,14 @@
 // their option structs (mock::ObservationOptions, twcore::TwOptions, ...);
 // this struct only gathers them with the two sections pipelines owns.
 #include <optional>
+#include <set>
 #include <string>
 #include <vector>
 
 #include "mock/galaxy_model_params.hpp"
 #include "mock/observation_options.hpp"
 #include "mock/view.hpp"
+#include "twcore/field_of_view.hpp"
 #include "twcore/pa_diagnostic.hpp"
 #include "twcore/tw_options.hpp"
 
@@ -55,6 +57,15 @@ struct PaScanSection {
   twcore::PaScanOptions range;  // dpa_min_deg, dpa_max_deg, step_deg
 };
 
+// `observation.fov:` the instrument's field of view as a spaxel mask, and
+// the verdict on it (docs/INSTRUMENTS.md). size_re, when set, scales the
+// shape so that its half-width (circle, hexagon: the radius) is size_re Re.
+struct FovSection {
+  twcore::FieldOfView field;
+  std::optional<double> size_re;
+  double edge_tolerance = 0.02;  // largest drift of Omega_p over the outer quarter of the slits
+};
+
 struct RunConfig {
   SnapshotSection snapshot;
   mock::GalaxyModelParams model;
@@ -62,6 +73,10 @@ struct RunConfig {
   mock::ObservationOptions observation;
   twcore::TwOptions tw;
   PaScanSection pa_scan;  // the tw.pa_scan.* keys
+  FovSection fov;         // the observation.fov.* keys
+  std::string instrument;  // observation.instrument: a preset name, "" = none
+  // Keys the config file or --set gave: an instrument preset leaves them as given.
+  std::set<std::string> explicit_keys;
   OutputSection output;
   // tw.bar_half_length_kpc: intrinsic[:criterion] -> the criterion
   // (mock::bar_length_criteria()); empty = the number in tw.

@@ -12,6 +12,7 @@
 #include <mutex>
 #include <set>
 
+#include "fov_verdict.hpp"
 #include "intrinsic_truth.hpp"
 #include "mock/cube.hpp"
 #include "mock/galaxy_model.hpp"
@@ -26,6 +27,7 @@
 #include "pipelines/config_value.hpp"
 #include "twcore/csv_table.hpp"
 #include "twcore/error.hpp"
+#include "twcore/field_of_view.hpp"
 #include "twcore/fits_io.hpp"
 #include "twcore/pa_diagnostic.hpp"
 #include "twcore/tw_method.hpp"
@@ -340,6 +342,17 @@ class PipelineExecutor : public TaskExecutor {
       times["cube"] += seconds_since(t0);
     }
     maps.provenance.omega_true_kms_kpc = task.omega_true;
+    // The instrument's field of view as a mask (slits end at its edge).
+    std::optional<double> re_kpc = c.snapshot.re_kpc;
+    std::string no_field;
+    if (detail::has_field_of_view(c)) {
+      if (c.snapshot.re_intrinsic) {
+        t0 = Clock::now();
+        re_kpc = cache_->truth(c, settings_)->re_kpc;
+        times["intrinsic"] += seconds_since(t0);
+      }
+      if (const auto fov = detail::task_field_of_view(c, re_kpc, no_field)) twcore::apply_field_of_view(maps, *fov);
+    }
 
     t0 = Clock::now();
     mock::apply_photometry(maps, c.observation.noise);
@@ -376,8 +389,10 @@ class PipelineExecutor : public TaskExecutor {
     result.bar_half_length_kpc = tw.bar_half_length_kpc;
     t0 = Clock::now();
     try {
+      if (!no_field.empty()) throw twcore::NumericalError(no_field);
       const twcore::TwResult r = twcore::measure_tw(maps, tw);
       fill(result, r, c);
+      if (detail::has_field_of_view(c)) detail::apply_fov_verdict(detail::fov_verdict(r, c, re_kpc), result.methods);
     } catch (const twcore::NumericalError& e) {
       // An undefined measurement is a row with a reason, not a failed campaign.
       for (const auto m : c.tw.methods) {

@@ -7,6 +7,7 @@
 #include <fstream>
 #include <numbers>
 
+#include "fov_verdict.hpp"
 #include "mock/fine_grid.hpp"
 #include "pipelines/config_schema.hpp"
 #include "twcore/error.hpp"
@@ -164,6 +165,7 @@ CampaignPlan plan_campaign(const CampaignConfig& config) {
           !t.config.observation.cube.enabled)
         throw twcore::ConfigError(
             "tw.methods includes mk, which needs the LOSVD cube: set observation.cube.enabled");
+      detail::check_field_of_view(t.config);
       if (t.config.output.ra_deg.has_value() != t.config.output.dec_deg.has_value())
         throw twcore::ConfigError("output.ra_deg and output.dec_deg: give both (the sky centre), or neither");
     } catch (const twcore::Error& e) {

@@ -10,9 +10,11 @@
 #include <fstream>
 #include <functional>
 #include <map>
+#include <set>
 #include <sstream>
 
 #include "pipelines/config_schema.hpp"
+#include "pipelines/instrument_presets.hpp"
 #include "twcore/error.hpp"
 
 namespace pipelines {
@@ -191,6 +193,19 @@ void check_override_key(const std::string& key, const std::string& what) {
   throw ConfigError(what + ": unknown key '" + key + "'");
 }
 
+// The keys a document gives (file and --set): an instrument preset keeps them.
+void collect_keys(const YAML::Node& node, const std::string& path, std::set<std::string>& out) {
+  if (!node.IsMap()) return;
+  for (const auto& kv : node) {
+    if (!kv.first.IsScalar()) continue;
+    const std::string child = path.empty() ? kv.first.Scalar() : path + "." + kv.first.Scalar();
+    if (find_field(child))
+      out.insert(child);
+    else
+      collect_keys(kv.second, child, out);
+  }
+}
+
 // Ordered tree of the resolved config, for YAML and JSON output.
 struct Tree {
   std::string name;
@@ -221,7 +236,10 @@ Tree resolved_tree(const CampaignConfig& c) {
   for (const auto& f : config_schema()) {
     ConfigValue v = f.emit(c.base);
     for (std::size_t a = 0; a < c.axes.size(); ++a) {
-      if (c.axes[a].path != f.path) continue;
+      // A swept instrument: the keys its presets set list their value per preset.
+      const bool preset = c.axes[a].path == "observation.instrument" && preset_sets_key(f.path) &&
+                          !c.base.explicit_keys.count(f.path);
+      if (c.axes[a].path != f.path && !preset) continue;
       std::vector<ConfigValue> items;
       for (std::size_t k = 0; k < c.axes[a].values.size(); ++k) {
         RunConfig scratch = c.base;
@@ -391,6 +409,7 @@ CampaignConfig load_campaign_config(const std::optional<std::filesystem::path>& 
     loader.add_origin("snapshot.path", "--snapshot");
   }
 
+  collect_keys(doc, "", out.base.explicit_keys);
   loader.walk_section(doc, "", out);
   out.task_count();  // refuses a product of sweeps beyond max_tasks here, before any task is built
 

@@ -15,6 +15,7 @@
 #include <set>
 
 #include "mock/intrinsic.hpp"
+#include "pipelines/instrument_presets.hpp"
 #include "twcore/error.hpp"
 
 namespace pipelines {
@@ -393,6 +394,56 @@ Field bar_length_field(Stage ana) {
   return f;
 }
 
+// observation.instrument and observation.fov.* (docs/INSTRUMENTS.md): a
+// preset sets ordinary keys (instrument_presets.hpp); the field is a mask.
+void add_instrument_fields(SchemaBuilder& s, Stage proj, Stage ana) {
+  {
+    Field f = SchemaBuilder::base("observation.instrument", "string: a preset name or none", "",
+                                  "instrument or survey preset of the paper's Tables 1-2 (docs/INSTRUMENTS.md); "
+                                  "keys given in the config override it",
+                                  proj);
+    f.apply = [](RunConfig& c, const YAML::Node& n, const std::string& w) {
+      const std::string name = n.IsNull() ? std::string("none") : parse_string(n, w);
+      c.instrument.clear();
+      if (name == "none" || name.empty()) return;
+      const InstrumentPreset* p = find_instrument_preset(name);
+      if (!p)
+        throw ConfigError(w + " = " + name + ": expected none or a preset of docs/INSTRUMENTS.md (" +
+                          std::to_string(instrument_presets().size()) + " presets)" +
+                          did_you_mean(name, instrument_preset_names()));
+      c.instrument = name;
+      apply_instrument_preset(c, *p);
+    };
+    f.emit = [](const RunConfig& c) {
+      return ConfigValue::make_string(c.instrument.empty() ? "none" : c.instrument);
+    };
+    s.add(f);
+  }
+  const Choices<twcore::FovShape> shapes = {{"none", twcore::FovShape::none},
+                                            {"hexagon", twcore::FovShape::hexagon},
+                                            {"circle", twcore::FovShape::circle},
+                                            {"rectangle", twcore::FovShape::rectangle}};
+  s.choice(
+      "observation.fov.shape", [](auto& c) -> auto& { return c.fov.field.shape; }, shapes,
+      "field-of-view mask centred on the galaxy; slits end at its edge; none = the whole grid", ana);
+  s.number(
+      "observation.fov.width_arcsec", [](auto& c) -> auto& { return c.fov.field.width_arcsec; }, non_negative,
+      "arcsec", "circle: diameter; hexagon: vertex-to-vertex diameter; rectangle: side along angle_deg", ana);
+  s.number(
+      "observation.fov.height_arcsec", [](auto& c) -> auto& { return c.fov.field.height_arcsec; },
+      non_negative, "arcsec", "rectangle: the other side", ana);
+  s.number(
+      "observation.fov.angle_deg", [](auto& c) -> auto& { return c.fov.field.angle_deg; },
+      Bounds{-360.0, 360.0}, "deg", "counterclockwise from X_grid: a hexagon's vertex, a rectangle's width", ana);
+  s.optional_number(
+      "observation.fov.size_re", [](auto& c) -> auto& { return c.fov.size_re; }, positive, "Re",
+      "scale the field so that its half-width (circle, hexagon: radius) is size_re Re (snapshot.re_kpc)", ana);
+  s.number(
+      "observation.fov.edge_tolerance", [](auto& c) -> auto& { return c.fov.edge_tolerance; },
+      Bounds{0.0, 1.0, true, true}, "",
+      "converged at the field's edge: Omega_p changes by less than this over the slits' outer quarter", ana);
+}
+
 std::vector<Field> build_schema() {
   SchemaBuilder s;
   const Stage src = Stage::source, view = Stage::view, proj = Stage::projection, psf = Stage::psf,
@@ -613,6 +664,7 @@ std::vector<Field> build_schema() {
   s.boolean(
       "observation.recast", [](auto& c) -> auto& { return c.observation.recast; },
       "recast the grid so the major axis lies on X_grid (paper 4.4)", ana);
+  add_instrument_fields(s, proj, ana);
   s.number(
       "observation.binning.target_sn", [](auto& c) -> auto& { return c.observation.binning.target_sn; },
       non_negative, "", "Voronoi target S/N; 0 = no binning", ana);

@@ -129,13 +129,16 @@ const char* const keys[] = {"observation.spaxel_arcsec", "observation.psf.fwhm_a
                             "observation.fov.width_arcsec", "observation.fov.height_arcsec",
                             "observation.fov.angle_deg",
                             // The slit: the odd number of spaxels nearest the paper's 1.2" (Sect. 3.3),
-    // so that aligned slits tile a mock's grid centred on a spaxel.
+                            // so that aligned slits tile a mock's grid centred on a spaxel.
                             "tw.slit_width_arcsec", "observation.fov.size_re"};
 
 }  // namespace
 
 double preset_slit_width_arcsec(double spaxel_arcsec) {
-  const double n = 2.0 * std::round(std::max(0.0, (1.2 / spaxel_arcsec - 1.0) / 2.0)) + 1.0;
+  // Rounded to the nearest odd count; a tie (1.2" halfway between two odd
+  // widths, as for 0.2" spaxels) to the narrower.
+  const double half = std::max(0.0, (1.2 / spaxel_arcsec - 1.0) / 2.0);
+  const double n = 2.0 * std::max(0.0, std::ceil(half - 0.5 - 1.0e-9)) + 1.0;
   return n * spaxel_arcsec;
 }
 

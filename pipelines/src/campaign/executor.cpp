@@ -351,7 +351,8 @@ class PipelineExecutor : public TaskExecutor {
         re_kpc = cache_->truth(c, settings_)->re_kpc;
         times["intrinsic"] += seconds_since(t0);
       }
-      if (const auto fov = detail::task_field_of_view(c, re_kpc, no_field)) twcore::apply_field_of_view(maps, *fov);
+      if (const auto fov = detail::task_field_of_view(c, re_kpc, no_field))
+        twcore::apply_field_of_view(maps, *fov);
     }
 
     t0 = Clock::now();
@@ -392,7 +393,8 @@ class PipelineExecutor : public TaskExecutor {
       if (!no_field.empty()) throw twcore::NumericalError(no_field);
       const twcore::TwResult r = twcore::measure_tw(maps, tw);
       fill(result, r, c);
-      if (detail::has_field_of_view(c)) detail::apply_fov_verdict(detail::fov_verdict(r, c, re_kpc), result.methods);
+      if (detail::has_field_of_view(c))
+        detail::apply_fov_verdict(detail::fov_verdict(r, c, re_kpc), result.methods);
     } catch (const twcore::NumericalError& e) {
       // An undefined measurement is a row with a reason, not a failed campaign.
       for (const auto m : c.tw.methods) {

@@ -83,7 +83,9 @@ int main() {
   }
   omp_set_num_threads(1);
   proj.project(p, view, grid, DepositScheme::ngp, false, fine);
-  PsfConvolver conv;  // FFTW_MEASURE plans
+  // The campaign default (FFTW_ESTIMATE: the same plans in every run) and
+  // the opt-in --fft-measure (FFTW_MEASURE: chosen by timing), same shapes.
+  PsfConvolver estimate({false, 1}), conv({true, 1});
   const auto k = conv.kernel(opt.psf, grid.fine_pixel_arcsec());
   const int o = grid.fov_origin_fine();
   const BlockWindow w{grid.ratio, o, o, grid.n_spaxels, grid.n_spaxels};
@@ -92,15 +94,19 @@ int main() {
       "2 arcsec Gaussian kernel %d^2, padded FFT %d^2 (fused), %d^2 (full)\n", k->size(),
       PsfConvolver::padded_size(grid.n_fine(), o, grid.ratio * grid.n_spaxels, k->half_width, grid.ratio),
       PsfConvolver::padded_size(grid.n_fine(), 0, grid.n_fine(), k->half_width, 1));
-  std::printf("PSF + rebin of Sigma and V Sigma (fused, 1 thread):  %s\n",
-              timing([&] { conv.convolve_rebin(*k, pair, w); }, 15).c_str());
-  twcore::Image a = fine.sigma, b = fine.vsigma;
-  twcore::Image* both[] = {&a, &b};
-  std::printf("PSF of Sigma and V Sigma, full fine maps (1 thread): %s\n",
-              timing([&] { conv.convolve(*k, both); }, 15).c_str());
-  twcore::Image* one[] = {&a};
-  std::printf("PSF of one map, full fine map, r2c (1 thread):       %s\n",
-              timing([&] { conv.convolve(*k, one); }, 15).c_str());
+  for (PsfConvolver* c : {&estimate, &conv}) {
+    const char* plans = c == &conv ? "MEASURE " : "ESTIMATE";
+    const auto kc = c->kernel(opt.psf, grid.fine_pixel_arcsec());
+    std::printf("PSF + rebin of Sigma and V Sigma (fused, 1 thread, FFTW_%s):  %s\n", plans,
+                timing([&] { c->convolve_rebin(*kc, pair, w); }, 15).c_str());
+    twcore::Image a = fine.sigma, b = fine.vsigma;
+    twcore::Image* both[] = {&a, &b};
+    std::printf("PSF of Sigma and V Sigma, full fine maps (1 thread, FFTW_%s): %s\n", plans,
+                timing([&] { c->convolve(*kc, both); }, 15).c_str());
+    twcore::Image* one[] = {&a};
+    std::printf("PSF of one map, full fine map, r2c (1 thread, FFTW_%s):       %s\n", plans,
+                timing([&] { c->convolve(*kc, one); }, 15).c_str());
+  }
   std::printf("rebin_block of two fine maps (1 thread):             %s\n",
               timing(
                   [&] {

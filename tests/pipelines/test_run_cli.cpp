@@ -5,6 +5,7 @@
 #include <sys/wait.h>
 #include <unistd.h>
 
+#include <algorithm>
 #include <catch2/catch.hpp>
 #include <chrono>
 #include <cstdlib>
@@ -32,15 +33,102 @@ int shell(const std::string& command, const twmock_test::ScratchDir& dir, std::s
 
 std::string twmock() { return twmock_test::twmock_executable().string(); }
 
-// A small campaign: 3 views (3 projection groups) x 2 seeings x 2 binning levels, noise on.
-const char* small_campaign =
-    "model: {n_particles: 200000, seed: 7}\n"
-    "view: {phi_bar: [30, 45, 60], incl: 45}\n"
+// A tiny campaign writing every kind of output: 2 views x 2 binning levels,
+// noise, the LOSVD cube (MK), the PA scan, profiles, FITS maps and the
+// intrinsic analysis (omega_true: intrinsic).
+const char* every_output_campaign =
+    "model: {n_particles: 60000, seed: 7}\n"
+    "snapshot: {omega_true: intrinsic}\n"
+    "view: {phi_bar: [30, 60], incl: 45}\n"
     "observation:\n"
-    "  psf: {fwhm_arcsec: [0, 2]}\n"
+    "  fov_kpc: 12\n"
+    "  spaxel_arcsec: 1.0\n"
+    "  psf: {fwhm_arcsec: 2}\n"
     "  noise: {enabled: true, seed: 99}\n"
-    "  binning: {target_sn: [0, 60]}\n"
-    "tw: {methods: [tw_average, tw_fit], slit_width_arcsec: 1.2}\n";
+    "  binning: {target_sn: [0, 80]}\n"
+    "  cube: {enabled: true, channel_kms: 40, v_max_kms: 400}\n"
+    "tw:\n"
+    "  methods: [tw_average, tw_fit, mk]\n"
+    "  slit_width_arcsec: 1.0\n"
+    "  footprint: exact\n"
+    "  pa_scan: {enabled: true, dpa_min_deg: -2, dpa_max_deg: 2, step_deg: 2}\n"
+    "output: {maps: true, profiles: true}\n";
+
+// Every regular file under `dir`, as paths relative to it (sorted).
+std::vector<std::string> files_under(const fs::path& dir) {
+  std::vector<std::string> out;
+  for (const auto& e : fs::recursive_directory_iterator(dir))
+    if (e.is_regular_file()) out.push_back(fs::relative(e.path(), dir).string());
+  std::sort(out.begin(), out.end());
+  return out;
+}
+
+// manifest.json without the fields that describe the execution, not the
+// results (docs/OUTPUTS.md, "Same inputs, same bytes"): command, start_time,
+// end_time, wall_seconds, tasks_resumed, mpi_ranks, threads, stage_seconds.
+std::string manifest_without_execution(const std::string& manifest) {
+  static const std::vector<std::string> execution = {
+      "command", "start_time", "end_time", "wall_seconds", "tasks_resumed", "mpi_ranks", "threads"};
+  std::istringstream in(manifest);
+  std::string line, out;
+  bool in_stages = false;
+  while (std::getline(in, line)) {
+    if (in_stages) {
+      in_stages = line != "  },";
+      continue;
+    }
+    if (line == "  \"stage_seconds\": {") {
+      in_stages = true;
+      continue;
+    }
+    bool skip = false;
+    for (const auto& key : execution) skip = skip || line.rfind("  \"" + key + "\": ", 0) == 0;
+    if (!skip) out += line + "\n";
+  }
+  return out;
+}
+
+// Checks that two runs' output directories hold the same files, each
+// byte-identical, except: manifest.json (compared without its execution
+// fields), .twmock-complete (compared without manifest.json's size),
+// .twmock-fft-wisdom (its lines in any order) and .twmock-journal (it keeps
+// each group's stage timings), as docs/OUTPUTS.md says.
+void check_same_outputs(const fs::path& a, const fs::path& b) {
+  INFO(a.string() + " vs " + b.string());
+  const std::vector<std::string> names = files_under(a);
+  REQUIRE(files_under(b) == names);
+  for (const std::string& name : names) {
+    INFO(name);
+    if (name == ".twmock-journal") continue;
+    if (name == "manifest.json") {
+      const std::string m = manifest_without_execution(slurp(a / name));
+      CHECK_THAT(m, Contains("\"task_count\": ") && !Contains("\"stage_seconds\""));
+      CHECK(manifest_without_execution(slurp(b / name)) == m);
+    } else if (name == ".twmock-complete") {
+      auto others = [](const std::string& text) {
+        std::istringstream in(text);
+        std::string line, out;
+        while (std::getline(in, line))
+          if (line.rfind("manifest.json\t", 0) != 0) out += line + "\n";
+        return out;
+      };
+      CHECK(others(slurp(b / name)) == others(slurp(a / name)));
+    } else if (name == ".twmock-fft-wisdom") {
+      // (--fft-measure only) FFTW exports its wisdom in the order of its
+      // hash table, which an import changes: the same entries, in any order.
+      auto entries = [](const std::string& text) {
+        std::istringstream in(text);
+        std::vector<std::string> lines;
+        for (std::string line; std::getline(in, line);) lines.push_back(line);
+        std::sort(lines.begin(), lines.end());
+        return lines;
+      };
+      CHECK(entries(slurp(b / name)) == entries(slurp(a / name)));
+    } else {
+      CHECK(slurp(b / name) == slurp(a / name));
+    }
+  }
+}
 
 // Cells of column `name` in a results.csv (no quoted commas in these columns).
 std::vector<std::string> column(const std::string& csv, const std::string& name) {
@@ -125,23 +213,27 @@ TEST_CASE("bad configs exit non-zero with their message and write no output dire
   CHECK_FALSE(fs::exists(dir / "out"));
 }
 
-TEST_CASE("results are byte-identical serially, with 2 threads and under mpirun -np 2",
+TEST_CASE("separate runs write byte-identical files serially, with 2 threads and under mpirun -np 2",
           "[cli][differential]") {
   twmock_test::ScratchDir dir("run-determinism");
-  std::ofstream(dir / "small.yaml") << small_campaign;
-  // FFTW_MEASURE plans are chosen by timing: separate runs are identical
-  // when they share FFTW wisdom (--fft-wisdom). The first run writes it.
-  const fs::path wisdom = dir / "fftw-wisdom.txt";
-  const std::string run =
-      twmock() + " run " + (dir / "small.yaml").string() + " --quiet --fft-wisdom " + wisdom.string();
+  std::ofstream(dir / "c.yaml") << every_output_campaign;
+  // The defaults (FFTW_ESTIMATE plans), no shared state: separate processes.
+  const std::string run = twmock() + " run " + (dir / "c.yaml").string() + " --quiet";
   REQUIRE(shell(run + " --threads 1 --out " + (dir / "serial").string(), dir) == 0);
-  REQUIRE(fs::exists(wisdom));
-  CHECK(slurp(dir / "serial" / ".twmock-fft-wisdom") == slurp(wisdom));
+  REQUIRE(shell(run + " --threads 1 --out " + (dir / "again").string(), dir) == 0);
   REQUIRE(shell(run + " --threads 2 --out " + (dir / "threads").string(), dir) == 0);
-  const std::string serial = slurp(dir / "serial" / "results.csv");
-  CHECK(column(serial, "task").size() == 3 * 2 * 2 * 2);
-  CHECK(slurp(dir / "threads" / "results.csv") == serial);
-  CHECK(slurp(dir / "threads" / "slits.csv") == slurp(dir / "serial" / "slits.csv"));
+  // Not vacuous: every kind of output is there, and no wisdom.
+  const std::vector<std::string> names = files_under(dir / "serial");
+  for (const char* f : {"results.csv", "slits.csv", "profiles.csv", "pa_scan.csv", "resolved_config.yaml",
+                        "manifest.json", "maps/task_000003.fits", ".twmock-complete"})
+    CHECK(std::find(names.begin(), names.end(), f) != names.end());
+  CHECK(std::any_of(names.begin(), names.end(),
+                    [](const std::string& n) { return n.rfind("intrinsic/", 0) == 0; }));
+  CHECK_FALSE(fs::exists(dir / "serial" / ".twmock-fft-wisdom"));
+  CHECK(column(slurp(dir / "serial" / "results.csv"), "task").size() == 2 * 2 * 3);
+  CHECK_THAT(slurp(dir / "serial" / "manifest.json"), Contains("\"fft_plans\": \"FFTW_ESTIMATE\""));
+  check_same_outputs(dir / "serial", dir / "again");
+  check_same_outputs(dir / "serial", dir / "threads");
   if (std::system("command -v mpirun > /dev/null 2>&1") != 0) {
     WARN("mpirun not found: MPI comparison skipped");
     return;
@@ -151,9 +243,46 @@ TEST_CASE("results are byte-identical serially, with 2 threads and under mpirun 
   std::string err;
   REQUIRE(shell("OMP_NUM_THREADS=1 mpirun -np 2 --oversubscribe " + run + " --out " + (dir / "mpi").string(),
                 dir, &err) == 0);
-  CHECK(slurp(dir / "mpi" / "results.csv") == serial);
-  CHECK(slurp(dir / "mpi" / "slits.csv") == slurp(dir / "serial" / "slits.csv"));
   CHECK_THAT(slurp(dir / "mpi" / "manifest.json"), Contains("\"mpi_ranks\": 2"));
+  check_same_outputs(dir / "serial", dir / "mpi");
+}
+
+TEST_CASE("--fft-measure runs sharing --fft-wisdom are byte-identical; --resume keeps the run's plans",
+          "[cli][differential]") {
+  twmock_test::ScratchDir dir("run-fft-measure");
+  std::ofstream(dir / "c.yaml")
+      << "model: {n_particles: 60000, seed: 7}\n"
+         "view: {phi_bar: [30, 60], incl: 45}\n"
+         "observation: {fov_kpc: 12, spaxel_arcsec: 1.0, psf: {fwhm_arcsec: [1, 2]}}\n"
+         "tw: {methods: [tw_average], slit_width_arcsec: 1.0}\n";
+  // FFTW_MEASURE plans are chosen by timing: separate runs are identical
+  // when they share FFTW wisdom. The first run writes it (--fft-wisdom
+  // implies --fft-measure).
+  const fs::path wisdom = dir / "fftw-wisdom.txt";
+  const std::string run = twmock() + " run " + (dir / "c.yaml").string() + " --quiet";
+  REQUIRE(shell(run + " --fft-wisdom " + wisdom.string() + " --out " + (dir / "first").string(), dir) == 0);
+  REQUIRE(fs::exists(wisdom));
+  CHECK(slurp(dir / "first" / ".twmock-fft-wisdom") == slurp(wisdom));
+  CHECK_THAT(slurp(dir / "first" / "manifest.json"), Contains("\"fft_plans\": \"FFTW_MEASURE\""));
+  REQUIRE(shell(run + " --fft-measure --fft-wisdom " + wisdom.string() + " --threads 2 --out " +
+                    (dir / "second").string(),
+                dir) == 0);
+  check_same_outputs(dir / "first", dir / "second");
+
+  // A resume takes the interrupted run's kind of plans; asking for the other is refused.
+  std::string err;
+  CHECK(shell(run + " --resume --fft-estimate --out " + (dir / "first").string(), dir, &err) == 1);
+  CHECK_THAT(err, Contains(".twmock-fft-wisdom: the interrupted run used FFTW_MEASURE plans"));
+  REQUIRE(shell(run + " --resume --out " + (dir / "first").string(), dir) == 0);
+  CHECK_THAT(slurp(dir / "first" / "manifest.json"), Contains("\"fft_plans\": \"FFTW_MEASURE\""));
+  CHECK(slurp(dir / "first" / "results.csv") == slurp(dir / "second" / "results.csv"));
+  // A default run into the same directory drops the old wisdom with the rest.
+  REQUIRE(shell(run + " --out " + (dir / "first").string(), dir) == 0);
+  CHECK_FALSE(fs::exists(dir / "first" / ".twmock-fft-wisdom"));
+  CHECK(shell(run + " --resume --fft-measure --out " + (dir / "first").string(), dir, &err) == 1);
+  CHECK_THAT(err, Contains("the interrupted run used FFTW_ESTIMATE plans"));
+  CHECK(shell(run + " --fft-estimate --fft-measure --out " + (dir / "x").string(), dir, &err) != 0);
+  CHECK_THAT(err, Contains("--fft-measure excludes --fft-estimate"));
 }
 
 TEST_CASE("a campaign killed with SIGKILL resumes to the files of an uninterrupted run", "[cli][resume]") {
@@ -161,7 +290,8 @@ TEST_CASE("a campaign killed with SIGKILL resumes to the files of an uninterrupt
   std::ofstream(dir / "c.yaml") << "model: {n_particles: 200000, seed: 3}\n"
                                    "view: {phi_bar: {from: 0, to: 170, step: 10}, incl: 50}\n"
                                    "observation: {psf: {fwhm_arcsec: 2}}\n"
-                                   "tw: {methods: [tw_average]}\n";
+                                   "tw: {methods: [tw_average]}\n"
+                                   "output: {maps: true, profiles: true}\n";
   const fs::path full = dir / "full", killed = dir / "killed";
 
   const pid_t pid = ::fork();
@@ -192,20 +322,16 @@ TEST_CASE("a campaign killed with SIGKILL resumes to the files of an uninterrupt
   ::waitpid(pid, &status, 0);
   REQUIRE(killed_midway);
   CHECK(WIFSIGNALED(status));
-  // The killed run stored its FFTW wisdom before running any group; the
-  // uninterrupted run uses a copy, as the resume uses the stored one.
-  REQUIRE(fs::exists(killed / ".twmock-fft-wisdom"));
-  fs::copy_file(killed / ".twmock-fft-wisdom", dir / "wisdom.txt");
-  REQUIRE(shell(twmock() + " run " + (dir / "c.yaml").string() + " --quiet --threads 1 --fft-wisdom " +
-                    (dir / "wisdom.txt").string() + " --out " + full.string(),
-                dir) == 0);
+  // A separate uninterrupted run, sharing nothing with the killed one.
+  REQUIRE(
+      shell(twmock() + " run " + (dir / "c.yaml").string() + " --quiet --threads 1 --out " + full.string(),
+            dir) == 0);
 
   std::string err;
   REQUIRE(
       shell(twmock() + " run " + (dir / "c.yaml").string() + " --resume --threads 2 --out " + killed.string(),
             dir, &err) == 0);
-  CHECK(slurp(killed / "results.csv") == slurp(full / "results.csv"));
-  CHECK(slurp(killed / "slits.csv") == slurp(full / "slits.csv"));
+  check_same_outputs(full, killed);
   CHECK_THAT(slurp(killed / "manifest.json"), !Contains("\"tasks_resumed\": 0,"));
 
   // A resume with another config is refused.
@@ -243,9 +369,7 @@ TEST_CASE("in a log, twmock run prints plain progress lines; --quiet prints noth
   std::ofstream(dir / "small.yaml") << "model: {n_particles: 100000, seed: 7}\n"
                                        "view: {phi_bar: [30, 45, 60], incl: 45}\n"
                                        "tw: {methods: [tw_average]}\n";
-  // Shared FFTW wisdom, so that the two runs' results can be compared.
-  const std::string run = twmock() + " run " + (dir / "small.yaml").string() + " --threads 1 --fft-wisdom " +
-                          (dir / "wisdom.txt").string();
+  const std::string run = twmock() + " run " + (dir / "small.yaml").string() + " --threads 1";
   std::string err;
   REQUIRE(shell(run + " --progress-interval 0 --out " + (dir / "log").string(), dir, &err) == 0);
   INFO(err);

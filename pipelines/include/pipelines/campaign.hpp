@@ -91,6 +91,7 @@ struct RunOptions {
   std::string version = "unknown";
   std::string git_hash = "unknown";
   std::string command_line;
+  std::string fft_plans;  // "FFTW_ESTIMATE" or "FFTW_MEASURE" (empty: not written)
 };
 
 struct RunSummary {

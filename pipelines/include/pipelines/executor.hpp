@@ -15,12 +15,13 @@ class ParticleCache;
 
 struct ExecutorSettings {
   std::filesystem::path out_dir;  // for maps/ when output.maps
-  // FFTW_MEASURE plans (2-3x faster transforms than FFTW_ESTIMATE at the
-  // campaign's sizes, docs/PERFORMANCE.md) pick their algorithm by timing;
+  // false (the default): FFTW_ESTIMATE plans, the same in every process and
+  // every run, so the same inputs give the same bytes. true: FFTW_MEASURE
+  // plans (faster transforms, docs/PERFORMANCE.md), picked by timing;
   // prepare() plans them all before any group runs and hands the wisdom to
-  // the MPI ranks and a --resume, so a run's numbers do not depend on the
-  // process. false: FFTW_ESTIMATE, the same plans in every process.
-  bool measure_fft = true;
+  // the MPI ranks and a --resume, so one run's numbers do not depend on the
+  // process (separate runs agree only when they share wisdom).
+  bool measure_fft = false;
   // For the intrinsic analyses' files (intrinsic/<source>/intrinsic.json).
   std::string version = "unknown";
   std::string git_hash = "unknown";

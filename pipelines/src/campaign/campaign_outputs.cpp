@@ -220,7 +220,12 @@ std::string stored_run_state(const RunOptions& options) {
 }
 
 void store_run_state(const RunOptions& options, const std::string& state) {
-  if (state.empty()) return;
+  if (state.empty()) {
+    // An earlier run's wisdom would make a --resume of this one measure.
+    std::error_code ec;
+    if (!options.resume) std::filesystem::remove(run_state_path(options.out_dir), ec);
+    return;
+  }
   twcore::write_text_atomically(run_state_path(options.out_dir), state);
   if (!options.fft_wisdom_file.empty()) twcore::write_text_atomically(options.fft_wisdom_file, state);
 }
@@ -300,6 +305,7 @@ std::vector<std::string> write_outputs(const CampaignPlan& plan, const std::vect
   j += "  \"tasks_resumed\": " + std::to_string(summary.n_recovered) + ",\n";
   j += "  \"mpi_ranks\": " + std::to_string(context.n_ranks) + ",\n";
   j += "  \"threads\": " + std::to_string(context.n_threads) + ",\n";
+  if (!options.fft_plans.empty()) j += "  \"fft_plans\": " + json_quote(options.fft_plans) + ",\n";
   j += "  \"stage_seconds\": {";
   bool first = true;
   for (const auto& [stage, s] : summary.stage_seconds) {

@@ -39,7 +39,8 @@ std::filesystem::path stored_run_state_file(const RunOptions& options);
 // wisdom file it was given.
 std::string prepare_run_state(const CampaignPlan& plan, TaskExecutor& probe, const RunOptions& options);
 // Stores `state` in the output directory (and options.fft_wisdom_file),
-// atomically; nothing if it is empty.
+// atomically; if it is empty, removes an earlier run's from a fresh run's
+// directory (its presence tells a --resume the run measured its plans).
 void store_run_state(const RunOptions& options, const std::string& state);
 std::filesystem::path run_state_path(const std::filesystem::path& out_dir);
 

@@ -10,6 +10,7 @@
 #include <string>
 #include <vector>
 
+#include "campaign/runner_detail.hpp"
 #include "cli/commands.hpp"
 #include "cli/interrupt.hpp"
 #include "pipelines/campaign.hpp"
@@ -33,6 +34,7 @@ struct RunArgs {
   int threads = 0;
   double progress_interval_s = 5.0;
   std::string fft_wisdom;
+  bool fft_measure = false;
   bool fft_estimate = false;
   std::string command_line;
 };
@@ -101,6 +103,28 @@ void print_summary(const std::filesystem::path& results) {
   if (total > rows) std::printf("... %d more rows in %s\n", total - rows, results.c_str());
 }
 
+// FFTW_ESTIMATE plans unless asked otherwise: they do not depend on timing,
+// so separate runs give the same bytes (docs/OUTPUTS.md). A --resume keeps
+// the interrupted run's kind (a measured run stored its wisdom in DIR): one
+// run's groups must not mix two roundings.
+bool measure_fft(const RunArgs& args, const std::filesystem::path& out_dir) {
+  const bool asked = args.fft_measure || !args.fft_wisdom.empty();
+  if (!args.resume) return asked;
+  const std::filesystem::path wisdom = detail::run_state_path(out_dir);
+  std::error_code ec;
+  const bool measured = std::filesystem::exists(std::filesystem::symlink_status(wisdom, ec));
+  if (measured && args.fft_estimate)
+    throw twcore::ConfigError(wisdom.string() +
+                              ": the interrupted run used FFTW_MEASURE plans (this wisdom): "
+                              "--resume continues with them; drop --fft-estimate");
+  if (!measured && asked)
+    throw twcore::ConfigError(out_dir.string() +
+                              ": the interrupted run used FFTW_ESTIMATE plans (no "
+                              ".twmock-fft-wisdom): --resume continues with them; drop --fft-measure and "
+                              "--fft-wisdom");
+  return measured;
+}
+
 void run(const RunArgs& args) {
   // Before any thread exists (MPI's, OpenMP's), so that all inherit the mask.
   handle_interrupts();
@@ -127,7 +151,8 @@ void run(const RunArgs& args) {
   if (world.rank == 0) set_interrupt_directory(options.out_dir);
   ExecutorSettings settings;
   settings.out_dir = options.out_dir;
-  settings.measure_fft = !args.fft_estimate;
+  settings.measure_fft = measure_fft(args, options.out_dir);
+  options.fft_plans = settings.measure_fft ? "FFTW_MEASURE" : "FFTW_ESTIMATE";
   settings.version = TWMOCK_VERSION;
   settings.git_hash = TWMOCK_GIT_HASH;
   const RunSummary summary = run_campaign(plan, make_pipeline_executor_factory(settings), options);
@@ -166,11 +191,18 @@ void add_run_command(CLI::App& app) {
             return {};
           },
           "SECONDS"));
-  cmd->add_option("--fft-wisdom", args->fft_wisdom,
-                  "FFTW wisdom file shared between runs: read if it exists, written after planning; runs "
-                  "sharing it give byte-identical outputs (FFTW_MEASURE plans are chosen by timing)");
+  auto* measure = cmd->add_flag("--fft-measure", args->fft_measure,
+                                "FFTW_MEASURE plans: faster transforms, chosen by timing, so separate runs "
+                                "differ in the last digits unless they share --fft-wisdom");
+  auto* wisdom =
+      cmd->add_option("--fft-wisdom", args->fft_wisdom,
+                      "FFTW wisdom file shared between --fft-measure runs (implies it): read if it "
+                      "exists, written after planning; runs sharing it give byte-identical outputs");
   cmd->add_flag("--fft-estimate", args->fft_estimate,
-                "FFTW_ESTIMATE plans: the same in every process without wisdom, but 2-3x slower transforms");
+                "FFTW_ESTIMATE plans (the default): the same in every run, so the same inputs give the same "
+                "bytes")
+      ->excludes(measure)
+      ->excludes(wisdom);
   cmd->add_option("--threads", args->threads,
                   "OpenMP threads (default: OMP_NUM_THREADS or all cores; at most 4 per hardware thread)")
       ->check(CLI::Validator(
@@ -188,6 +220,7 @@ void add_run_command(CLI::App& app) {
     for (const auto& s : args->sets) args->command_line += " --set '" + s + "'";
     if (!args->out.empty()) args->command_line += " --out " + args->out;
     if (args->resume) args->command_line += " --resume";
+    if (args->fft_measure) args->command_line += " --fft-measure";
     if (!args->fft_wisdom.empty()) args->command_line += " --fft-wisdom " + args->fft_wisdom;
     if (args->fft_estimate) args->command_line += " --fft-estimate";
     run(*args);

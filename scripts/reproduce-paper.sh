@@ -84,7 +84,7 @@ run() {
   fi
   local t0 rc; t0=$(date +%s%N)
   rm -rf "$out/runs/$name"
-  "$tw" run "$root/$config" --out "$out/runs/$name" --quiet --fft-wisdom "$out/fft-wisdom" \
+  "$tw" run "$root/$config" --out "$out/runs/$name" --quiet \
     "${common[@]}" "${args[@]}" > "$out/logs/$name.log" 2>&1
   rc=$?
   printf '%s\trun\t%d\t%.1f\t%s\t%s\n' "$name" $rc "$(elapsed "$t0")" "$(load)" \

@@ -233,7 +233,14 @@ TEST_CASE("separate runs write byte-identical files serially, with 2 threads and
   CHECK(column(slurp(dir / "serial" / "results.csv"), "task").size() == 2 * 2 * 3);
   CHECK_THAT(slurp(dir / "serial" / "manifest.json"), Contains("\"fft_plans\": \"FFTW_ESTIMATE\""));
   check_same_outputs(dir / "serial", dir / "again");
+  // 2 groups on 2 threads: one group per thread, its stages serial.
   check_same_outputs(dir / "serial", dir / "threads");
+  // 1 group on 2 threads: the stages themselves threaded (projection, PSF,
+  // binning, cube, intrinsic analysis).
+  const std::string one_view = run + " --set view.phi_bar=30";
+  REQUIRE(shell(one_view + " --threads 1 --out " + (dir / "one-serial").string(), dir) == 0);
+  REQUIRE(shell(one_view + " --threads 2 --out " + (dir / "one-threads").string(), dir) == 0);
+  check_same_outputs(dir / "one-serial", dir / "one-threads");
   if (std::system("command -v mpirun > /dev/null 2>&1") != 0) {
     WARN("mpirun not found: MPI comparison skipped");
     return;

@@ -33,9 +33,12 @@
 namespace mock {
 
 struct ConvolverOptions {
-  // FFTW_MEASURE plans (~0.3 s each, once per shape) run twice as fast as
-  // FFTW_ESTIMATE plans; tests that make many shapes use estimate.
-  bool measure = true;
+  // false: FFTW_ESTIMATE plans, chosen from the shape alone, so every
+  // process makes the same ones and gives the same bits. true: FFTW_MEASURE
+  // plans (~0.3 s each, once per shape; transforms 1.1-1.3x faster,
+  // docs/PERFORMANCE.md), chosen by timing, so another process may pick
+  // another algorithm (and rounding) unless it imports this one's wisdom.
+  bool measure = false;
   int fft_threads = 1;  // FFTW threads per transform (fftw3_omp); 1 when the caller parallelises
 };
 

@@ -109,9 +109,10 @@ void print_summary(const std::filesystem::path& results) {
 // run's groups must not mix two roundings.
 bool measure_fft(const RunArgs& args, const std::filesystem::path& out_dir) {
   const bool asked = args.fft_measure || !args.fft_wisdom.empty();
-  if (!args.resume) return asked;
-  const std::filesystem::path wisdom = detail::run_state_path(out_dir);
   std::error_code ec;
+  // (A --resume without a directory is refused by the runner, naming it.)
+  if (!args.resume || !std::filesystem::is_directory(out_dir, ec)) return asked;
+  const std::filesystem::path wisdom = detail::run_state_path(out_dir);
   const bool measured = std::filesystem::exists(std::filesystem::symlink_status(wisdom, ec));
   if (measured && args.fft_estimate)
     throw twcore::ConfigError(wisdom.string() +

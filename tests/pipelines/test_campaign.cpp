@@ -103,6 +103,19 @@ TEST_CASE("a task the libraries reject is named by its parameters", "[campaign][
   CHECK_THROWS_WITH(plan_of({"tw.methods=[mk]"}), Contains("observation.cube.enabled"));
 }
 
+TEST_CASE("slits the aligned footprint cannot lay are refused when the campaign is planned",
+          "[campaign][input]") {
+  // 0.5" spaxels, centre on a spaxel centre: 1.5" (3 spaxels) tiles, 1.25"
+  // (2.5 spaxels) does not; the message names
+  // the task, and nothing has been written yet.
+  CHECK_THROWS_WITH(plan_of({"observation.spaxel_arcsec=0.5", "tw.slit_width_arcsec=[1.5, 1.25]"}),
+                    Contains("tw.slit_width_arcsec=1.25") && Contains("cannot tile"));
+  // The grid's major axis on Y with aligned slits; fine once recast.
+  CHECK_THROWS_WITH(plan_of({"view.pa_disk=0"}), Contains("aligned slits need the major axis on X_grid"));
+  CHECK_NOTHROW(plan_of({"view.pa_disk=0", "observation.recast=true"}));
+  CHECK_NOTHROW(plan_of({"observation.spaxel_arcsec=0.5", "tw.slit_width_arcsec=1.25", "tw.footprint=exact"}));
+}
+
 TEST_CASE("journal entries round-trip and a cut-short entry is dropped", "[campaign]") {
   twmock_test::ScratchDir dir("journal");
   GroupRows g;
@@ -199,4 +212,31 @@ TEST_CASE("tw.pa_scan rows go to pa_scan.csv in task order and survive a stop + 
   o.out_dir = dir / "off";
   run_campaign(plan_of({"view.phi_bar=[10, 20]"}), fake_factory(), o);
   CHECK_FALSE(std::filesystem::exists(dir / "off" / "pa_scan.csv"));
+}
+
+TEST_CASE("results.csv gives seeing 0 when there is no PSF, whatever psf.fwhm_arcsec says",
+          "[campaign][convention]") {
+  twmock_test::ScratchDir dir("runner-seeing");
+  RunOptions o;
+  o.quiet = true;
+  o.out_dir = dir / "run";
+  run_campaign(plan_of({"observation.psf.type=[none, gaussian]", "observation.psf.fwhm_arcsec=2"}),
+               fake_factory(), o);
+  std::istringstream csv(slurp(dir / "run" / "results.csv"));
+  std::string header, none_row, gauss_row;
+  std::getline(csv, header);
+  std::getline(csv, none_row);
+  std::getline(csv, gauss_row);
+  // The seeing column's position in the header gives the cell of each row.
+  auto cell = [&](const std::string& line) {
+    std::vector<std::string> h, r;
+    std::string s;
+    for (std::istringstream in(header); std::getline(in, s, ',');) h.push_back(s);
+    for (std::istringstream in(line); std::getline(in, s, ',');) r.push_back(s);
+    const auto at = std::find(h.begin(), h.end(), "seeing_fwhm") - h.begin();
+    REQUIRE(static_cast<std::size_t>(at) < r.size());
+    return r[static_cast<std::size_t>(at)];
+  };
+  CHECK(cell(none_row) == "0");
+  CHECK(cell(gauss_row) == "2");
 }

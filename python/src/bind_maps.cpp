@@ -11,6 +11,7 @@
 #include <cmath>
 #include <memory>
 
+#include "fov_verdict.hpp"  // pipelines: the instrument field of a task
 #include "maps.hpp"
 #include "mock/observe.hpp"
 #include "mock/photometry.hpp"
@@ -20,6 +21,7 @@
 #include "pipelines/config_schema.hpp"
 #include "snapshot.hpp"
 #include "twcore/error.hpp"
+#include "twcore/field_of_view.hpp"
 #include "twcore/fits_io.hpp"
 #include "twcore/tw_options.hpp"
 
@@ -30,7 +32,7 @@ namespace {
 // One PSF convolver for the process, as one campaign shares one between its
 // threads: its kernel transforms and FFTW plans serve every later view.
 // FFTW_ESTIMATE plans, the same in every process: numbers equal
-// `twmock run --fft-estimate` bit for bit (docs/PYTHON.md).
+// `twmock run` (FFTW_ESTIMATE by default) bit for bit (docs/PYTHON.md).
 mock::PsfConvolver& shared_convolver() {
   static mock::PsfConvolver convolver(mock::ConvolverOptions{false, 1});
   return convolver;
@@ -154,10 +156,18 @@ py::object opt(const std::optional<double>& v) {
 // recasting, Voronoi binning.
 twcore::MapSet observe_view(const mock::ParticleSet& particles, const pipelines::RunConfig& c,
                             std::optional<double> omega_true,
-                            std::optional<mock::VoronoiResult>* bins = nullptr) {
+                            std::optional<mock::VoronoiResult>* bins = nullptr,
+                            std::string* no_field = nullptr) {
   mock::Projector projector;
   twcore::MapSet maps = mock::observe(particles, c.view, c.observation, shared_convolver(), projector);
   maps.provenance.omega_true_kms_kpc = omega_true;
+  // The instrument's field of view as a mask (slits end at its edge).
+  if (pipelines::detail::has_field_of_view(c)) {
+    std::string why;
+    if (const auto fov = pipelines::detail::task_field_of_view(c, c.snapshot.re_kpc, why))
+      twcore::apply_field_of_view(maps, *fov);
+    if (no_field) *no_field = why;
+  }
   mock::apply_photometry(maps, c.observation.noise);
   if (c.observation.recast) maps = mock::recast_to_major_axis(maps);
   if (c.observation.binning.target_sn > 0.0) {
@@ -302,7 +312,8 @@ void bind_maps(py::module_& m) {
         {
           py::gil_scoped_release release;
           ThreadsGuard guard(threads);
-          *out.maps = observe_view(*observed->particles, observed->config, snap.omega_true, &observed->bins);
+          *out.maps = observe_view(*observed->particles, observed->config, snap.omega_true, &observed->bins,
+                                   &observed->no_field);
         }
         out.observed = std::move(observed);
         return out;

@@ -8,6 +8,7 @@
 
 #include <cmath>
 
+#include "fov_verdict.hpp"  // pipelines: the instrument field of a task
 #include "maps.hpp"
 #include "module.hpp"
 #include "twcore/csv_table.hpp"
@@ -70,6 +71,8 @@ void bind_measure(py::module_& m) {
           o.footprint =
               tiles && !c.pa_scan.enabled ? twcore::SlitFootprint::aligned : twcore::SlitFootprint::exact;
         }
+        if (maps.observed && !maps.observed->no_field.empty())
+          throw twcore::NumericalError(maps.observed->no_field);  // the executor's undefined rows
         o.validate("tw");
         twcore::TwResult r;
         std::string pa;
@@ -78,6 +81,18 @@ void bind_measure(py::module_& m) {
           ThreadsGuard guard(threads);
           r = twcore::measure_tw(ms, o);
           if (c.pa_scan.enabled) pa = pa_csv(twcore::pa_diagnostic(ms, o, c.pa_scan.range));
+        }
+        if (maps.observed && pipelines::detail::has_field_of_view(maps.observed->config)) {
+          // The convergence verdict at the field's edge, as the executor
+          // applies it to its rows (fov_verdict.hpp, apply_fov_verdict).
+          const auto& oc = maps.observed->config;
+          const pipelines::detail::FovVerdict v = pipelines::detail::fov_verdict(r, oc, oc.snapshot.re_kpc);
+          if (!v.converged) {
+            for (auto& mr : r.methods) {
+              if (mr.status == twcore::TwStatus::ok) mr.status = twcore::TwStatus::flagged;
+              mr.reason += (mr.reason.empty() ? "" : "; ") + v.reason;
+            }
+          }
         }
         py::dict d;
         d["results_csv"] = twcore::results_table(r).to_string();

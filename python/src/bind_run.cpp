@@ -22,7 +22,7 @@ void bind_run(py::module_& m) {
       "_run",
       [](const std::optional<std::string>& config_path, const std::vector<std::string>& sets,
          const std::vector<std::string>& snapshots, const std::string& out, bool resume, bool quiet,
-         int threads, const std::string& fft_wisdom, bool fft_estimate) {
+         int threads, const std::string& fft_wisdom, bool fft_measure) {
         if (threads < 0 || threads > pipelines::max_thread_count())
           throw twcore::ConfigError("threads = " + std::to_string(threads) + ": expected 0 (all cores) to " +
                                     std::to_string(pipelines::max_thread_count()) +
@@ -44,7 +44,9 @@ void bind_run(py::module_& m) {
         options.command_line = "twmock.run(" + (config_path ? *config_path : std::string("dict")) + ")";
         pipelines::ExecutorSettings settings;
         settings.out_dir = options.out_dir;
-        settings.measure_fft = !fft_estimate;
+        // FFTW_ESTIMATE plans unless asked (`twmock run --fft-measure`, or a wisdom file).
+        settings.measure_fft = fft_measure || !fft_wisdom.empty();
+        options.fft_plans = settings.measure_fft ? "FFTW_MEASURE" : "FFTW_ESTIMATE";
         settings.version = TWMOCK_VERSION;
         settings.git_hash = TWMOCK_GIT_HASH;
         pipelines::RunSummary s;
@@ -61,7 +63,7 @@ void bind_run(py::module_& m) {
         return d;
       },
       py::arg("config"), py::arg("sets"), py::arg("snapshots"), py::arg("out"), py::arg("resume"),
-      py::arg("quiet"), py::arg("threads"), py::arg("fft_wisdom"), py::arg("fft_estimate"));
+      py::arg("quiet"), py::arg("threads"), py::arg("fft_wisdom"), py::arg("fft_measure"));
 
   m.def(
       "_intrinsic",

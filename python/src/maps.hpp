@@ -19,6 +19,7 @@ struct Observation {
   std::shared_ptr<const mock::ParticleSet> particles;
   pipelines::RunConfig config;
   std::optional<mock::VoronoiResult> bins;
+  std::string no_field;  // why the instrument's field could not be placed (size_re without Re)
 };
 
 struct Maps {

@@ -367,7 +367,7 @@ def run(
     quiet=True,
     threads=0,
     fft_wisdom=None,
-    fft_estimate=False,
+    fft_measure=False,
 ):
     """A campaign, exactly `twmock run`: `config` a YAML file or a dict of
     sections ({"view": {"incl": [30, 60]}, ...}); overrides
@@ -399,7 +399,7 @@ def run(
         bool(quiet),
         _check_threads(threads),
         "" if fft_wisdom is None else os.fspath(fft_wisdom),
-        bool(fft_estimate),
+        bool(fft_measure),
     )
     return RunResult(summary)
 

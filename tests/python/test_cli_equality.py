@@ -1,8 +1,8 @@
 """The module's numbers are the command line's, bit for bit, on the same
 inputs: observe + measure against a `twmock run` task, and measure against
 `twmock measure` on the same FITS file. FFTW_ESTIMATE plans on both sides
-(--fft-estimate): FFTW_MEASURE plans are chosen by timing and may differ in
-the last bit between processes (docs/OUTPUTS.md)."""
+(the default of both since issue 17: FFTW_MEASURE plans are chosen by timing
+and may differ in the last bit between processes, docs/OUTPUTS.md)."""
 
 import csv
 import json
@@ -35,7 +35,7 @@ def cell(value):
 def run_cli(twmock_bin, tmp_path, sets):
     out = tmp_path / "run"
     # No config file: every key by --set, as the Python call gives them.
-    args = ["run", str(tmp_path / "empty.yaml"), "--out", str(out), "--fft-estimate", "--quiet"]
+    args = ["run", str(tmp_path / "empty.yaml"), "--out", str(out), "--quiet"]
     (tmp_path / "empty.yaml").write_text("{}\n")
     for s in sets:
         args += ["--set", s]
@@ -125,7 +125,6 @@ def test_run_equals_twmock_run(twmock_bin, tmp_path):
     r = twmock.run(
         {"model": {"n_particles": N_PARTICLES}, "view": {"incl": [40, 60]}, "tw": {"methods": ["tw_fit"]}},
         out=tmp_path / "py",
-        fft_estimate=True,
     )
     mine = r.results
     assert len(mine) == len(results) == 2
@@ -142,7 +141,7 @@ def test_read_snapshot_observe_equal_twmock_run_snapshot(twmock_bin, tmp_path, g
     (tmp_path / "empty.yaml").write_text("{}\n")
     out = tmp_path / "run"
     cli(twmock_bin, "run", str(tmp_path / "empty.yaml"), "--snapshot", str(path), "--out", str(out),
-        "--fft-estimate", "--quiet", "--set", "view.incl=55", "--set", "view.phi_bar=20",
+        "--quiet", "--set", "view.incl=55", "--set", "view.phi_bar=20",
         "--set", "tw.methods=[tw_average, tw_fit]", "--set", "snapshot.omega_true=36.3")
     results, slits = read_csv(out / "results.csv"), read_csv(out / "slits.csv")
     snap = twmock.read_snapshot(path, omega_true=36.3)
@@ -166,3 +165,20 @@ def test_intrinsic_equals_twmock_intrinsic(twmock_bin, tmp_path, galaxy):
             d.pop(k, None)
     assert mine == expected
     assert (tmp_path / "py" / "intrinsic.json").exists()
+
+
+def test_field_of_view_equals_twmock_run(twmock_bin, tmp_path, galaxy):
+    # A hexagonal field (issue 16): the mask and the convergence verdict at its edge, as the campaign applies them.
+    sets = [
+        f"model.n_particles={N_PARTICLES}",
+        "view.phi_bar=45",
+        "view.incl=45",
+        "observation.fov.shape=hexagon",
+        "observation.fov.width_arcsec=16",
+        "tw.methods=[tw_average, tw_fit]",
+    ]
+    results, slits = run_cli(twmock_bin, tmp_path, sets)
+    maps = twmock.observe(galaxy, phi_bar=45, incl=45, fov={"shape": "hexagon", "width_arcsec": 16})
+    assert not maps.valid.all()
+    m = twmock.measure(maps, methods=["tw_average", "tw_fit"])
+    compare_task(results, slits, 0, m)

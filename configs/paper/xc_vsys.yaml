@@ -1,4 +1,4 @@
-# Determining Xc and Vsys: fitted against fixed at the true centre.
+# Determining Xc and Vsys: from the light (default), by the paper's box fit, or fixed at the true centre.
 # Zou, Shen, Bureau & Li, Sect. 3.4 (Fig. 4). Runs on the built-in galaxy, or on a snapshot:
 #   twmock run configs/paper/xc_vsys.yaml --snapshot SNAP.hdf5 --out out/xc_vsys
 # With a snapshot, give snapshot.omega_true (--set snapshot.omega_true=...) for rel_error.
@@ -11,7 +11,7 @@ tw:
   methods: [tw_average, tw_fit]
   slit_width_arcsec: 1.2
   xc_vsys:
-    fit: [true, false]
+    mode: [light, paper_box, fixed]
     xc_range_pc: [-400, 400]
     vsys_range_kms: [-10, 10]
 output:

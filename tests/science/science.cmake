@@ -11,4 +11,4 @@ twmock_test(test_science
     ${CMAKE_CURRENT_LIST_DIR}/test_paper_mk.cpp
     ${CMAKE_CURRENT_LIST_DIR}/test_paper_maps.cpp
     ${CMAKE_CURRENT_LIST_DIR}/test_paper_units.cpp
-  LIBS mock_observe mock_model mock_maps mock_snapshot twcore_tw)
+  LIBS mock_observe mock_model mock_maps mock_snapshot twcore_tw pipelines_campaign)

@@ -20,7 +20,7 @@ TEST_CASE("convergence: without streaming Omega_p is exact at every slit length 
   grid.supersample = 1;
   const twcore::MapSet maps = model.analytic_maps(view(45.0, 45.0), grid);
   twcore::TwOptions t = paper_tw(45.0);
-  t.xc_vsys.fit = false;  // the analytic maps are centred exactly
+  t.xc_vsys.mode = twcore::XcVsysMode::fixed;  // the analytic maps are centred exactly
   const twcore::TwResult r = twcore::measure_tw(maps, t);
   int n = 0;
   for (const auto& s : r.slits) {

@@ -80,77 +80,54 @@ TEST_CASE("slit width: 0.4 to 2.0 arcsec slits give consistent Omega_p", "[.][sc
   }
 }
 
-// Marked [!mayfail]: in 3 of 12 views (phi 70 i 30, phi 70 i 60, phi 110 i 30)
-// particle noise tilts the degenerate valley (Xc + d, Vsys + Omega sin i d)
-// by more than the 1% flatness that triggers the light-centroid resolution
-// (docs/TW_METHOD.md), so the raw minimum runs to the Xc or Vsys bound
-// (status flagged): Xc 2 spaxels, Vsys 7-10 km/s, TW averaging changed by up
-// to 5.8%. TW fitting is unchanged (the slope is invariant along the
-// valley). Reported to the lead (docs/VALIDATION.md).
-TEST_CASE("Xc and Vsys on centred mocks are small and barely change Omega_p",
-          "[.][science][xc_vsys][!mayfail]") {
+// Paper Sect. 3.4 on 12 favourable views, with the default estimator (Xc
+// from the light, Vsys by least squares at it; xc_vsys.hpp). The paper's
+// box fit is measured beside it: its objective is ill-posed (it falls toward
+// any bound along Vsys / Xc = const), and with particle noise it ran to the
+// bound in 3 of these 12 views, moving TW averaging by up to 5.8% (the
+// former [!mayfail] case; docs/VALIDATION.md, check 10).
+TEST_CASE("Xc and Vsys on centred mocks are small and barely change Omega_p", "[.][science][xc_vsys]") {
   const double spaxel_kpc = paper_observation().spaxel_arcsec * 100.0e3 / 206264.806;  // 0.194 kpc
   std::vector<double> changes;
+  int box_on_bound = 0;
   for (const double phi : {20.0, 45.0, 70.0, 110.0, 135.0, 160.0}) {
     for (const double incl : {30.0, 60.0}) {
       const twcore::MapSet maps = view_maps(particles(), view(phi, incl));
       const twcore::TwResult fitted = twcore::measure_tw_core(maps, paper_tw(phi));
       twcore::TwOptions fixed_opt = paper_tw(phi);
-      fixed_opt.xc_vsys.fit = false;  // Xc = Vsys = 0: the true centre of the mock
+      fixed_opt.xc_vsys.mode = twcore::XcVsysMode::fixed;  // Xc = Vsys = 0: the true centre of the mock
       const twcore::TwResult fixed = twcore::measure_tw_core(maps, fixed_opt);
+      twcore::TwOptions box_opt = paper_tw(phi);
+      box_opt.xc_vsys.mode = twcore::XcVsysMode::paper_box;
+      const twcore::TwResult box = twcore::measure_tw_core(maps, box_opt);
+      if (box.xc_vsys.on_bound) ++box_on_bound;
       const double xc = fitted.xc_vsys.xc_kpc, vsys = fitted.xc_vsys.vsys_kms;
       for (const std::string method : {"tw_average", "tw_fit"}) {
-        const auto a = omega(fitted, method), b = omega(fixed, method);
+        const auto a = omega(fitted, method), b = omega(fixed, method), c = omega(box, method);
         REQUIRE(a);
         REQUIRE(b);
+        REQUIRE(c);
         const double change = (*a - *b) / *b;
         changes.push_back(std::fabs(change));
         report(
-            "xc_vsys %s phi %.0f i %.0f: Xc %+.4f kpc (%+.2f spaxels), Vsys %+.3f km/s, Omega change %+.4f "
-            "(2-D minimum Xc %+.4f Vsys %+.3f, on bound %d, degeneracy resolved %d, status %s)",
-            method.c_str(), phi, incl, xc, xc / spaxel_kpc, vsys, change, fitted.xc_vsys.xc_min_kpc,
-            fitted.xc_vsys.vsys_min_kms, fitted.xc_vsys.on_bound ? 1 : 0,
-            fitted.xc_vsys.degeneracy_resolved ? 1 : 0, twcore::to_string(fitted.xc_vsys.status));
+            "xc_vsys %s phi %.0f i %.0f: light Xc %+.4f kpc (%+.3f spaxels), Vsys %+.3f km/s, Omega change "
+            "%+.4f; paper box Xc %+.4f Vsys %+.3f on bound %d, Omega change %+.4f",
+            method.c_str(), phi, incl, xc, xc / spaxel_kpc, vsys, change, box.xc_vsys.xc_kpc,
+            box.xc_vsys.vsys_kms, box.xc_vsys.on_bound ? 1 : 0, (*c - *b) / *b);
         // Sect. 3.4: the fit changes Omega_p by < 3% in the favourable range.
         CHECK(std::fabs(change) < 0.03);
       }
-      // Particle noise moves the pair-scatter minimum by about a spaxel:
-      // the task's bound is 2 spaxels and a few km/s.
+      // The paper: offsets generally <~ 1 pixel, always <~ 2 pixels, Vsys
+      // generally <~ 8 km/s; the mock is centred, so the bound here is the
+      // task's 2 spaxels and 3 km/s.
       CHECK(std::fabs(xc) < 2.0 * spaxel_kpc);
       CHECK(std::fabs(vsys) < 3.0);
+      CHECK(fitted.xc_vsys.status == twcore::TwStatus::ok);
+      // A slope is invariant under (<X>, <V>) -> (<X> - Xc, <V> - Vsys): TW
+      // fitting does not depend on the estimator at all (to rounding).
+      CHECK_THAT(*omega(fitted, "tw_fit"), Catch::Matchers::WithinRel(*omega(fixed, "tw_fit"), 1e-12));
     }
   }
-  report("xc_vsys: median |Omega change| %.4f", median(changes));
-}
-
-TEST_CASE("Xc and Vsys: where the fit is not on a bound it is small, and TW fitting never changes",
-          "[.][science][xc_vsys]") {
-  const double spaxel_kpc = paper_observation().spaxel_arcsec * 100.0e3 / 206264.806;
-  int n_interior = 0;
-  for (const double phi : {20.0, 45.0, 70.0, 110.0, 135.0, 160.0}) {
-    for (const double incl : {30.0, 60.0}) {
-      const twcore::MapSet maps = view_maps(particles(), view(phi, incl));
-      const twcore::TwResult fitted = twcore::measure_tw_core(maps, paper_tw(phi));
-      twcore::TwOptions fixed_opt = paper_tw(phi);
-      fixed_opt.xc_vsys.fit = false;
-      const twcore::TwResult fixed = twcore::measure_tw_core(maps, fixed_opt);
-      const auto a = omega(fitted, "tw_fit"), b = omega(fixed, "tw_fit");
-      REQUIRE(a);
-      REQUIRE(b);
-      // A shift along the valley moves every <X> by d and <V> by
-      // Omega sin i d: the fitted slope is unchanged up to the pair scatter
-      // (observed < 1e-4).
-      CHECK_THAT(*a, Catch::Matchers::WithinRel(*b, 1e-3));
-      if (fitted.xc_vsys.on_bound) continue;
-      ++n_interior;
-      CHECK(std::fabs(fitted.xc_vsys.xc_kpc) < 2.0 * spaxel_kpc);
-      CHECK(std::fabs(fitted.xc_vsys.vsys_kms) < 3.0);
-      const auto c = omega(fitted, "tw_average"), d = omega(fixed, "tw_average");
-      REQUIRE(c);
-      REQUIRE(d);
-      CHECK(std::fabs(*c - *d) / *d < 0.03);
-    }
-  }
-  report("xc_vsys: %d of 12 views with the fit inside the bounds", n_interior);
-  CHECK(n_interior >= 6);
+  report("xc_vsys: median |Omega change| %.4f (light); paper box on a bound in %d of 12 views", median(changes),
+         box_on_bound);
 }

@@ -25,7 +25,7 @@ TEST_CASE("spiral: every slit's Omega_p is the two-population weighting of Omega
     const twcore::MapSet spiral = model.analytic_maps(v, grid, 1);
     twcore::TwOptions t = paper_tw(phi);
     t.slits = twcore::SlitSelection::all;
-    t.xc_vsys.fit = false;  // centred maps: the weighting is about X = 0
+    t.xc_vsys.mode = twcore::XcVsysMode::fixed;  // centred maps: the weighting is about X = 0
     const twcore::TwResult r = twcore::measure_tw_core(total, t);
     const std::vector<twcore::Slit> slits = twcore::lay_slits(total, t);
     int n = 0;

@@ -36,7 +36,13 @@ TEST_CASE("favourable views: TW averaging and fitting recover Omega_b to 0.1%, e
       REQUIRE(avg->omega_p);
       REQUIRE(fit->omega_p);
       CHECK(avg->n_slits >= 2);
-      CHECK(avg->status == TwStatus::ok);
+      // Exact maps carry nothing to resample (no particles, no error maps):
+      // the error bar is the slit scatter (~0 here), which is no tested error
+      // bar, so the rows say so; with < 3 pairs (phi 30 at i 60) also that.
+      CHECK(avg->status == TwStatus::flagged);
+      CHECK(avg->omega_err_method == "scatter");
+      CHECK_THAT(avg->reason, Catch::Contains("omega_err from the slits alone"));
+      CHECK((avg->n_pairs >= 3) == (avg->reason.find("independent slit pair") == std::string::npos));
       // The acceptance bound of the issue; the identity is exact up to the
       // 4x4 sub-spaxel quadrature of the maps (observed ~1e-6).
       CHECK_THAT(*avg->omega_p, WithinRel(omega_b, 1e-3));
@@ -76,7 +82,7 @@ TEST_CASE("maps shifted by a known Xc and Vsys are corrected back", "[tw][analyt
       const double xc_true = shift_pix * spk;
       CHECK(std::fabs(r.xc_vsys.xc_kpc - xc_true) < 0.5 * spk);
       CHECK(std::fabs(r.xc_vsys.vsys_kms - vsys) < 0.5);
-      CHECK(r.xc_vsys.degeneracy_resolved);
+      CHECK(r.xc_vsys.status == TwStatus::ok);
       const auto* avg = r.method("tw_average");
       const auto* fit = r.method("tw_fit");
       REQUIRE(avg->omega_p);
@@ -84,7 +90,7 @@ TEST_CASE("maps shifted by a known Xc and Vsys are corrected back", "[tw][analyt
       CHECK_THAT(*fit->omega_p, WithinRel(omega_b, 5e-3));
       // Without the correction the shift biases the individual slits.
       TwOptions fixed = o;
-      fixed.xc_vsys.fit = false;
+      fixed.xc_vsys.mode = twcore::XcVsysMode::fixed;
       const TwResult r0 = measure_tw(maps, fixed);
       double worst = 0.0;
       for (const auto& s : r0.slits)
@@ -105,13 +111,32 @@ TEST_CASE("the pair objective is flat along (Xc + d, Vsys + Omega sin i d)", "[t
   for (const double d : {-0.2, 0.0, 0.15})
     CHECK_THAT(pair_objective(pairs, x0 + d, v0 + w * d), WithinAbs(0.0, 1e-20));
   CHECK(pair_objective(pairs, x0 + 0.1, v0) > 1.0);
-  // The fit lands on the valley and slides to the light centroid given.
+  // At any Xc the closed-form Vsys is the point of the valley: exact.
+  for (const double d : {-0.2, 0.0, 0.15})
+    CHECK_THAT(*vsys_at_xc(pairs, x0 + d), WithinAbs(v0 + w * d, 1e-9));
+  // The default (light) mode takes Xc as given by the light and lands on the
+  // valley there, with no search and no bound involved.
   XcVsysOptions o;
   const XcVsysFit f = fit_xc_vsys(pairs, o, x0);
-  CHECK(f.degeneracy_resolved);
-  CHECK_THAT(f.xc_kpc, WithinAbs(x0, 1e-6));
-  CHECK_THAT(f.vsys_kms, WithinAbs(v0, 1e-4));
+  CHECK(f.mode == XcVsysMode::light);
+  CHECK(f.status == TwStatus::ok);
+  CHECK(f.xc_kpc == x0);
+  CHECK_THAT(f.vsys_kms, WithinAbs(v0, 1e-9));
+  CHECK_THAT(f.objective, WithinAbs(0.0, 1e-20));
   CHECK_FALSE(f.on_bound);
+  // The paper's box fit finds a zero of the flat objective somewhere on the
+  // valley: its point is not determined by the data.
+  o.mode = XcVsysMode::paper_box;
+  const XcVsysFit g = fit_xc_vsys(pairs, o, std::nullopt);
+  CHECK(g.objective < 1e-12);
+  CHECK_THAT(g.vsys_kms, WithinAbs(v0 + w * (g.xc_kpc - x0), 1e-4));
+  // A light centre outside the plausible range is kept and flagged.
+  o.mode = XcVsysMode::light;
+  const XcVsysFit h = fit_xc_vsys(pairs, o, 0.5);
+  CHECK(h.xc_kpc == 0.5);
+  CHECK(h.status == TwStatus::flagged);
+  CHECK(h.xc_on_bound);
+  CHECK_THAT(h.reason, Catch::Contains("outside tw.xc_vsys.xc_range_pc"));
 }
 
 TEST_CASE("the Xc/Vsys search finds an isolated minimum to better than its grid", "[tw][xcvsys]") {
@@ -128,14 +153,14 @@ TEST_CASE("the Xc/Vsys search finds an isolated minimum to better than its grid"
   }
   // The valley direction differs between pairs (different W_k), so the point is unique.
   XcVsysOptions o;
-  o.xc_from_light = false;
-  const XcVsysFit f = fit_xc_vsys(pairs, o, 0.0);
+  o.mode = XcVsysMode::paper_box;
+  const XcVsysFit f = fit_xc_vsys(pairs, o, std::nullopt);
   CHECK_THAT(f.xc_kpc, WithinAbs(xt, 1e-7));  // the 41-point grid spacing is 0.02 kpc
   CHECK_THAT(f.vsys_kms, WithinAbs(vt, 1e-5));
   CHECK(f.objective < 1e-14);
   // A minimum outside the box is reported on the bound.
   o.vsys_max_kms = 1.0;
-  const XcVsysFit g = fit_xc_vsys(pairs, o, 0.0);
+  const XcVsysFit g = fit_xc_vsys(pairs, o, std::nullopt);
   CHECK(g.on_bound);
   CHECK(g.vsys_on_bound);
   CHECK(g.status == TwStatus::flagged);
@@ -173,7 +198,7 @@ TEST_CASE("two patterns: each slit's Omega_p is the X Sigma-weighted mixture of 
   const double om1 = model.pattern_speed(0), om2 = model.pattern_speed(1);
   TwOptions o;
   o.slits = SlitSelection::all;
-  o.xc_vsys.fit = false;  // the maps are centred; the identity is about the integrals
+  o.xc_vsys.mode = twcore::XcVsysMode::fixed;  // the maps are centred; the identity is about the integrals
   const TwResult total = measure_tw(tw_test::model_maps(model, 45.0, 45.0), o);
   const TwResult pop1 = measure_tw(tw_test::model_maps(model, 45.0, 45.0, 90.0, 0.0, 0), o);
   const TwResult pop2 = measure_tw(tw_test::model_maps(model, 45.0, 45.0, 90.0, 0.0, 1), o);
@@ -224,7 +249,12 @@ TEST_CASE("Omega_weighted of paper Eq. 8 weights the two speeds by the slit's fl
 TEST_CASE("PA error has the paper's sign: a larger bar - major-axis angle raises Omega_p",
           "[tw][analytic][pa]") {
   const mock::GalaxyModel model(tw_test::bar_params());
+  // The thin-bar extent a |sin phi| cos i: the wider default (bar ellipticity
+  // 0.47) also takes the slit at 4.8" (2.3 kpc), at the bar's edge, whose <X>
+  // a 3 deg PA error moves through zero (a pole, Omega_p ~ 4600, flagged "not
+  // converged"); this test is about the sign of the change, not the pole.
   TwOptions o;
+  o.bar_ellipticity = 1.0;
   for (const double phi : {45.0, 135.0}) {
     const double plus =
         *measure_tw(tw_test::model_maps(model, phi, 45.0, 90.0, 3.0), o).method("tw_average")->omega_p;

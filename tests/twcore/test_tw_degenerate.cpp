@@ -1,6 +1,7 @@
 // Degenerate cases are reported with a status and reason, never as NaN (the
 // test main traps FE_INVALID and FE_DIVBYZERO), and bad options are refused.
 #include <catch2/catch.hpp>
+#include <cmath>
 
 #include "tw_test_maps.hpp"
 #include "twcore/error.hpp"
@@ -57,17 +58,23 @@ TEST_CASE("a bar on the major axis gives zero TW integrals: undefined, not NaN",
   const MapSet maps = tw_test::model_maps(model(), 0.0, 45.0);
   TwOptions o;
   o.slits = SlitSelection::all;
-  o.xc_vsys.fit = false;
+  o.xc_vsys.mode = twcore::XcVsysMode::fixed;
   const TwResult r = measure_tw(maps, o);
   for (const auto& s : r.slits) {
     CHECK(s.status == TwStatus::undefined);
     CHECK(s.reason.find("denominator") != std::string::npos);
   }
   CHECK_FALSE(r.method("tw_average")->omega_p);
-  // With the default inner selection the projected bar has no extent.
+  // With the default inner selection the bar's projected extent is its
+  // minor axis, b cos i = a (1 - 0.47) cos 45 deg; those slits are undefined too.
   const TwResult inner = measure_tw(maps, TwOptions{});
-  CHECK(inner.inner_extent_kpc.value_or(1.0) == 0.0);
+  CHECK_THAT(inner.inner_extent_kpc.value_or(0.0),
+             Catch::Matchers::WithinRel(4.6 * 0.53 * std::cos(M_PI / 4.0), 1e-12));
   CHECK(inner.method("tw_average")->reason.find("no usable slit") != std::string::npos);
+  // The thin-bar rule (ellipticity 1) has no inner slit at all.
+  TwOptions thin;
+  thin.bar_ellipticity = 1.0;
+  CHECK_THAT(measure_tw(maps, thin).inner_extent_kpc.value_or(1.0), Catch::Matchers::WithinAbs(0.0, 1e-15));
 }
 
 TEST_CASE("a denominator within the noise is undefined, weak slits are flagged", "[tw][degenerate][noise]") {
@@ -107,7 +114,10 @@ TEST_CASE("one slit: an average but no scatter", "[tw][degenerate]") {
   REQUIRE(avg->omega_p);
   CHECK_FALSE(avg->omega_err);
   CHECK(avg->status == TwStatus::flagged);
-  CHECK(avg->reason.find("fewer than two slits") != std::string::npos);
+  // One slit is no pair: no error bar, and the row says why.
+  CHECK(avg->n_pairs == 0);
+  CHECK(avg->reason.find("only 0 independent slit pairs") != std::string::npos);
+  CHECK(avg->reason.find("no omega_err") != std::string::npos);
   CHECK(r.method("tw_fit")->status == TwStatus::undefined);
 }
 

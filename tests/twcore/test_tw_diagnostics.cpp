@@ -73,7 +73,11 @@ TEST_CASE("MK from the collapsed cube agrees with TW fitting; without a cube it 
   const TwResult r = measure_tw(maps, o);
   const auto* mk = r.method("mk");
   REQUIRE(mk->omega_p);
-  CHECK(mk->status == TwStatus::ok);
+  // With the cube MK carries no flag of its own: only those it shares with
+  // TW fitting (here the slit-only error bar of exact maps).
+  CHECK(mk->reason.find("no LOSVD cube") == std::string::npos);
+  CHECK(mk->status == r.method("tw_fit")->status);
+  CHECK(mk->reason == r.method("tw_fit")->reason);
   // The first moment of a well-sampled Gaussian (sigma = 6 channels) is its
   // centre to ~1e-6; the cube is built from the same maps.
   CHECK_THAT(*mk->omega_p, WithinRel(*r.method("tw_fit")->omega_p, 1e-4));
@@ -141,7 +145,10 @@ TEST_CASE("bootstrap and Monte Carlo are seeded; PA errors become the error bar"
   // A 2 deg PA error moves Omega_p by tens of percent (paper Fig. 12) while
   // the slits of exact maps agree to 1e-5: the systematic dominates.
   CHECK(*ma->omega_err_monte_carlo > 2.0);
-  CHECK(*ma->omega_err_monte_carlo > 100.0 * ma->omega_err.value_or(0.0));
+  CHECK(*ma->omega_err_monte_carlo > 100.0 * ma->omega_err_scatter.value_or(0.0));
+  // Computed, it is the adopted error bar (automatic: resampling first).
+  CHECK(ma->omega_err == ma->omega_err_monte_carlo);
+  CHECK(ma->omega_err_method == "monte_carlo");
   CHECK(ma->reason.find("exact footprint") != std::string::npos);
   o.uncertainty.seed = 7;
   CHECK(*measure_tw(maps, o).method("tw_average")->omega_err_monte_carlo != *ma->omega_err_monte_carlo);

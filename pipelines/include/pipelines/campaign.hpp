@@ -21,10 +21,13 @@ namespace pipelines {
 struct MethodResult {
   std::string method;
   int n_slits = 0;
+  int n_pairs = 0;                // independent opposite slit pairs among them
   std::optional<double> omega_p;  // km/s/kpc
   std::optional<double> omega_err;
+  std::string omega_err_method;  // how omega_err was obtained (twcore::MethodResult)
   std::optional<double> xc_kpc;
   std::optional<double> vsys_kms;
+  std::string xc_vsys_mode;  // light | paper_box | fixed
   std::optional<double> converge_dist_kpc;
   std::string status = "undefined";  // ok | flagged | undefined
   std::string reason;

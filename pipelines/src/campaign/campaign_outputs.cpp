@@ -9,6 +9,7 @@
 #include "runner_detail.hpp"
 #include "twcore/csv_table.hpp"
 #include "twcore/error.hpp"
+#include "twcore/tw_tables.hpp"
 
 namespace pipelines {
 namespace {
@@ -75,13 +76,7 @@ std::vector<std::string> task_parameter_columns(const CampaignPlan& plan) {
   return cols;
 }
 
-const std::vector<std::string>& pa_scan_columns() {
-  static const std::vector<std::string> cols = {
-      "trial_dpa",     "trial_pa_disk", "omega_p",        "n_slits",       "n_pairs",      "s_pairs",
-      "s_mean",        "s_sum",         "goodness_pairs", "goodness_mean", "goodness_sum", "best_dpa_pairs",
-      "best_dpa_mean", "best_dpa_sum",  "status",         "reason"};
-  return cols;
-}
+const std::vector<std::string>& pa_scan_columns() { return twcore::pa_scan_columns(); }
 
 static bool writes_pa_scan(const CampaignPlan& plan) {
   for (const auto& t : plan.tasks)
@@ -91,8 +86,9 @@ static bool writes_pa_scan(const CampaignPlan& plan) {
 
 std::vector<std::string> result_columns(const CampaignPlan& plan) {
   std::vector<std::string> cols = task_parameter_columns(plan);
-  for (const char* c : {"n_bins", "recast", "footprint", "method", "n_slits", "omega_p", "omega_err",
-                        "omega_true", "rel_error", "xc", "vsys", "converge_dist_kpc", "status", "reason"})
+  for (const char* c : {"n_bins", "recast", "footprint", "method", "n_slits", "n_pairs", "omega_p", "omega_err",
+                        "omega_err_method", "omega_true", "rel_error", "xc", "vsys", "xc_vsys_mode",
+                        "converge_dist_kpc", "status", "reason"})
     cols.emplace_back(c);
   return cols;
 }
@@ -125,12 +121,15 @@ GroupRows run_group_rows(const CampaignPlan& plan, TaskExecutor& executor, std::
       row.push_back(footprint_name(t.config.tw.footprint));
       row.push_back(m.method);
       row.push_back(std::to_string(m.n_slits));
+      row.push_back(std::to_string(m.n_pairs));
       row.push_back(cell(omega));
       row.push_back(omega ? cell(m.omega_err) : "");
+      row.push_back(omega && m.omega_err ? m.omega_err_method : "");
       row.push_back(cell(t.omega_true));
       row.push_back(cell(rel));
       row.push_back(cell(m.xc_kpc));
       row.push_back(cell(m.vsys_kms));
+      row.push_back(m.xc_vsys_mode);
       row.push_back(cell(m.converge_dist_kpc));
       row.push_back(status);
       row.push_back(reason);

@@ -20,6 +20,7 @@
 #include "mock/voronoi.hpp"
 #include "pipelines/config_schema.hpp"
 #include "pipelines/config_value.hpp"
+#include "pipelines/particle_resampling.hpp"
 #include "twcore/csv_table.hpp"
 #include "twcore/error.hpp"
 #include "twcore/fits_io.hpp"
@@ -252,13 +253,14 @@ class PipelineExecutor : public TaskExecutor {
 
     std::vector<TaskResult> out;
     for (std::size_t k = group.first; k < group.last; ++k)
-      out.push_back(run_task(plan.tasks[k], *particles, grid, times));
+      out.push_back(run_task(plan.tasks[k], particles, grid, times));
     return out;
   }
 
  private:
-  TaskResult run_task(const Task& task, const mock::ParticleSet& particles, const mock::FineGrid& grid,
-                      StageTimes& times) {
+  TaskResult run_task(const Task& task, const std::shared_ptr<const mock::ParticleSet>& particle_set,
+                      const mock::FineGrid& grid, StageTimes& times) {
+    const mock::ParticleSet& particles = *particle_set;
     const RunConfig& c = task.config;
     TaskResult result;
     auto t0 = Clock::now();
@@ -278,11 +280,11 @@ class PipelineExecutor : public TaskExecutor {
     mock::apply_photometry(maps, c.observation.noise);
     if (c.observation.recast) maps = mock::recast_to_major_axis(maps);
     times["observe"] += seconds_since(t0);
+    std::optional<mock::VoronoiResult> bins;
     if (c.observation.binning.target_sn > 0.0) {
       t0 = Clock::now();
-      const mock::VoronoiResult bins =
-          mock::voronoi_bin_maps(maps, c.observation.binning, c.observation.noise);
-      result.n_bins = bins.n_bins();
+      bins = mock::voronoi_bin_maps(maps, c.observation.binning, c.observation.noise);
+      result.n_bins = bins->n_bins();
       times["binning"] += seconds_since(t0);
     }
     if (c.output.maps) {
@@ -297,8 +299,28 @@ class PipelineExecutor : public TaskExecutor {
     t0 = Clock::now();
     twcore::TwOptions tw = c.tw;
     tw.phi_bar_deg = c.view.phi_bar_deg;  // known for a mock: sets the projected bar extent
+    double resampling_s = 0.0;
     try {
-      const twcore::TwResult r = twcore::measure_tw(maps, tw);
+      // Particle-noise error bars (particle_resampling.hpp): replicas
+      // re-observed on this view's grid, in the resampler's own buffers.
+      const TaskObservation obs{&c.view, &grid, &c.observation, convolver_.get(), bins ? &*bins : nullptr};
+      const auto& u = tw.uncertainty;
+      std::vector<twcore::Resampling> resamplings;
+      auto timed = [&](auto&& replicas) {
+        const auto t1 = Clock::now();
+        std::vector<twcore::TwResult> r = replicas();
+        resampling_s += seconds_since(t1);
+        return r;
+      };
+      if (u.particle_groups > 0)
+        resamplings.push_back({twcore::ErrorMethod::particle_jackknife, [&](const twcore::TwOptions& core) {
+                                 return timed([&] { return resampler_.jackknife(particle_set, obs, u.particle_groups, core); });
+                               }});
+      if (u.n_particle_bootstrap > 0)
+        resamplings.push_back({twcore::ErrorMethod::particle_bootstrap, [&](const twcore::TwOptions& core) {
+                                 return timed([&] { return resampler_.bootstrap(particles, obs, u.n_particle_bootstrap, core); });
+                               }});
+      const twcore::TwResult r = twcore::measure_tw(maps, tw, resamplings);
       fill(result, r, c);
     } catch (const twcore::NumericalError& e) {
       // An undefined measurement is a row with a reason, not a failed campaign.
@@ -309,7 +331,8 @@ class PipelineExecutor : public TaskExecutor {
         result.methods.push_back(mr);
       }
     }
-    times["tw"] += seconds_since(t0);
+    times["tw"] += seconds_since(t0) - resampling_s;
+    if (resampling_s > 0.0) times["particle_resampling"] += resampling_s;
     if (c.pa_scan.enabled) {
       t0 = Clock::now();
       result.pa_rows = pa_rows(maps, tw, c.pa_scan.range);
@@ -323,23 +346,19 @@ class PipelineExecutor : public TaskExecutor {
   static std::vector<std::vector<std::string>> pa_rows(const twcore::MapSet& maps,
                                                        const twcore::TwOptions& tw,
                                                        const twcore::PaScanOptions& range) {
-    std::vector<std::vector<std::string>> rows;
     try {
-      const twcore::PaDiagnostic d = twcore::pa_diagnostic(maps, tw, range);
-      for (const auto& t : d.trials)
-        rows.push_back({num(t.dpa_deg), num(t.pa_disk_deg), num(t.omega_p), std::to_string(t.n_slits),
-                        std::to_string(t.n_pairs), num(t.s_pairs), num(t.s_mean), num(t.s_sum),
-                        num(t.goodness_pairs), num(t.goodness_mean), num(t.goodness_sum),
-                        num(d.best_dpa_pairs_deg), num(d.best_dpa_mean_deg), num(d.best_dpa_sum_deg),
-                        twcore::to_string(t.status), t.reason});
+      // The rows `twmock measure --pa-scan` writes (twcore::pa_scan_table).
+      std::vector<std::vector<std::string>> rows =
+          parse_csv(twcore::pa_scan_table(twcore::pa_diagnostic(maps, tw, range)).to_string());
+      if (!rows.empty()) rows.erase(rows.begin());  // the header
+      return rows;
     } catch (const twcore::NumericalError& e) {
       // As for the TW rows: an undefined scan is a row with a reason.
       std::vector<std::string> row(pa_scan_columns().size());
       row[row.size() - 2] = "undefined";
       row.back() = e.what();
-      rows.push_back(std::move(row));
+      return {row};
     }
-    return rows;
   }
 
   static void fill(TaskResult& result, const twcore::TwResult& r, const RunConfig& c) {
@@ -352,8 +371,10 @@ class PipelineExecutor : public TaskExecutor {
       mr.method = method_name(m);
       if (const twcore::MethodResult* x = r.method(mr.method)) {
         mr.n_slits = x->n_slits;
+        mr.n_pairs = x->n_pairs;
         mr.omega_p = x->omega_p;
         mr.omega_err = x->omega_err;
+        mr.omega_err_method = x->omega_err_method;
         mr.status = twcore::to_string(x->status);
         mr.reason = x->reason;
       } else {
@@ -363,6 +384,7 @@ class PipelineExecutor : public TaskExecutor {
         mr.xc_kpc = r.xc_vsys.xc_kpc;
         mr.vsys_kms = r.xc_vsys.vsys_kms;
       }
+      mr.xc_vsys_mode = twcore::to_string(r.xc_vsys.mode);
       mr.converge_dist_kpc = converge;
       result.methods.push_back(mr);
     }
@@ -389,6 +411,7 @@ class PipelineExecutor : public TaskExecutor {
   std::shared_ptr<mock::PsfConvolver> cube_convolver_;
   mock::Projector projector_;
   mock::FineMaps fine_;
+  ParticleResampler resampler_;  // its own buffers, and the split of the last particle set
 };
 
 }  // namespace

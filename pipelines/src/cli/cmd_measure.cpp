@@ -12,6 +12,7 @@
 #include <vector>
 
 #include "cli/commands.hpp"
+#include "cli/result_table.hpp"
 #include "twcore/csv_table.hpp"
 #include "twcore/error.hpp"
 #include "twcore/fits_io.hpp"
@@ -37,8 +38,12 @@ struct MeasureArgs {
   double bar_half_length_kpc = 4.6;
   std::optional<double> phi_bar_deg;
   bool no_xc_vsys_fit = false;
+  std::string xc_vsys = "light";
+  std::string omega_err = "auto";
+  int min_pairs = 3;
+  double bar_ellipticity = 0.47;
   int n_bootstrap = 0;
-  int n_monte_carlo = 0;
+  int n_monte_carlo = 20;
   double sigma_pa_deg = 0.0, sigma_centre_arcsec = 0.0, sigma_incl_deg = 0.0;
   unsigned long long seed = 2024;
   bool pa_scan = false;
@@ -88,7 +93,32 @@ twcore::TwOptions tw_options(const MeasureArgs& a, const twcore::MapSet& maps) {
   } else {
     throw twcore::ConfigError("--footprint " + a.footprint + ": expected auto, aligned, irregular or exact");
   }
-  o.xc_vsys.fit = !a.no_xc_vsys_fit;
+  o.bar_ellipticity = a.bar_ellipticity;
+  if (a.xc_vsys == "light")
+    o.xc_vsys.mode = twcore::XcVsysMode::light;
+  else if (a.xc_vsys == "paper_box")
+    o.xc_vsys.mode = twcore::XcVsysMode::paper_box;
+  else if (a.xc_vsys == "fixed")
+    o.xc_vsys.mode = twcore::XcVsysMode::fixed;
+  else
+    throw twcore::ConfigError("--xc-vsys " + a.xc_vsys + ": expected light, paper_box or fixed");
+  if (a.no_xc_vsys_fit) o.xc_vsys.mode = twcore::XcVsysMode::fixed;
+  const std::vector<std::pair<std::string, twcore::ErrorMethod>> errs = {
+      {"auto", twcore::ErrorMethod::automatic},
+      {"scatter", twcore::ErrorMethod::scatter},
+      {"pair_jackknife", twcore::ErrorMethod::pair_jackknife},
+      {"slit_bootstrap", twcore::ErrorMethod::slit_bootstrap},
+      {"monte_carlo", twcore::ErrorMethod::monte_carlo}};
+  bool known = false;
+  for (const auto& [name, e] : errs)
+    if (a.omega_err == name) {
+      o.uncertainty.omega_err = e;
+      known = true;
+    }
+  if (!known)
+    throw twcore::ConfigError("--omega-err " + a.omega_err +
+                              ": expected auto, scatter, pair_jackknife, slit_bootstrap or monte_carlo");
+  o.uncertainty.min_pairs = a.min_pairs;
   o.uncertainty.n_bootstrap = a.n_bootstrap;
   o.uncertainty.n_monte_carlo = a.n_monte_carlo;
   o.uncertainty.sigma_pa_deg = a.sigma_pa_deg;
@@ -97,15 +127,6 @@ twcore::TwOptions tw_options(const MeasureArgs& a, const twcore::MapSet& maps) {
   o.uncertainty.seed = a.seed;
   o.validate("twmock measure");
   return o;
-}
-
-twcore::CsvTable pa_table(const twcore::PaDiagnostic& d) {
-  twcore::CsvTable t({"dpa_deg", "pa_disk_deg", "omega_p", "n_slits", "s_pairs", "s_mean", "s_sum",
-                      "goodness_pairs", "goodness_mean", "goodness_sum", "status", "reason"});
-  for (const auto& p : d.trials)
-    t.add_row({p.dpa_deg, p.pa_disk_deg, p.omega_p, p.n_slits, p.s_pairs, p.s_mean, p.s_sum, p.goodness_pairs,
-               p.goodness_mean, p.goodness_sum, twcore::to_string(p.status), p.reason});
-  return t;
 }
 
 void print_result(const std::string& name, const twcore::TwResult& r) {
@@ -124,11 +145,19 @@ void print_result(const std::string& name, const twcore::TwResult& r) {
                 cell(s.converge_dist_kpc, "{:.2f}").c_str(), twcore::to_string(s.status),
                 s.reason.empty() ? "" : ": ", s.reason.c_str());
   }
-  std::printf("%-11s %10s %10s %7s  %s\n", "method", "Omega_p", "error", "n_slits", "status");
-  for (const auto& m : r.methods)
-    std::printf("%-11s %10s %10s %7d  %s%s%s\n", m.name.c_str(), cell(m.omega_p).c_str(),
-                cell(m.omega_err).c_str(), m.n_slits, twcore::to_string(m.status),
-                m.reason.empty() ? "" : ": ", m.reason.c_str());
+  std::vector<PrintedRow> rows;
+  for (const auto& m : r.methods) {
+    PrintedRow p;
+    p.labels = {std::to_string(m.n_slits), std::to_string(m.n_pairs)};
+    p.method = m.name;
+    p.omega_p = m.omega_p;
+    p.omega_err = m.omega_err;
+    p.omega_err_method = m.omega_err_method;
+    p.status = twcore::to_string(m.status);
+    p.reason = m.reason;
+    rows.push_back(p);
+  }
+  print_result_table(stdout, {"n_slits", "n_pairs"}, rows, false, rows.size(), rows.size(), "");
   if (r.two_pattern.omega_inner && r.two_pattern.omega_outer)
     std::printf("two patterns: inner %.4f, outer %.4f km/s/kpc, break at %.2f\" (%s)\n",
                 *r.two_pattern.omega_inner, *r.two_pattern.omega_outer,
@@ -155,7 +184,7 @@ void run_measure(const MeasureArgs& a) {
   // through a temporary name.
   const twcore::CsvTable results = twcore::results_table(result);
   const twcore::CsvTable slits = twcore::slits_table(result);
-  const std::string pa_text = pa ? pa_table(*pa).to_string() : std::string();
+  const std::string pa_text = pa ? twcore::pa_scan_table(*pa).to_string() : std::string();
   const std::filesystem::path dir(a.out);
   std::error_code ec;
   std::filesystem::create_directories(dir, ec);
@@ -196,10 +225,21 @@ void add_measure_command(CLI::App& app) {
       ->capture_default_str();
   cmd->add_option("--phi-bar", args->phi_bar_deg,
                   "bar angle in the disk plane [deg] (default: header, else measured)");
-  cmd->add_flag("--no-xc-vsys-fit", args->no_xc_vsys_fit, "keep Xc = Vsys = 0 instead of fitting them");
+  cmd->add_option("--xc-vsys", args->xc_vsys,
+                  "Xc/Vsys: light (Xc from the light, Vsys by least squares), paper_box, fixed")
+      ->capture_default_str();
+  cmd->add_flag("--no-xc-vsys-fit", args->no_xc_vsys_fit, "keep Xc = Vsys = 0 (same as --xc-vsys fixed)");
+  cmd->add_option("--omega-err", args->omega_err,
+                  "error bar: auto, scatter, pair_jackknife, slit_bootstrap, monte_carlo")
+      ->capture_default_str();
+  cmd->add_option("--min-pairs", args->min_pairs, "fewer independent slit pairs: flagged")
+      ->capture_default_str();
+  cmd->add_option("--bar-ellipticity", args->bar_ellipticity, "bar 1 - b/a for the inner slits")
+      ->capture_default_str();
   cmd->add_option("--bootstrap", args->n_bootstrap, "bootstrap resamples of the slits");
   cmd->add_option("--monte-carlo", args->n_monte_carlo,
-                  "Monte Carlo realisations (noise, PA, centre, inclination)");
+                  "Monte Carlo realisations (noise, PA, centre, inclination); run with error maps or a --sigma-*")
+      ->capture_default_str();
   cmd->add_option("--sigma-pa", args->sigma_pa_deg, "PA uncertainty [deg] for Monte Carlo");
   cmd->add_option("--sigma-centre", args->sigma_centre_arcsec, "centre uncertainty [arcsec] for Monte Carlo");
   cmd->add_option("--sigma-incl", args->sigma_incl_deg, "inclination uncertainty [deg] for Monte Carlo");

@@ -135,6 +135,16 @@ const Choices<twcore::TwMethod> method_choices = {{"tw_average", twcore::TwMetho
 const Choices<twcore::SlitFootprint> footprint_choices = {{"aligned", twcore::SlitFootprint::aligned},
                                                           {"irregular", twcore::SlitFootprint::irregular},
                                                           {"exact", twcore::SlitFootprint::exact}};
+const Choices<twcore::XcVsysMode> xc_vsys_choices = {{"light", twcore::XcVsysMode::light},
+                                                     {"paper_box", twcore::XcVsysMode::paper_box},
+                                                     {"fixed", twcore::XcVsysMode::fixed}};
+const Choices<twcore::ErrorMethod> error_choices = {{"auto", twcore::ErrorMethod::automatic},
+                                                    {"scatter", twcore::ErrorMethod::scatter},
+                                                    {"pair_jackknife", twcore::ErrorMethod::pair_jackknife},
+                                                    {"slit_bootstrap", twcore::ErrorMethod::slit_bootstrap},
+                                                    {"monte_carlo", twcore::ErrorMethod::monte_carlo},
+                                                    {"particle_jackknife", twcore::ErrorMethod::particle_jackknife},
+                                                    {"particle_bootstrap", twcore::ErrorMethod::particle_bootstrap}};
 const Choices<std::string> format_choices = {
     {"auto", "auto"}, {"hdf5", "hdf5"}, {"gadget", "gadget"}, {"ascii", "ascii"}};
 
@@ -554,42 +564,55 @@ std::vector<Field> build_schema() {
   s.choice(
       "tw.footprint", [](auto& c) -> auto& { return c.tw.footprint; }, footprint_choices,
       "slit footprint on the spaxel grid (paper 4.4)", ana);
-  s.boolean(
-      "tw.xc_vsys.fit", [](auto& c) -> auto& { return c.tw.xc_vsys.fit; },
-      "fit Xc and Vsys by minimising the opposite-pair scatter (paper 3.4)", ana);
+  s.number(
+      "tw.bar_ellipticity", [](auto& c) -> auto& { return c.tw.bar_ellipticity; }, Bounds{0.0, 1.0}, "",
+      "bar ellipticity 1 - b/a for the inner slits' projected bar extent (paper 4.2; 1 = a thin line)", ana);
+  s.choice(
+      "tw.xc_vsys.mode", [](auto& c) -> auto& { return c.tw.xc_vsys.mode; }, xc_vsys_choices,
+      "Xc from the light and Vsys by least squares (light), the paper's box fit (paper_box), or fixed", ana);
   s.add(range_pair(
       "tw.xc_vsys.xc_range_pc",
       [](RunConfig& c) {
         return PairRef{c.tw.xc_vsys.xc_min_pc, c.tw.xc_vsys.xc_max_pc};
       },
-      "pc", "search range of the kinematic centre offset Xc"));
-  s.boolean(
-      "tw.xc_vsys.xc_from_light", [](auto& c) -> auto& { return c.tw.xc_vsys.xc_from_light; },
-      "resolve the Xc-Vsys degeneracy with the light centroid of the slits", ana);
+      "pc", "paper_box: search range of Xc; light: plausible range (outside: flagged)"));
   s.number(
       "tw.xc_vsys.xc_pc", [](auto& c) -> auto& { return c.tw.xc_vsys.xc_pc; }, any, "pc",
-      "fixed Xc when fit is false", ana);
+      "Xc when mode is fixed", ana);
   s.number(
       "tw.xc_vsys.vsys_kms", [](auto& c) -> auto& { return c.tw.xc_vsys.vsys_kms; }, any, "km/s",
-      "fixed Vsys when fit is false", ana);
+      "Vsys when mode is fixed", ana);
   s.add(range_pair(
       "tw.xc_vsys.vsys_range_kms",
       [](RunConfig& c) {
         return PairRef{c.tw.xc_vsys.vsys_min_kms, c.tw.xc_vsys.vsys_max_kms};
       },
-      "km/s", "search range of the systemic velocity Vsys"));
+      "km/s", "paper_box: search range of Vsys; light: plausible range (outside: flagged)"));
   s.number(
       "tw.convergence.tolerance", [](auto& c) -> auto& { return c.tw.convergence.tolerance; },
       Bounds{0.0, 1.0, true, false}, "", "relative band about the value at the longest slit", ana);
   s.integer<int>(
       "tw.convergence.n_lengths", [](auto& c) -> auto& { return c.tw.convergence.n_lengths; },
       Bounds{2.0, 1.0e5}, "half-lengths sampled for the convergence profile", ana);
+  s.choice(
+      "tw.uncertainty.omega_err", [](auto& c) -> auto& { return c.tw.uncertainty.omega_err; }, error_choices,
+      "which estimate becomes omega_err (auto: the default per input type, docs/TW_METHOD.md)", ana);
+  s.integer<int>(
+      "tw.uncertainty.min_pairs", [](auto& c) -> auto& { return c.tw.uncertainty.min_pairs; },
+      Bounds{1.0, 1.0e4}, "fewer independent opposite slit pairs: flagged", ana);
+  s.integer<int>(
+      "tw.uncertainty.particle_groups", [](auto& c) -> auto& { return c.tw.uncertainty.particle_groups; },
+      Bounds{0.0, 255.0}, "particle jackknife groups re-observed per task; 0 = off", ana);
+  s.integer<int>(
+      "tw.uncertainty.n_particle_bootstrap",
+      [](auto& c) -> auto& { return c.tw.uncertainty.n_particle_bootstrap; }, Bounds{0.0, 1.0e5},
+      "particle re-draws (with replacement) re-observed per task; 0 = off", ana);
   s.integer<int>(
       "tw.uncertainty.n_bootstrap", [](auto& c) -> auto& { return c.tw.uncertainty.n_bootstrap; },
       Bounds{0.0, 1.0e6}, "bootstrap resamples of the slits; 0 = off", ana);
   s.integer<int>(
       "tw.uncertainty.n_monte_carlo", [](auto& c) -> auto& { return c.tw.uncertainty.n_monte_carlo; },
-      Bounds{0.0, 1.0e6}, "noise / geometry realisations; 0 = off", ana);
+      Bounds{0.0, 1.0e6}, "map-noise / geometry realisations (with error maps or sigma_*); 0 = off", ana);
   s.number(
       "tw.uncertainty.sigma_pa_deg", [](auto& c) -> auto& { return c.tw.uncertainty.sigma_pa_deg; },
       non_negative, "deg", "PA uncertainty", ana);

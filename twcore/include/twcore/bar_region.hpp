@@ -9,9 +9,13 @@
 namespace twcore {
 
 // Largest |offset| of an inner slit: the extent perpendicular to the major
-// axis of a thin bar of half-length a_bar at phi_bar (disk plane) seen at
-// inclination i, a_bar |sin phi_bar| cos i (conventions.hpp: sky Y = y cos i).
-double projected_bar_extent_kpc(double bar_half_length_kpc, double phi_bar_deg, double incl_deg);
+// axis of the bar, an ellipse of semi-axes a = a_bar and b = a_bar (1 -
+// ellipticity) at phi_bar in the disk plane, seen at inclination i:
+// cos i sqrt(a^2 sin^2 phi_bar + b^2 cos^2 phi_bar) (the ellipse's extent
+// along disk y, times cos i: conventions.hpp, sky Y = y cos i). Ellipticity 1
+// is a thin bar, a |sin phi_bar| cos i.
+double projected_bar_extent_kpc(double bar_half_length_kpc, double phi_bar_deg, double incl_deg,
+                                double ellipticity = 1.0);
 
 // Bar angle in the disk plane (degrees, [0, 180)) measured from the maps: the
 // phase of the m = 2 Fourier moment of the flux, deprojected with incl_deg

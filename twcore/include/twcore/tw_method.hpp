@@ -11,7 +11,9 @@
 // Cost: O(spaxels in the slits) per measurement plus O(n_lengths x spaxels)
 // for the convergence profiles; no OpenMP threads unless Monte Carlo
 // realisations are requested (and then only outside a parallel region).
+#include <functional>
 #include <optional>
+#include <span>
 #include <string>
 #include <vector>
 
@@ -52,24 +54,41 @@ struct SlitResult {
   std::optional<double> mk_v_mean_kms;   // first moment of the collapsed LOSVD spectrum
   std::optional<double> omega_sin_i;     // paper Eq. 1a with the adopted Xc, Vsys
   std::optional<double> omega_p;
-  std::optional<double> omega_err;              // propagated noise (needs error maps)
+  std::optional<double> omega_err;              // propagated noise (error maps) or particle bootstrap
+  ErrorMethod omega_err_method = ErrorMethod::none;
   std::optional<double> converge_dist_kpc;      // Omega_p (Sect. 4.1)
   std::optional<double> converge_dist_num_kpc;  // integral of (V - Vsys) Sigma
   std::optional<double> converge_dist_den_kpc;  // integral of (X - Xc) Sigma
+  std::optional<double> den_err;                // noise of B - Xc S (error maps or particle bootstrap)
   std::vector<ProfilePoint> profile;
   TwStatus status = TwStatus::ok;
   std::string reason;
 };
 
+// One TW variant's result (a row of results.csv). omega_err is the adopted
+// error bar and omega_err_method says how it was obtained; every estimate
+// that was computed is kept beside it (docs/TW_METHOD.md, "Uncertainties").
 struct MethodResult {
-  std::string name;  // "tw_average", "tw_fit", "tw_fit_odr", "mk"
+  TwVariant variant = TwVariant::tw_average;
+  std::string name;  // to_string(variant)
   std::optional<double> omega_p;
-  std::optional<double> omega_err;  // tw_average: rms scatter across slits; fits: slope error
+  std::optional<double> omega_err;
+  std::string omega_err_method;  // e.g. "particle_jackknife", "particle_jackknife+monte_carlo"; empty if none
   std::optional<double> omega_sin_i;
   std::optional<double> intercept_kms;  // fits: <V> at <X> = 0
-  std::optional<double> omega_err_bootstrap;
+  // tw_average: rms scatter across the slits (paper Sect. 4.6); fits: the
+  // slope's standard error from the residuals (OLS) or York's (tw_fit_odr).
+  std::optional<double> omega_err_scatter;
+  std::optional<double> omega_err_jackknife;  // delete-one-pair jackknife (Xc, Vsys re-estimated)
+  std::optional<double> omega_err_bootstrap;  // over slits
   std::optional<double> omega_err_monte_carlo;
+  std::optional<double> omega_err_particle_jackknife;  // from the caller's Resampling
+  std::optional<double> omega_err_particle_bootstrap;
+  // Slit-to-slit consistency: chi2 of the used slits' Omega_p about their
+  // mean against their own errors (needs per-slit errors), and its dof.
+  std::optional<double> chi2_slits;
   int n_slits = 0;
+  int n_pairs = 0;  // independent opposite pairs among the used slits
   TwStatus status = TwStatus::undefined;
   std::string reason;
 };
@@ -101,20 +120,40 @@ struct TwResult {
   std::string phi_bar_source;         // "options", "provenance", "measured", "none"
   std::optional<double> inner_extent_kpc;
   std::string inner_rule;  // how inner slits were chosen
+  bool error_maps = false;  // the maps carried FLUX_ERR or VEL_ERR
 
   // The method with that name, or nullptr.
   const MethodResult* method(const std::string& name) const;
+  const MethodResult* method(TwVariant variant) const;
+  MethodResult* method(TwVariant variant);
 };
 
-// Measures maps with options (validated, path "tw"). Throws InputError if
-// maps are inconsistent or no inclination is given (geometry.incl_deg), and
-// ConfigError for an impossible slit layout.
-TwResult measure_tw(const MapSet& maps, const TwOptions& options);
+// Re-observations of the maps' source that only the caller can make (twcore
+// knows nothing of particles): e.g. the particles of a simulation left out by
+// group (particle_jackknife) or re-drawn with replacement
+// (particle_bootstrap), each projected again. `replicas` returns
+// measure_tw_core(replica maps, core) for every replica. From them come the
+// method's omega_err_particle_* (jackknife: sqrt((K - 1)/K sum (t_k -
+// mean)^2); bootstrap: the sample standard deviation), each slit's omega_err
+// and den_err where no error maps gave them, and the flag of a slit whose TW
+// denominator is within its noise.
+struct Resampling {
+  ErrorMethod kind = ErrorMethod::particle_jackknife;
+  std::function<std::vector<TwResult>(const TwOptions& core)> replicas;
+};
+
+// Measures maps with options (validated, path "tw"), with the caller's
+// resamplings of the source, if any, before the error bar is adopted. Throws
+// InputError if maps are inconsistent or no inclination is given
+// (geometry.incl_deg), and ConfigError for an impossible slit layout.
+TwResult measure_tw(const MapSet& maps, const TwOptions& options, std::span<const Resampling> resamplings = {});
 
 // The same, without convergence profiles and uncertainties: what one Monte
 // Carlo realisation or one PA trial costs.
 TwResult measure_tw_core(const MapSet& maps, const TwOptions& options);
 
 const char* to_string(TwMethod method);
+const char* to_string(TwVariant variant);
+const char* to_string(ErrorMethod method);
 
 }  // namespace twcore

@@ -1,19 +1,33 @@
 #pragma once
-// Minor-axis position Xc and systemic velocity Vsys (paper Sect. 3.4): the
-// values inside the bounds that minimise the sum over inner opposite slit pairs
-// of (Omega_+k - Omega_-k)^2, with Omega_k(Xc, Vsys) = (A_k - Vsys S_k) /
-// (B_k - Xc S_k) from each slit's sums (O(pairs) per evaluation).
+// Minor-axis position Xc and systemic velocity Vsys (paper Sect. 3.4).
 //
-// For a rigidly turning pattern this objective is exactly flat along
-// (Xc, Vsys) -> (Xc + d, Vsys + Omega_p sin i d): moving the centre along the
-// major axis and the systemic velocity together leaves every Omega_k unchanged
-// (the degeneracy the paper notes in Sect. 3.4). The data fix the valley, not
-// the point on it; when the valley is flat to within 1% of Omega_p per pair,
-// the point is taken where Xc equals the light centroid of the slits (the
-// photometric centre), and the 2-D minimum is reported beside it.
+// Each slit k gives Omega_k sin i = (A_k - Vsys S_k) / (B_k - Xc S_k) from its
+// sums (SlitSums). The paper picks (Xc, Vsys) minimising the scatter between
+// opposite slits, sum_pairs (Omega_+ - Omega_-)^2, inside a box. That
+// estimator is ill-posed: along any ray Omega_k -> Vsys / Xc for every slit,
+// so the objective falls toward zero at infinity whenever the slits disagree,
+// and for a rigid pattern it is exactly flat along (Xc + d, Vsys + Omega sin i
+// d). Only the box stops it (the paper's "extreme values ... at the extreme of
+// the ranges allowed").
+//
+// The default (mode light) is well posed:
+//   1. Xc from the light: the X at which the flux-weighted mean X of the cells
+//      of the inner opposite pairs, taken over a window symmetric about Xc
+//      itself, equals Xc (a fixed point; sub-spaxel, cells cut by the window
+//      count by the fraction of their X extent inside it). For a
+//      point-symmetric disk this is its centre.
+//   2. Vsys at that Xc by least squares over the pairs: each Omega_+- is linear
+//      in Vsys, so sum (Omega_+ - Omega_-)^2 is a quadratic in Vsys with the
+//      closed-form minimum Vsys = sum a_p s_p / sum s_p^2, a_p = A_+/D_+ -
+//      A_-/D_-, s_p = S_+/D_+ - S_-/D_-, D = B - Xc S.
+// paper_box is the paper's minimisation (a 41 x 41 grid seeding Nelder-Mead),
+// flagged on a bound; fixed uses the given values.
+#include <optional>
 #include <span>
 #include <string>
 
+#include "twcore/maps.hpp"
+#include "twcore/slits.hpp"
 #include "twcore/tw_options.hpp"
 #include "twcore/tw_status.hpp"
 
@@ -26,29 +40,37 @@ struct PairTerms {
 };
 
 struct XcVsysFit {
+  XcVsysMode mode = XcVsysMode::light;
   TwStatus status = TwStatus::undefined;
   std::string reason;
   int n_pairs = 0;
   double xc_kpc = 0.0;  // adopted
   double vsys_kms = 0.0;
-  double objective = 0.0;   // sum of squared pair differences of Omega sin i at the adopted point
-  double xc_min_kpc = 0.0;  // the 2-D minimum of the objective inside the bounds
-  double vsys_min_kms = 0.0;
-  double objective_min = 0.0;
-  bool on_bound = false;  // the adopted point sits on a bound
+  double objective = 0.0;  // sum of squared pair differences of Omega sin i at the adopted point
+  bool on_bound = false;   // paper_box: the minimum sits on a bound; light: outside the plausible range
   bool xc_on_bound = false;
   bool vsys_on_bound = false;
-  bool degeneracy_resolved = false;  // the point on the valley was set by the light centroid
-  int n_evaluations = 0;
+  int n_evaluations = 0;  // objective evaluations (paper_box) or centroid iterations (light)
 };
 
 // Sum over pairs of (Omega_+ - Omega_-)^2 (Omega sin i, km/s/kpc); a pole
 // (a denominator at zero) gives a very large finite value.
 double pair_objective(std::span<const PairTerms> pairs, double xc_kpc, double vsys_kms);
 
-// Fits within options' bounds. xc_light_kpc: light centroid along X of the
-// slits used, for the degeneracy (see above). With options.fit == false
-// returns the fixed options.xc_pc, options.vsys_kms.
-XcVsysFit fit_xc_vsys(std::span<const PairTerms> pairs, const XcVsysOptions& options, double xc_light_kpc);
+// The Vsys minimising pair_objective at fixed Xc (closed form, step 2 above);
+// nullopt if no pair has both denominators away from zero.
+std::optional<double> vsys_at_xc(std::span<const PairTerms> pairs, double xc_kpc);
+
+// Step 1 above over the cells of `slits` (the inner opposite pairs), with
+// their spaxel fluxes. nullopt if no positive flux. iterations: fixed-point
+// steps taken.
+std::optional<double> light_centre_kpc(std::span<const Slit* const> slits, const MapSet& maps,
+                                       int* iterations = nullptr);
+
+// Xc and Vsys by options.mode. xc_light_kpc: step 1's result (mode light).
+XcVsysFit fit_xc_vsys(std::span<const PairTerms> pairs, const XcVsysOptions& options,
+                      std::optional<double> xc_light_kpc);
+
+const char* to_string(XcVsysMode mode);
 
 }  // namespace twcore

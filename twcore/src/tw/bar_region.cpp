@@ -7,9 +7,12 @@
 
 namespace twcore {
 
-double projected_bar_extent_kpc(double bar_half_length_kpc, double phi_bar_deg, double incl_deg) {
-  return bar_half_length_kpc * std::fabs(std::sin(units::deg_to_rad(phi_bar_deg))) *
-         std::cos(units::deg_to_rad(incl_deg));
+double projected_bar_extent_kpc(double bar_half_length_kpc, double phi_bar_deg, double incl_deg,
+                                double ellipticity) {
+  const double phi = units::deg_to_rad(phi_bar_deg);
+  const double a = bar_half_length_kpc, b = bar_half_length_kpc * (1.0 - ellipticity);
+  // Extent along y of the ellipse x'^2/a^2 + y'^2/b^2 = 1 turned by phi.
+  return std::hypot(a * std::sin(phi), b * std::cos(phi)) * std::cos(units::deg_to_rad(incl_deg));
 }
 
 std::optional<double> measure_phi_bar_deg(const MapSet& maps, double r_max_kpc, double incl_deg) {

@@ -23,6 +23,8 @@ void TwOptions::validate(const std::string& path) const {
                "must be in [0, 10000] (0 = as many as fit)");
   check_option(std::isfinite(bar_half_length_kpc) && bar_half_length_kpc >= 0.0, path, "bar_half_length_kpc",
                bar_half_length_kpc, "must be >= 0 (0 = data-driven inner slits)");
+  check_option(std::isfinite(bar_ellipticity) && bar_ellipticity >= 0.0 && bar_ellipticity <= 1.0, path,
+               "bar_ellipticity", bar_ellipticity, "must be in [0, 1] (1 - b/a; 1 = a thin line)");
   if (phi_bar_deg)
     check_option(std::isfinite(*phi_bar_deg) && *phi_bar_deg >= 0.0 && *phi_bar_deg <= 180.0, path,
                  "phi_bar_deg", *phi_bar_deg, "must be in [0, 180]");
@@ -44,8 +46,14 @@ void TwOptions::validate(const std::string& path) const {
   check_option(convergence.n_lengths >= 2 && convergence.n_lengths <= 100000, path, "convergence.n_lengths",
                std::to_string(convergence.n_lengths), "must be in [2, 100000]");
   const auto& u = uncertainty;
+  check_option(u.min_pairs >= 1 && u.min_pairs <= 10000, path, "uncertainty.min_pairs",
+               std::to_string(u.min_pairs), "must be in [1, 10000]");
   check_option(u.n_bootstrap >= 0, path, "uncertainty.n_bootstrap", std::to_string(u.n_bootstrap),
                "must be >= 0");
+  check_option(u.particle_groups == 0 || (u.particle_groups >= 2 && u.particle_groups <= 255), path,
+               "uncertainty.particle_groups", std::to_string(u.particle_groups), "must be 0 (off) or in [2, 255]");
+  check_option(u.n_particle_bootstrap >= 0, path, "uncertainty.n_particle_bootstrap",
+               std::to_string(u.n_particle_bootstrap), "must be >= 0");
   check_option(u.n_monte_carlo >= 0, path, "uncertainty.n_monte_carlo", std::to_string(u.n_monte_carlo),
                "must be >= 0");
   check_option(std::isfinite(u.sigma_pa_deg) && u.sigma_pa_deg >= 0.0, path, "uncertainty.sigma_pa_deg",

@@ -3,12 +3,49 @@
 namespace twcore {
 
 CsvTable results_table(const TwResult& result) {
-  CsvTable t({"method", "omega_p", "omega_err", "n_slits", "xc", "vsys", "status", "reason", "omega_sin_i",
-              "intercept_kms", "omega_err_bootstrap", "omega_err_monte_carlo"});
+  CsvTable t({"method",
+              "omega_p",
+              "omega_err",
+              "omega_err_method",
+              "n_slits",
+              "n_pairs",
+              "xc",
+              "vsys",
+              "status",
+              "reason",
+              "xc_vsys_mode",
+              "incl_used",
+              "pa_disk_used",
+              "omega_sin_i",
+              "intercept_kms",
+              "omega_err_scatter",
+              "omega_err_jackknife",
+              "omega_err_bootstrap",
+              "omega_err_monte_carlo",
+              "omega_err_particle_jackknife",
+              "omega_err_particle_bootstrap"});
   for (const auto& m : result.methods) {
-    t.add_row({m.name, m.omega_p, m.omega_err, m.n_slits, result.xc_vsys.xc_kpc, result.xc_vsys.vsys_kms,
-               to_string(m.status), m.reason, m.omega_sin_i, m.intercept_kms, m.omega_err_bootstrap,
-               m.omega_err_monte_carlo});
+    t.add_row({m.name,
+               m.omega_p,
+               m.omega_err,
+               m.omega_err_method,
+               m.n_slits,
+               m.n_pairs,
+               result.xc_vsys.xc_kpc,
+               result.xc_vsys.vsys_kms,
+               to_string(m.status),
+               m.reason,
+               to_string(result.xc_vsys.mode),
+               result.incl_deg,
+               result.pa_disk_deg,
+               m.omega_sin_i,
+               m.intercept_kms,
+               m.omega_err_scatter,
+               m.omega_err_jackknife,
+               m.omega_err_bootstrap,
+               m.omega_err_monte_carlo,
+               m.omega_err_particle_jackknife,
+               m.omega_err_particle_bootstrap});
   }
   return t;
 }
@@ -36,6 +73,8 @@ CsvTable slits_table(const TwResult& result) {
               "mk_v_mean",
               "omega_sin_i",
               "omega_err",
+              "omega_err_method",
+              "den_err",
               "converge_dist_num_kpc",
               "converge_dist_den_kpc",
               "reason"});
@@ -63,11 +102,30 @@ CsvTable slits_table(const TwResult& result) {
                s.mk_v_mean_kms,
                s.omega_sin_i,
                s.omega_err,
+               s.omega_err ? to_string(s.omega_err_method) : "",
+               s.den_err,
                s.converge_dist_num_kpc,
                s.converge_dist_den_kpc,
                s.reason});
   }
   return t;
+}
+
+CsvTable pa_scan_table(const PaDiagnostic& d) {
+  CsvTable t(pa_scan_columns());
+  for (const auto& p : d.trials)
+    t.add_row({p.dpa_deg, p.pa_disk_deg, p.omega_p, p.n_slits, p.n_pairs, p.s_pairs, p.s_mean, p.s_sum,
+               p.goodness_pairs, p.goodness_mean, p.goodness_sum, d.best_dpa_pairs_deg, d.best_dpa_mean_deg,
+               d.best_dpa_sum_deg, to_string(p.status), p.reason});
+  return t;
+}
+
+const std::vector<std::string>& pa_scan_columns() {
+  static const std::vector<std::string> cols = {
+      "trial_dpa",     "trial_pa_disk", "omega_p",        "n_slits",       "n_pairs",      "s_pairs",
+      "s_mean",        "s_sum",         "goodness_pairs", "goodness_mean", "goodness_sum", "best_dpa_pairs",
+      "best_dpa_mean", "best_dpa_sum",  "status",         "reason"};
+  return cols;
 }
 
 }  // namespace twcore

@@ -1,22 +1,51 @@
-// Uncertainties beyond the paper's rms scatter: bootstrap over slits, and
-// Monte Carlo over noise realisations (FLUX_ERR, VEL_ERR) and over the user's
-// PA, centre and inclination errors, so that the dominant systematic (the PA,
-// paper Sect. 4.5.1) becomes an error bar. Every draw is seeded from
-// options.uncertainty.seed and the realisation number, so results do not
+// Uncertainties of the TW variants (docs/TW_METHOD.md, "Uncertainties"):
+// jackknife over slit pairs, bootstrap over slits, Monte Carlo over the map
+// noise (FLUX_ERR, VEL_ERR) and the user's PA, centre and inclination errors,
+// and the statistics of resampled re-observations handed in by the caller
+// (the particle bootstrap, which only pipelines can make). Every draw is
+// seeded from options.uncertainty.seed and the draw number, so results do not
 // depend on the number of threads.
 #include <omp.h>
 
 #include <algorithm>
 #include <cmath>
 #include <exception>
+#include <map>
 #include <random>
+#include <set>
 #include <string>
 #include <vector>
 
-#include "tw/tw_internal.hpp"
+#include "tw/tw_stages.hpp"
 #include "twcore/line_fit.hpp"
 
-namespace twcore::detail {
+namespace twcore {
+
+const char* to_string(ErrorMethod method) {
+  switch (method) {
+    case ErrorMethod::none:
+      return "none";
+    case ErrorMethod::automatic:
+      return "automatic";
+    case ErrorMethod::scatter:
+      return "scatter";
+    case ErrorMethod::pair_jackknife:
+      return "pair_jackknife";
+    case ErrorMethod::slit_bootstrap:
+      return "slit_bootstrap";
+    case ErrorMethod::monte_carlo:
+      return "monte_carlo";
+    case ErrorMethod::particle_jackknife:
+      return "particle_jackknife";
+    case ErrorMethod::particle_bootstrap:
+      return "particle_bootstrap";
+    case ErrorMethod::propagated:
+      return "propagated";
+  }
+  return "none";
+}
+
+namespace detail {
 
 namespace {
 
@@ -37,10 +66,25 @@ std::optional<double> std_dev(const std::vector<double>& v) {
   return std::sqrt(ss / (v.size() - 1));
 }
 
-MethodResult* find(TwResult& res, const std::string& name) {
-  for (auto& m : res.methods)
-    if (m.name == name) return &m;
-  return nullptr;
+// Spread of resampled values: the sample standard deviation (bootstrap) or
+// the delete-a-group jackknife's sqrt((K - 1)/K sum (t_k - mean)^2).
+std::optional<double> spread(const std::vector<double>& v, ErrorMethod kind) {
+  if (kind != ErrorMethod::particle_jackknife) return std_dev(v);
+  if (v.size() < 2) return std::nullopt;
+  double m = 0.0;
+  for (const double x : v) m += x;
+  m /= v.size();
+  double ss = 0.0;
+  for (const double x : v) ss += (x - m) * (x - m);
+  return std::sqrt(ss * (v.size() - 1.0) / v.size());
+}
+
+// Slope / sin i of <V> against <X> by least squares, or York with errors.
+std::optional<double> slope_omega(const std::vector<double>& x, const std::vector<double>& v,
+                                  const std::vector<double>* sx, const std::vector<double>* sv, double sin_i) {
+  const LineFit f = sx ? fit_line_york(x, v, *sx, *sv) : fit_line_ols(x, v);
+  if (f.status == TwStatus::undefined) return std::nullopt;
+  return f.slope / sin_i;
 }
 
 void bootstrap(const TwOptions& options, TwResult& res) {
@@ -55,13 +99,13 @@ void bootstrap(const TwOptions& options, TwResult& res) {
       pts.push_back({*r.omega_p, *r.x_mean_kpc, *r.v_mean_kms, r.mk_v_mean_kms});
   if (pts.size() < 2 || res.sin_i <= 0.0) return;
   std::vector<double> avg, fit, mk;
-  std::vector<double> x(pts.size()), v(pts.size()), vm;
+  std::vector<double> x(pts.size()), v(pts.size()), vm, xm;
   for (int b = 0; b < nb; ++b) {
     auto rng = make_rng(options.uncertainty.seed, 1, static_cast<unsigned long long>(b));
     std::uniform_int_distribution<std::size_t> pick(0, pts.size() - 1);
     double sum = 0.0;
     vm.clear();
-    std::vector<double> xm;
+    xm.clear();
     for (std::size_t k = 0; k < pts.size(); ++k) {
       const Pt& p = pts[pick(rng)];
       sum += p.omega;
@@ -73,26 +117,19 @@ void bootstrap(const TwOptions& options, TwResult& res) {
       }
     }
     avg.push_back(sum / pts.size());
-    const LineFit f = fit_line_ols(x, v);
-    if (f.status != TwStatus::undefined) fit.push_back(f.slope / res.sin_i);
-    const LineFit fm = fit_line_ols(xm, vm);
-    if (fm.status != TwStatus::undefined) mk.push_back(fm.slope / res.sin_i);
+    if (const auto s = slope_omega(x, v, nullptr, nullptr, res.sin_i)) fit.push_back(*s);
+    if (const auto s = slope_omega(xm, vm, nullptr, nullptr, res.sin_i)) mk.push_back(*s);
   }
-  if (auto* m = find(res, "tw_average")) m->omega_err_bootstrap = std_dev(avg);
-  if (auto* m = find(res, "tw_fit")) m->omega_err_bootstrap = std_dev(fit);
-  if (auto* m = find(res, "mk")) m->omega_err_bootstrap = std_dev(mk.empty() ? fit : mk);
+  if (auto* m = res.method(TwVariant::tw_average)) m->omega_err_bootstrap = std_dev(avg);
+  if (auto* m = res.method(TwVariant::tw_fit)) m->omega_err_bootstrap = std_dev(fit);
+  if (auto* m = res.method(TwVariant::mk)) m->omega_err_bootstrap = std_dev(mk.empty() ? fit : mk);
 }
 
 void monte_carlo(const MapSet& maps, const TwOptions& options, TwResult& res) {
   const auto& u = options.uncertainty;
   const bool noise = maps.flux_err.has_value() || maps.velocity_err.has_value();
   const bool geometry = u.sigma_pa_deg > 0.0 || u.sigma_centre_arcsec > 0.0 || u.sigma_incl_deg > 0.0;
-  if (!noise && !geometry) {
-    for (auto& m : res.methods)
-      degrade(m.status, m.reason, TwStatus::ok,
-              "Monte Carlo: nothing to vary (no error maps, no sigma_pa/centre/incl)");
-    return;
-  }
+  if (!noise && !geometry) return;  // nothing to vary: no omega_err_monte_carlo
   TwOptions mc = options;
   mc.uncertainty.n_bootstrap = 0;
   mc.uncertainty.n_monte_carlo = 0;
@@ -102,9 +139,7 @@ void monte_carlo(const MapSet& maps, const TwOptions& options, TwResult& res) {
       options.footprint == SlitFootprint::aligned && (u.sigma_pa_deg > 0.0 || u.sigma_centre_arcsec > 0.0);
   if (switch_footprint) mc.footprint = SlitFootprint::exact;
   const int n = u.n_monte_carlo;
-  const std::size_t nm = res.methods.size();
-  std::vector<std::vector<std::optional<double>>> values(static_cast<std::size_t>(n),
-                                                         std::vector<std::optional<double>>(nm));
+  std::vector<TwResult> draws(static_cast<std::size_t>(n));
   std::vector<std::string> errors(static_cast<std::size_t>(n));
 #pragma omp parallel for schedule(dynamic) if (n >= 16 && !omp_in_parallel())
   for (int r = 0; r < n; ++r) {
@@ -124,30 +159,31 @@ void monte_carlo(const MapSet& maps, const TwOptions& options, TwResult& res) {
       g.centre_x_pix += sc * gauss(rng);
       g.centre_y_pix += sc * gauss(rng);
       if (g.incl_deg) g.incl_deg = std::clamp(*g.incl_deg + u.sigma_incl_deg * gauss(rng), 0.0, 90.0);
-      const TwResult t = measure(m, mc, false);
-      for (std::size_t k = 0; k < nm; ++k)
-        if (const MethodResult* mr = t.method(res.methods[k].name); mr && mr->omega_p)
-          values[r][k] = mr->omega_p;
+      draws[static_cast<std::size_t>(r)] = measure(m, mc, false, {});
     } catch (const std::exception& e) {
       errors[static_cast<std::size_t>(r)] = e.what();
     }
   }
   int failed = 0;
   std::string first_error;
-  for (const auto& e : errors)
-    if (!e.empty()) {
-      if (failed++ == 0) first_error = e;
+  std::vector<TwResult> ok;
+  for (int r = 0; r < n; ++r) {
+    if (errors[static_cast<std::size_t>(r)].empty()) {
+      ok.push_back(std::move(draws[static_cast<std::size_t>(r)]));
+    } else if (failed++ == 0) {
+      first_error = errors[static_cast<std::size_t>(r)];
     }
-  for (std::size_t k = 0; k < nm && switch_footprint; ++k)
+  }
+  for (std::size_t k = 0; k < res.methods.size() && switch_footprint; ++k)
     degrade(res.methods[k].status, res.methods[k].reason, TwStatus::ok,
             "Monte Carlo realisations use the exact footprint (PA/centre perturbed)");
-  for (std::size_t k = 0; k < nm; ++k) {
+  for (auto& m : res.methods) {
     std::vector<double> v;
-    for (int r = 0; r < n; ++r)
-      if (values[r][k]) v.push_back(*values[r][k]);
-    res.methods[k].omega_err_monte_carlo = std_dev(v);
+    for (const TwResult& t : ok)
+      if (const MethodResult* mr = t.method(m.variant); mr && mr->omega_p) v.push_back(*mr->omega_p);
+    m.omega_err_monte_carlo = std_dev(v);
     if (failed > 0)
-      degrade(res.methods[k].status, res.methods[k].reason, TwStatus::flagged,
+      degrade(m.status, m.reason, TwStatus::flagged,
               "Monte Carlo: " + std::to_string(failed) + " of " + std::to_string(n) +
                   " realisations failed (first: " + first_error + ")");
   }
@@ -155,9 +191,217 @@ void monte_carlo(const MapSet& maps, const TwOptions& options, TwResult& res) {
 
 }  // namespace
 
-void add_uncertainties(const MapSet& maps, const TwOptions& options, TwResult& res) {
+void jackknife(const MapSet& maps, const TwOptions& options, const Workspace& ws, TwResult& res) {
+  if (!(res.sin_i > 0.0)) return;
+  std::set<int> groups;
+  for (const auto& r : res.slits)
+    if (r.used) groups.insert(r.spec.pair);
+  const std::size_t n = groups.size();
+  if (n < 2) return;
+  const bool refit = options.xc_vsys.mode != XcVsysMode::fixed;
+  bool with_errors = true;
+  for (const auto& r : res.slits)
+    if (r.used && !(r.x_mean_err_kpc && r.v_mean_err_kms)) with_errors = false;
+  std::map<TwVariant, std::vector<double>> reps;
+  std::map<TwVariant, bool> complete;
+  for (const auto& m : res.methods) complete[m.variant] = m.omega_p.has_value();
+  for (const int g : groups) {
+    const XcVsysFit fit = refit ? centre_and_vsys(maps, options.xc_vsys, ws, g) : res.xc_vsys;
+    const double xc = fit.xc_kpc, vsys = fit.vsys_kms;
+    double sum = 0.0;
+    int n_avg = 0;
+    std::vector<double> x, v, sx, sv, xm, vm;
+    for (std::size_t k = 0; k < res.slits.size(); ++k) {
+      const SlitResult& r = res.slits[k];
+      if (!r.used || r.spec.pair == g || !r.x_mean_kpc || !r.v_mean_kms) continue;
+      const SlitSums& s = ws.sums[k];
+      const double den = s.x_sigma - xc * s.sigma;
+      if (den != 0.0) {
+        sum += (s.v_sigma - vsys * s.sigma) / den / res.sin_i;
+        ++n_avg;
+      }
+      x.push_back(*r.x_mean_kpc);
+      v.push_back(*r.v_mean_kms);
+      if (with_errors) {
+        sx.push_back(*r.x_mean_err_kpc);
+        sv.push_back(*r.v_mean_err_kms);
+      }
+      if (r.mk_v_mean_kms) {
+        xm.push_back(*r.x_mean_kpc);
+        vm.push_back(*r.mk_v_mean_kms);
+      }
+    }
+    for (const auto& m : res.methods) {
+      std::optional<double> value;
+      switch (m.variant) {
+        case TwVariant::tw_average:
+          if (n_avg > 0 && (!refit || fit.status != TwStatus::undefined)) value = sum / n_avg;
+          break;
+        case TwVariant::tw_fit:
+          value = slope_omega(x, v, nullptr, nullptr, res.sin_i);
+          break;
+        case TwVariant::tw_fit_odr:
+          if (with_errors) value = slope_omega(x, v, &sx, &sv, res.sin_i);
+          break;
+        case TwVariant::mk:
+          value = xm.empty() ? slope_omega(x, v, nullptr, nullptr, res.sin_i)
+                             : slope_omega(xm, vm, nullptr, nullptr, res.sin_i);
+          break;
+      }
+      if (value && std::isfinite(*value))
+        reps[m.variant].push_back(*value);
+      else
+        complete[m.variant] = false;
+    }
+  }
+  for (auto& m : res.methods) {
+    if (!complete[m.variant]) continue;
+    const std::vector<double>& t = reps[m.variant];
+    double mean = 0.0;
+    for (const double y : t) mean += y;
+    mean /= t.size();
+    double ss = 0.0;
+    for (const double y : t) ss += (y - mean) * (y - mean);
+    m.omega_err_jackknife = std::sqrt(ss * (t.size() - 1.0) / t.size());
+  }
+}
+
+void uncertainties(const MapSet& maps, const TwOptions& options, TwResult& res) {
   if (options.uncertainty.n_bootstrap > 0) bootstrap(options, res);
   if (options.uncertainty.n_monte_carlo > 0) monte_carlo(maps, options, res);
 }
 
-}  // namespace twcore::detail
+void adopt_errors(const TwOptions& options, TwResult& res) {
+  const ErrorMethod wanted = options.uncertainty.omega_err;
+  const int min_pairs = options.uncertainty.min_pairs;
+  for (auto& m : res.methods) {
+    auto value = [&m](ErrorMethod e) -> std::optional<double> {
+      std::optional<double> v;
+      switch (e) {
+        case ErrorMethod::scatter:
+          v = m.omega_err_scatter;
+          break;
+        case ErrorMethod::pair_jackknife:
+          v = m.omega_err_jackknife;
+          break;
+        case ErrorMethod::slit_bootstrap:
+          v = m.omega_err_bootstrap;
+          break;
+        case ErrorMethod::monte_carlo:
+          v = m.omega_err_monte_carlo;
+          break;
+        case ErrorMethod::particle_jackknife:
+          v = m.omega_err_particle_jackknife;
+          break;
+        case ErrorMethod::particle_bootstrap:
+          v = m.omega_err_particle_bootstrap;
+          break;
+        default:
+          break;
+      }
+      return v && std::isfinite(*v) ? v : std::nullopt;
+    };
+    m.omega_err.reset();
+    m.omega_err_method.clear();
+    if (!m.omega_p) continue;
+    ErrorMethod chosen = ErrorMethod::none;
+    if (wanted != ErrorMethod::automatic) {
+      if (value(wanted)) chosen = wanted;
+    } else {
+      // Resampled re-observations of the source see the noise every slit
+      // shares (docs/TW_METHOD.md); the map noise is added in quadrature.
+      for (const ErrorMethod e : {ErrorMethod::particle_bootstrap, ErrorMethod::particle_jackknife,
+                                  ErrorMethod::monte_carlo})
+        if (value(e)) {
+          chosen = e;
+          break;
+        }
+      // Without any resampling only the slits are left: their scatter (the
+      // paper's rms for TW averaging, the formal slope error for the fits)
+      // cannot see noise every slit shares, and says so below.
+      if (chosen == ErrorMethod::none && value(ErrorMethod::scatter)) chosen = ErrorMethod::scatter;
+    }
+    if (chosen != ErrorMethod::none) {
+      double e = *value(chosen);
+      m.omega_err_method = to_string(chosen);
+      const bool particles = chosen == ErrorMethod::particle_bootstrap || chosen == ErrorMethod::particle_jackknife;
+      if (wanted == ErrorMethod::automatic && particles && res.error_maps && value(ErrorMethod::monte_carlo)) {
+        e = std::hypot(e, *value(ErrorMethod::monte_carlo));
+        m.omega_err_method += "+monte_carlo";
+      }
+      m.omega_err = e;
+    }
+    const bool slit_based = chosen == ErrorMethod::scatter || chosen == ErrorMethod::pair_jackknife ||
+                            chosen == ErrorMethod::slit_bootstrap;
+    auto say = [&m](const std::string& why) { degrade(m.status, m.reason, TwStatus::flagged, why); };
+    const bool york = m.variant == TwVariant::tw_fit_odr && chosen == ErrorMethod::scatter;
+    if (wanted == ErrorMethod::automatic && slit_based && !york)
+      say("omega_err from the slits alone (" + m.omega_err_method +
+          "): it cannot see noise all slits share (docs/VALIDATION.md, coverage); give error maps or "
+          "resample the simulation's particles");
+    if (m.n_pairs < min_pairs && (slit_based || chosen == ErrorMethod::none))
+      say("only " + std::to_string(m.n_pairs) + " independent slit pair" + (m.n_pairs == 1 ? "" : "s") +
+          " (tw.uncertainty.min_pairs = " + std::to_string(min_pairs) + "): the slit scatter is no error bar");
+    if (chosen == ErrorMethod::none)
+      say(wanted == ErrorMethod::automatic
+              ? std::string("no omega_err: no resampling of the source (particles) or of the map noise "
+                            "(error maps), and fewer than two slits for a scatter")
+              : std::string("no omega_err: tw.uncertainty.omega_err = ") + to_string(wanted) +
+                    " was not computed (see docs/TW_METHOD.md, Uncertainties)");
+  }
+}
+
+void apply_resamples(const std::vector<TwResult>& draws, ErrorMethod kind, TwResult& result) {
+  const std::size_t n = draws.size();
+  for (auto& m : result.methods) {
+    std::vector<double> v;
+    for (const TwResult& t : draws)
+      if (const MethodResult* mr = t.method(m.variant); mr && mr->omega_p) v.push_back(*mr->omega_p);
+    // A replica where the variant is undefined leaves the spread undefined.
+    const std::optional<double> sd = v.size() == n ? spread(v, kind) : std::nullopt;
+    if (kind == ErrorMethod::particle_jackknife)
+      m.omega_err_particle_jackknife = sd;
+    else if (kind == ErrorMethod::particle_bootstrap)
+      m.omega_err_particle_bootstrap = sd;
+    else
+      m.omega_err_monte_carlo = sd;
+  }
+  // Per slit, matched by (pair, side): the spread of Omega_p and of the TW
+  // denominator B - Xc S (each replica at its own Xc).
+  int newly_flagged = 0;
+  for (auto& s : result.slits) {
+    std::vector<double> om, den;
+    for (const TwResult& t : draws) {
+      for (const auto& d : t.slits) {
+        if (d.spec.pair != s.spec.pair || d.spec.side != s.spec.side) continue;
+        if (d.omega_p) om.push_back(*d.omega_p);
+        if (d.n_spaxels > 0 && d.sum_sigma > 0.0) den.push_back(d.sum_x_sigma - t.xc_vsys.xc_kpc * d.sum_sigma);
+      }
+    }
+    if (!s.omega_err && om.size() == n) {
+      s.omega_err = spread(om, kind);
+      if (s.omega_err) s.omega_err_method = kind;
+    }
+    if (!s.den_err && den.size() == n) s.den_err = spread(den, kind);
+    if (s.used && s.den_err && *s.den_err > 0.0 && s.status != TwStatus::undefined) {
+      const double den_s = s.sum_x_sigma - result.xc_vsys.xc_kpc * s.sum_sigma;
+      if (std::fabs(den_s) <= *s.den_err) {
+        degrade(s.status, s.reason, TwStatus::flagged,
+                "TW denominator within its noise (|int (X - Xc) Sigma| = " +
+                    fmt_g(std::fabs(den_s) / *s.den_err) + " sigma, " + to_string(kind) + ")");
+        ++newly_flagged;
+      }
+    }
+  }
+  if (newly_flagged > 0)
+    for (auto& m : result.methods)
+      if (m.status != TwStatus::undefined)
+        degrade(m.status, m.reason, TwStatus::flagged,
+                std::to_string(newly_flagged) + " used slit" + (newly_flagged == 1 ? "" : "s") +
+                    " with a TW denominator within its noise");
+}
+
+}  // namespace detail
+
+
+}  // namespace twcore

@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <array>
 #include <cmath>
+#include <cstdio>
 
 #include "twcore/units.hpp"
 
@@ -17,24 +18,6 @@ bool omega_of(double a, double b, double s, double xc, double vsys, double& omeg
   if (!(std::fabs(den) > 1.0e-12 * (std::fabs(b) + std::fabs(xc * s))) || den == 0.0) return false;
   omega = (a - vsys * s) / den;
   return std::isfinite(omega);
-}
-
-// Mean Omega sin i over both slits of every pair.
-double mean_omega(std::span<const PairTerms> pairs, double xc, double vsys) {
-  double sum = 0.0;
-  int n = 0;
-  for (const auto& p : pairs) {
-    double o = 0.0;
-    if (omega_of(p.a_plus, p.b_plus, p.s_plus, xc, vsys, o)) {
-      sum += o;
-      ++n;
-    }
-    if (omega_of(p.a_minus, p.b_minus, p.s_minus, xc, vsys, o)) {
-      sum += o;
-      ++n;
-    }
-  }
-  return n > 0 ? sum / n : 0.0;
 }
 
 // Minimiser of f on the unit square: Nelder-Mead with vertices projected
@@ -88,32 +71,6 @@ std::array<double, 3> nelder_mead(F&& f, double u0, double v0, double step, int 
   return {s[0].u, s[0].v, s[0].f};
 }
 
-// Golden-section minimum of g on [a, b].
-template <class G>
-double golden(G&& g, double a, double b, int& n_eval) {
-  const double r = 0.5 * (std::sqrt(5.0) - 1.0);
-  double c = b - r * (b - a), d = a + r * (b - a);
-  double gc = g(c), gd = g(d);
-  n_eval += 2;
-  while (std::fabs(b - a) > 1.0e-12 * (1.0 + std::fabs(a) + std::fabs(b))) {
-    if (gc < gd) {
-      b = d;
-      d = c;
-      gd = gc;
-      c = b - r * (b - a);
-      gc = g(c);
-    } else {
-      a = c;
-      c = d;
-      gc = gd;
-      d = a + r * (b - a);
-      gd = g(d);
-    }
-    ++n_eval;
-  }
-  return 0.5 * (a + b);
-}
-
 }  // namespace
 
 double pair_objective(std::span<const PairTerms> pairs, double xc_kpc, double vsys_kms) {
@@ -130,21 +87,87 @@ double pair_objective(std::span<const PairTerms> pairs, double xc_kpc, double vs
   return sum;
 }
 
-XcVsysFit fit_xc_vsys(std::span<const PairTerms> pairs, const XcVsysOptions& options, double xc_light_kpc) {
-  XcVsysFit fit;
-  fit.n_pairs = static_cast<int>(pairs.size());
-  if (!options.fit) {
-    fit.xc_kpc = fit.xc_min_kpc = options.xc_pc * units::kpc_per_pc;
-    fit.vsys_kms = fit.vsys_min_kms = options.vsys_kms;
-    fit.objective = fit.objective_min = pair_objective(pairs, fit.xc_kpc, fit.vsys_kms);
-    fit.status = TwStatus::ok;
-    fit.reason = "fixed (tw.xc_vsys.fit = false)";
-    return fit;
+std::optional<double> vsys_at_xc(std::span<const PairTerms> pairs, double xc_kpc) {
+  // Omega_+ - Omega_- = a_p - Vsys s_p with a_p = A_+/D_+ - A_-/D_-, s_p = S_+/D_+ - S_-/D_-.
+  double as = 0.0, ss = 0.0;
+  for (const auto& p : pairs) {
+    double ap = 0.0, am = 0.0, sp = 0.0, sm = 0.0;
+    if (!omega_of(p.a_plus, p.b_plus, p.s_plus, xc_kpc, 0.0, ap) ||
+        !omega_of(p.a_minus, p.b_minus, p.s_minus, xc_kpc, 0.0, am) ||
+        !omega_of(p.s_plus, p.b_plus, p.s_plus, xc_kpc, 0.0, sp) ||
+        !omega_of(p.s_minus, p.b_minus, p.s_minus, xc_kpc, 0.0, sm))
+      continue;
+    as += (ap - am) * (sp - sm);
+    ss += (sp - sm) * (sp - sm);
   }
-  if (pairs.empty()) {
-    fit.reason = "no inner opposite slit pair with defined sums: Xc = Vsys = 0 used";
-    return fit;
+  if (!(ss > 0.0) || !std::isfinite(ss) || !std::isfinite(as)) return std::nullopt;
+  return as / ss;
+}
+
+std::optional<double> light_centre_kpc(std::span<const Slit* const> slits, const MapSet& maps,
+                                       int* iterations) {
+  // Fixed point of xc = <X> over the window |X - xc| <= L - |xc| (each slit
+  // its own usable L, so the window stays inside the slit). A cell's flux is
+  // taken as uniform over its X extent [x_lo, x_hi], so a cell cut by the
+  // window counts by the fraction inside: the centroid moves continuously
+  // with xc and the result is sub-spaxel.
+  auto centroid = [&](double xc, double& flux) {
+    double fx = 0.0;
+    flux = 0.0;
+    for (const Slit* sl : slits) {
+      const double half = sl->half_length_kpc - std::fabs(xc);
+      if (!(half > 0.0)) continue;
+      const double lo = xc - half, hi = xc + half;
+      for (const SlitCell& c : sl->cells) {
+        const double f = maps.flux.data()[c.index];
+        if (!(f > 0.0)) continue;
+        const double width = c.x_hi_kpc - c.x_lo_kpc;
+        double frac = 1.0, x = c.x_kpc;
+        if (width > 0.0) {
+          const double a = std::max(lo, c.x_lo_kpc), b = std::min(hi, c.x_hi_kpc);
+          if (!(b > a)) continue;
+          frac = (b - a) / width;
+          if (frac < 1.0) x = 0.5 * (a + b);
+        } else if (c.x_kpc < lo || c.x_kpc > hi) {
+          continue;
+        }
+        flux += c.weight * frac * f;
+        fx += c.weight * frac * f * x;
+      }
+    }
+    return flux > 0.0 ? fx / flux : 0.0;
+  };
+  double flux = 0.0;
+  double xc = centroid(0.0, flux);
+  if (!(flux > 0.0)) return std::nullopt;
+  const double spaxel = maps.geometry.spaxel_kpc();
+  int it = 1;
+  for (; it < 50; ++it) {
+    const double next = centroid(xc, flux);
+    if (!(flux > 0.0)) return std::nullopt;
+    const double step = next - xc;
+    xc = next;
+    if (std::fabs(step) < 1.0e-9 * spaxel) break;
   }
+  if (iterations) *iterations = it;
+  return xc;
+}
+
+const char* to_string(XcVsysMode mode) {
+  switch (mode) {
+    case XcVsysMode::light:
+      return "light";
+    case XcVsysMode::paper_box:
+      return "paper_box";
+    case XcVsysMode::fixed:
+      return "fixed";
+  }
+  return "light";
+}
+
+namespace {
+
+XcVsysFit paper_box(std::span<const PairTerms> pairs, const XcVsysOptions& options, XcVsysFit fit) {
   const Box2 box{options.xc_min_pc * units::kpc_per_pc, options.xc_max_pc * units::kpc_per_pc,
                  options.vsys_min_kms, options.vsys_max_kms};
   auto f = [&](double u, double v) { return pair_objective(pairs, box.x(u), box.y(v)); };
@@ -176,46 +199,77 @@ XcVsysFit fit_xc_vsys(std::span<const PairTerms> pairs, const XcVsysOptions& opt
         "every (Xc, Vsys) inside the bounds puts a slit's TW denominator at zero: Xc = Vsys = 0 used";
     return fit;
   }
-  fit.xc_min_kpc = box.x(opt[0]);
-  fit.vsys_min_kms = box.y(opt[1]);
-  fit.objective_min = opt[2];
-  fit.xc_kpc = fit.xc_min_kpc;
-  fit.vsys_kms = fit.vsys_min_kms;
-  fit.objective = fit.objective_min;
+  fit.xc_kpc = box.x(opt[0]);
+  fit.vsys_kms = box.y(opt[1]);
+  fit.objective = opt[2];
   fit.status = TwStatus::ok;
-
-  // Slide along the degenerate valley to the light centroid, if the valley is flat.
-  const double omega = mean_omega(pairs, fit.xc_min_kpc, fit.vsys_min_kms);
-  if (options.xc_from_light && omega != 0.0 && std::isfinite(xc_light_kpc)) {
-    double xc = std::clamp(xc_light_kpc, box.x0, box.x1);
-    double vs = fit.vsys_min_kms + omega * (xc - fit.xc_min_kpc);
-    if (vs < box.y0 || vs > box.y1) {
-      vs = std::clamp(vs, box.y0, box.y1);
-      xc = std::clamp(fit.xc_min_kpc + (vs - fit.vsys_min_kms) / omega, box.x0, box.x1);
-    }
-    const double half = 0.05 * (box.y1 - box.y0);
-    const double lo = std::max(box.y0, vs - half), hi = std::min(box.y1, vs + half);
-    if (hi > lo)
-      vs = golden([&](double v) { return pair_objective(pairs, xc, v); }, lo, hi, fit.n_evaluations);
-    const double val = pair_objective(pairs, xc, vs);
-    const double allowed = fit.n_pairs * (0.01 * omega) * (0.01 * omega);
-    if (val - fit.objective_min <= allowed) {
-      fit.xc_kpc = xc;
-      fit.vsys_kms = vs;
-      fit.objective = val;
-      fit.degeneracy_resolved = true;
-    }
-  }
   const double tx = 1.0e-9 * (box.x1 - box.x0), tv = 1.0e-9 * (box.y1 - box.y0);
   fit.xc_on_bound = std::fabs(fit.xc_kpc - box.x0) <= tx || std::fabs(fit.xc_kpc - box.x1) <= tx;
   fit.vsys_on_bound = std::fabs(fit.vsys_kms - box.y0) <= tv || std::fabs(fit.vsys_kms - box.y1) <= tv;
   fit.on_bound = fit.xc_on_bound || fit.vsys_on_bound;
   if (fit.on_bound) {
     degrade(fit.status, fit.reason, TwStatus::flagged,
-            std::string("minimum on the bound of ") + (fit.xc_on_bound ? "Xc" : "") +
+            std::string("Xc/Vsys: the paper-box minimum is on the bound of ") + (fit.xc_on_bound ? "Xc" : "") +
                 (fit.xc_on_bound && fit.vsys_on_bound ? " and " : "") + (fit.vsys_on_bound ? "Vsys" : "") +
-                ": widen tw.xc_vsys bounds or check the centre and velocities");
+                " (the pair-scatter objective is ill-posed: it falls toward any bound along Vsys / Xc = "
+                "const); use tw.xc_vsys.mode = light");
   }
+  return fit;
+}
+
+std::string fmt4(double v) {
+  char buf[32];
+  std::snprintf(buf, sizeof(buf), "%.4g", v);
+  return buf;
+}
+
+}  // namespace
+
+XcVsysFit fit_xc_vsys(std::span<const PairTerms> pairs, const XcVsysOptions& options,
+                      std::optional<double> xc_light_kpc) {
+  XcVsysFit fit;
+  fit.mode = options.mode;
+  fit.n_pairs = static_cast<int>(pairs.size());
+  if (options.mode == XcVsysMode::fixed) {
+    fit.xc_kpc = options.xc_pc * units::kpc_per_pc;
+    fit.vsys_kms = options.vsys_kms;
+    fit.objective = pair_objective(pairs, fit.xc_kpc, fit.vsys_kms);
+    fit.status = TwStatus::ok;
+    fit.reason = "fixed (tw.xc_vsys.mode = fixed)";
+    return fit;
+  }
+  if (pairs.empty()) {
+    fit.reason = "no inner opposite slit pair with defined sums: Xc = Vsys = 0 used";
+    return fit;
+  }
+  if (options.mode == XcVsysMode::paper_box) return paper_box(pairs, options, fit);
+
+  if (!xc_light_kpc || !std::isfinite(*xc_light_kpc)) {
+    fit.reason = "no flux in the inner opposite pairs for the light centre: Xc = Vsys = 0 used";
+    return fit;
+  }
+  const auto vsys = vsys_at_xc(pairs, *xc_light_kpc);
+  if (!vsys) {
+    fit.reason = "every inner pair has a TW denominator at zero at the light centre: Xc = Vsys = 0 used";
+    return fit;
+  }
+  fit.xc_kpc = *xc_light_kpc;
+  fit.vsys_kms = *vsys;
+  fit.objective = pair_objective(pairs, fit.xc_kpc, fit.vsys_kms);
+  fit.status = TwStatus::ok;
+  const double x0 = options.xc_min_pc * units::kpc_per_pc, x1 = options.xc_max_pc * units::kpc_per_pc;
+  fit.xc_on_bound = fit.xc_kpc < x0 || fit.xc_kpc > x1;
+  fit.vsys_on_bound = fit.vsys_kms < options.vsys_min_kms || fit.vsys_kms > options.vsys_max_kms;
+  fit.on_bound = fit.xc_on_bound || fit.vsys_on_bound;
+  if (fit.xc_on_bound)
+    degrade(fit.status, fit.reason, TwStatus::flagged,
+            "Xc from the light = " + fmt4(1000.0 * fit.xc_kpc) + " pc, outside tw.xc_vsys.xc_range_pc [" +
+                fmt4(options.xc_min_pc) + ", " + fmt4(options.xc_max_pc) + "]: check the assumed centre");
+  if (fit.vsys_on_bound)
+    degrade(fit.status, fit.reason, TwStatus::flagged,
+            "Vsys = " + fmt4(fit.vsys_kms) + " km/s, outside tw.xc_vsys.vsys_range_kms [" +
+                fmt4(options.vsys_min_kms) + ", " + fmt4(options.vsys_max_kms) +
+                "]: check the velocity zero point");
   return fit;
 }
 

@@ -1,0 +1,93 @@
+#pragma once
+// Particle-noise error bars of a TW measurement on a simulation: the
+// particles are resampled, each replica re-observed exactly as the task was
+// (projection, PSF, rebinning, unit conversion, recasting, the task's
+// Voronoi bins) and re-measured; the spread of the replicas is the error bar
+// (twcore::apply_resamples). Slit-based estimates cannot see this noise: a
+// particle realisation's large-scale fluctuations in the outer disk enter
+// every (long) slit alike (docs/TW_METHOD.md, "Uncertainties"). Lives in
+// pipelines because it needs both the particles and the TW method.
+//
+//  - jackknife (default for simulations): the particles split into K random
+//    groups; replica k is the view without group k. The maps are linear in
+//    the particles, so the K groups are projected once each (one projection
+//    of all particles in total) and replica k = (sum - group k) K / (K - 1):
+//    one deposit, K PSF transforms and K TW measurements per task. The
+//    replicas are observed on the spaxel grid (deposit to spaxels, PSF
+//    sampled per spaxel), an approximation of the task's fine grid that only
+//    enters through the replicas' spread.
+//  - bootstrap (on request): N particles drawn with replacement, re-projected
+//    per draw (a full observation per draw).
+// Replicas carry no photometric noise (re-drawing it per replica would add
+// noise the jackknife multiplies by K - 1); with error maps the noise enters
+// through the Monte Carlo over FLUX_ERR / VEL_ERR, added in quadrature.
+#include <cstdint>
+#include <memory>
+#include <vector>
+
+#include "mock/fine_grid.hpp"
+#include "mock/observation_options.hpp"
+#include "mock/observe.hpp"
+#include "mock/particles.hpp"
+#include "mock/projector.hpp"
+#include "mock/psf_convolver.hpp"
+#include "mock/view.hpp"
+#include "mock/voronoi.hpp"
+#include "twcore/tw_method.hpp"
+
+namespace pipelines {
+
+// How a task observed its particles (all referenced objects outlive the sampler).
+struct TaskObservation {
+  const mock::ViewParams* view = nullptr;
+  const mock::FineGrid* grid = nullptr;
+  const mock::ObservationOptions* observation = nullptr;
+  mock::PsfConvolver* convolver = nullptr;
+  const mock::VoronoiResult* bins = nullptr;  // the task's Voronoi bins (binned tasks only)
+};
+
+// Draw `draw` of the bootstrap: particle i drawn c_i times keeps its
+// coordinates with mass c_i m_i (the maps are linear in mass, so this is the
+// resampled set); particles never drawn are left out. Seeded by (seed, draw).
+void bootstrap_particles(const mock::ParticleSet& in, unsigned long long seed, unsigned long long draw,
+                         mock::ParticleSet& out);
+
+// Group of particle i among `groups` (a hash of (seed, i): random, not spatial).
+int jackknife_group(std::size_t i, unsigned long long seed, int groups);
+
+// One per thread: owns its projection buffers and the last particle split.
+// Each function returns measure_tw_core(replica, core) of every replica, for
+// a twcore::Resampling of measure_tw.
+class ParticleResampler {
+ public:
+  // The delete-a-group jackknife (K = groups >= 2; empty if fewer particles).
+  std::vector<twcore::TwResult> jackknife(const mock::ParticleSet& particles, const TaskObservation& task,
+                                          int groups, const twcore::TwOptions& core);
+  // The same keeping the split of `particles` into groups for the next task
+  // on the same set (a campaign's tasks share their particles): the shared
+  // pointer keeps the set alive, so the split can never be stale.
+  std::vector<twcore::TwResult> jackknife(const std::shared_ptr<const mock::ParticleSet>& particles,
+                                          const TaskObservation& task, int groups, const twcore::TwOptions& core);
+  // The bootstrap (draws >= 2), each draw on the task's own fine grid.
+  std::vector<twcore::TwResult> bootstrap(const mock::ParticleSet& particles, const TaskObservation& task,
+                                          int draws, const twcore::TwOptions& core);
+
+  // A replica's maps from its spaxel sums (public for tests).
+  static twcore::MapSet replica_maps(const TaskObservation& task, const mock::SpaxelSums& sums,
+                                     long long n_particles);
+
+ private:
+  void split(const mock::ParticleSet& particles, unsigned long long seed, int groups);
+  std::vector<twcore::TwResult> jackknife_split(const TaskObservation& task, long long n_particles,
+                                                const twcore::TwOptions& core);
+  mock::SpaxelSums project(const mock::ParticleSet& particles, const TaskObservation& task,
+                           const mock::FineGrid& grid);
+
+  mock::Projector projector_;
+  mock::FineMaps fine_;
+  std::vector<mock::ParticleSet> groups_;  // the split of split_source_
+  std::shared_ptr<const mock::ParticleSet> split_source_;
+  unsigned long long split_seed_ = 0;
+};
+
+}  // namespace pipelines

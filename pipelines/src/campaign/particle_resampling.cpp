@@ -1,0 +1,146 @@
+#include "pipelines/particle_resampling.hpp"
+
+#include <random>
+
+#include "mock/photometry.hpp"
+#include "mock/recast.hpp"
+
+namespace pipelines {
+
+namespace {
+
+std::uint64_t splitmix64(std::uint64_t x) {
+  x += 0x9e3779b97f4a7c15ull;
+  x = (x ^ (x >> 30)) * 0xbf58476d1ce4e5b9ull;
+  x = (x ^ (x >> 27)) * 0x94d049bb133111ebull;
+  return x ^ (x >> 31);
+}
+
+}  // namespace
+
+void bootstrap_particles(const mock::ParticleSet& in, unsigned long long seed, unsigned long long draw,
+                         mock::ParticleSet& out) {
+  const std::size_t n = in.size();
+  std::seed_seq seq{static_cast<unsigned>(seed), static_cast<unsigned>(seed >> 32), 0x7077u,
+                    static_cast<unsigned>(draw), static_cast<unsigned>(draw >> 32)};
+  std::mt19937_64 rng(seq);
+  std::vector<std::uint32_t> count(n, 0);
+  if (n > 0) {
+    std::uniform_int_distribution<std::size_t> pick(0, n - 1);
+    for (std::size_t k = 0; k < n; ++k) ++count[pick(rng)];
+  }
+  out.resize(0);
+  out.reserve(n);
+  for (std::size_t i = 0; i < n; ++i)
+    if (count[i] > 0)
+      out.push_back(in.x[i], in.y[i], in.z[i], in.vx[i], in.vy[i], in.vz[i],
+                    in.mass[i] * static_cast<float>(count[i]), in.type[i]);
+}
+
+int jackknife_group(std::size_t i, unsigned long long seed, int groups) {
+  return static_cast<int>(splitmix64(splitmix64(seed) ^ static_cast<std::uint64_t>(i)) %
+                          static_cast<std::uint64_t>(groups));
+}
+
+mock::SpaxelSums ParticleResampler::project(const mock::ParticleSet& particles, const TaskObservation& task,
+                                            const mock::FineGrid& grid) {
+  projector_.project(particles, *task.view, grid, task.observation->deposit, false, fine_);
+  return mock::convolve_and_rebin(fine_, task.observation->psf, *task.convolver);
+}
+
+twcore::MapSet ParticleResampler::replica_maps(const TaskObservation& task, const mock::SpaxelSums& sums,
+                                               long long n_particles) {
+  const mock::ObservationOptions& o = *task.observation;
+  twcore::MapSet maps = mock::assemble_maps(sums, *task.grid, *task.view, o.psf, n_particles);
+  mock::NoiseOptions units_only = o.noise;
+  units_only.enabled = false;
+  mock::apply_photometry(maps, units_only);
+  if (o.recast) maps = mock::recast_to_major_axis(maps);
+  if (task.bins) mock::apply_voronoi_bins(maps, *task.bins);
+  return maps;
+}
+
+void ParticleResampler::split(const mock::ParticleSet& particles, unsigned long long seed, int groups) {
+  groups_.assign(static_cast<std::size_t>(groups), mock::ParticleSet{});
+  for (auto& g : groups_) g.reserve(particles.size() / static_cast<std::size_t>(groups) + 64);
+  for (std::size_t i = 0; i < particles.size(); ++i)
+    groups_[static_cast<std::size_t>(jackknife_group(i, seed, groups))].push_back(
+        particles.x[i], particles.y[i], particles.z[i], particles.vx[i], particles.vy[i], particles.vz[i],
+        particles.mass[i], particles.type[i]);
+}
+
+std::vector<twcore::TwResult> ParticleResampler::jackknife(const mock::ParticleSet& particles,
+                                                           const TaskObservation& task, int groups,
+                                                           const twcore::TwOptions& core) {
+  if (groups < 2 || particles.size() < static_cast<std::size_t>(groups)) return {};
+  split_source_.reset();
+  split(particles, core.uncertainty.seed, groups);
+  return jackknife_split(task, static_cast<long long>(particles.size()), core);
+}
+
+std::vector<twcore::TwResult> ParticleResampler::jackknife(const std::shared_ptr<const mock::ParticleSet>& particles,
+                                                           const TaskObservation& task, int groups,
+                                                           const twcore::TwOptions& core) {
+  if (groups < 2 || particles->size() < static_cast<std::size_t>(groups)) return {};
+  const unsigned long long seed = core.uncertainty.seed;
+  if (split_source_ != particles || split_seed_ != seed || groups_.size() != static_cast<std::size_t>(groups)) {
+    split(*particles, seed, groups);
+    split_source_ = particles;
+    split_seed_ = seed;
+  }
+  return jackknife_split(task, static_cast<long long>(particles->size()), core);
+}
+
+std::vector<twcore::TwResult> ParticleResampler::jackknife_split(const TaskObservation& task,
+                                                                 long long n_particles,
+                                                                 const twcore::TwOptions& core) {
+  // The replicas are observed on the spaxel grid itself (deposit straight to
+  // spaxels, the PSF sampled per spaxel): their spread is what is used, not
+  // their level, and this costs a fraction of the fine grid (with NGP the
+  // spaxel sums before the PSF are the same).
+  mock::FineGrid coarse = *task.grid;
+  coarse.ratio = 1;
+  const int groups = static_cast<int>(groups_.size());
+  std::vector<mock::SpaxelSums> part;
+  part.reserve(groups_.size());
+  for (const auto& g : groups_) part.push_back(project(g, task, coarse));
+  mock::SpaxelSums total = part[0];
+  for (int g = 1; g < groups; ++g) {
+    for (std::size_t k = 0; k < total.sigma.size(); ++k) {
+      total.sigma.data()[k] += part[static_cast<std::size_t>(g)].sigma.data()[k];
+      total.vsigma.data()[k] += part[static_cast<std::size_t>(g)].vsigma.data()[k];
+    }
+  }
+  const double scale = groups / (groups - 1.0);  // the replica's mass back to the whole set's
+  std::vector<twcore::TwResult> replicas;
+  replicas.reserve(groups_.size());
+  mock::SpaxelSums s = total;
+  for (int g = 0; g < groups; ++g) {
+    const mock::SpaxelSums& p = part[static_cast<std::size_t>(g)];
+    for (std::size_t k = 0; k < s.sigma.size(); ++k) {
+      s.sigma.data()[k] = scale * (total.sigma.data()[k] - p.sigma.data()[k]);
+      s.vsigma.data()[k] = scale * (total.vsigma.data()[k] - p.vsigma.data()[k]);
+    }
+    const long long n = n_particles - static_cast<long long>(groups_[static_cast<std::size_t>(g)].size());
+    replicas.push_back(twcore::measure_tw_core(replica_maps(task, s, n), core));
+  }
+  return replicas;
+}
+
+std::vector<twcore::TwResult> ParticleResampler::bootstrap(const mock::ParticleSet& particles,
+                                                           const TaskObservation& task, int draws,
+                                                           const twcore::TwOptions& core) {
+  if (draws < 2) return {};
+  std::vector<twcore::TwResult> replicas;
+  replicas.reserve(static_cast<std::size_t>(draws));
+  mock::ParticleSet resampled;
+  for (int d = 0; d < draws; ++d) {
+    bootstrap_particles(particles, core.uncertainty.seed, static_cast<unsigned long long>(d), resampled);
+    replicas.push_back(twcore::measure_tw_core(
+        replica_maps(task, project(resampled, task, *task.grid), static_cast<long long>(particles.size())),
+        core));
+  }
+  return replicas;
+}
+
+}  // namespace pipelines

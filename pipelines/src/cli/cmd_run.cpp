@@ -1,8 +1,6 @@
 // twmock run CONFIG: the campaign of a config's sweeps (docs/CONFIG.md), its
 // outputs in --out DIR (docs/OUTPUTS.md), and a short summary table of the
 // recovered vs true pattern speeds.
-#include <fmt/format.h>
-
 #include <cstdio>
 #include <fstream>
 #include <memory>
@@ -11,6 +9,7 @@
 #include <vector>
 
 #include "cli/commands.hpp"
+#include "cli/result_table.hpp"
 #include "pipelines/campaign.hpp"
 #include "pipelines/config_loader.hpp"
 #include "pipelines/executor.hpp"
@@ -62,42 +61,50 @@ std::vector<std::string> split_csv(const std::string& line) {
   return cells;
 }
 
-// The summary table: a few columns of results.csv, at most 40 rows.
+// The summary table: a few columns of results.csv, at most 40 rows
+// (print_result_table: Omega_p +- omega_err, and a flagged row's reason).
 void print_summary(const std::filesystem::path& results) {
   std::ifstream in(results);
   std::string line;
   if (!std::getline(in, line)) return;
   const std::vector<std::string> header = split_csv(line);
-  const std::vector<std::string> wanted = {"phi_bar", "incl",       "seeing_fwhm", "slit_width", "method",
-                                           "omega_p", "omega_true", "rel_error",   "status"};
-  std::vector<int> index;
-  for (const auto& w : wanted) {
-    int found = -1;
+  auto column = [&](const char* name) {
     for (std::size_t k = 0; k < header.size(); ++k)
-      if (header[k] == w) found = static_cast<int>(k);
-    index.push_back(found);
-  }
-  std::printf("%7s %5s %6s %5s %-10s %9s %9s %8s %s\n", "phi_bar", "incl", "seeing", "slit", "method",
-              "Omega_p", "Omega_true", "rel_err", "status");
-  int rows = 0, total = 0;
+      if (header[k] == name) return static_cast<int>(k);
+    return -1;
+  };
+  const std::vector<std::string> labels = {"phi_bar", "incl", "seeing_fwhm", "slit_width"};
+  std::vector<int> label_index;
+  for (const auto& l : labels) label_index.push_back(column(l.c_str()));
+  const int method = column("method"), omega = column("omega_p"), err = column("omega_err"),
+            err_method = column("omega_err_method"), truth = column("omega_true"), rel = column("rel_error"),
+            status = column("status"), reason = column("reason");
+  std::vector<PrintedRow> rows;
+  std::size_t total = 0;
+  const std::size_t max_rows = 40;
   while (std::getline(in, line)) {
     ++total;
-    if (rows >= 40) continue;
+    if (rows.size() >= max_rows) continue;
     const std::vector<std::string> c = split_csv(line);
-    auto get = [&](std::size_t k) {
-      return index[k] >= 0 && index[k] < static_cast<int>(c.size()) ? c[index[k]] : "";
+    auto get = [&](int k) { return k >= 0 && k < static_cast<int>(c.size()) ? c[k] : std::string(); };
+    auto number = [&](int k) -> std::optional<double> {
+      const std::string v = get(k);
+      return v.empty() ? std::nullopt : std::optional<double>(std::stod(v));
     };
-    auto fixed = [&](std::size_t k, const char* fmt_spec) {
-      const std::string s = get(k);
-      return s.empty() ? std::string("-") : fmt::format(fmt::runtime(fmt_spec), std::stod(s));
-    };
-    std::printf("%7s %5s %6s %5s %-10s %9s %9s %8s %s\n", get(0).c_str(), get(1).c_str(), get(2).c_str(),
-                get(3).c_str(), get(4).c_str(), fixed(5, "{:.2f}").c_str(), fixed(6, "{:.2f}").c_str(),
-                get(7).empty() ? "-" : fmt::format("{:+.1f}%", 100.0 * std::stod(get(7))).c_str(),
-                get(8).c_str());
-    ++rows;
+    PrintedRow r;
+    for (const int k : label_index) r.labels.push_back(get(k));
+    r.method = get(method);
+    r.omega_p = number(omega);
+    r.omega_err = number(err);
+    r.omega_err_method = get(err_method);
+    r.omega_true = number(truth);
+    r.rel_error = number(rel);
+    r.status = get(status);
+    r.reason = get(reason);
+    rows.push_back(std::move(r));
   }
-  if (total > rows) std::printf("... %d more rows in %s\n", total - rows, results.c_str());
+  print_result_table(stdout, {"phi_bar", "incl", "seeing", "slit"}, rows, true, max_rows, total,
+                     results.string());
 }
 
 void run(const RunArgs& args) {

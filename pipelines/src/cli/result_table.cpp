@@ -9,7 +9,7 @@ void print_result_table(std::FILE* out, const std::vector<std::string>& label_co
                         std::size_t total_rows, const std::string& where) {
   std::string head;
   for (const auto& l : label_columns) head += fmt::format("{:>7} ", l);
-  head += fmt::format("{:<10} {:>20} {:<18}", "method", "Omega_p +- err", "err_method");
+  head += fmt::format("{:<10} {:>20} {:<30}", "method", "Omega_p +- err", "err_method");
   if (with_truth) head += fmt::format(" {:>10} {:>8}", "Omega_true", "rel_err");
   head += " status";
   std::fprintf(out, "%s\n", head.c_str());
@@ -24,7 +24,7 @@ void print_result_table(std::FILE* out, const std::vector<std::string>& label_co
     if (r.omega_p)
       value = r.omega_err ? fmt::format("{:.2f} +- {:.2f}", *r.omega_p, *r.omega_err)
                           : fmt::format("{:.2f} +- ?", *r.omega_p);
-    line += fmt::format("{:<10} {:>20} {:<18}", r.method, value, r.omega_err_method.empty() ? "-" : r.omega_err_method);
+    line += fmt::format("{:<10} {:>20} {:<30}", r.method, value, r.omega_err_method.empty() ? "-" : r.omega_err_method);
     if (with_truth)
       line += fmt::format(" {:>10} {:>8}", r.omega_true ? fmt::format("{:.2f}", *r.omega_true) : "-",
                           r.rel_error ? fmt::format("{:+.1f}%", 100.0 * *r.rel_error) : "-");

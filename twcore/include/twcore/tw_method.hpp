@@ -59,7 +59,8 @@ struct SlitResult {
   std::optional<double> converge_dist_kpc;      // Omega_p (Sect. 4.1)
   std::optional<double> converge_dist_num_kpc;  // integral of (V - Vsys) Sigma
   std::optional<double> converge_dist_den_kpc;  // integral of (X - Xc) Sigma
-  std::optional<double> den_err;                // noise of B - Xc S (error maps or particle bootstrap)
+  std::optional<double> den_err;                // noise of B - Xc S (error maps or particle resampling)
+  std::optional<double> omega_p_bar_end;        // Omega_p of the slit cut at 1.2 a_bar (profile drift)
   std::vector<ProfilePoint> profile;
   TwStatus status = TwStatus::ok;
   std::string reason;
@@ -84,9 +85,15 @@ struct MethodResult {
   std::optional<double> omega_err_monte_carlo;
   std::optional<double> omega_err_particle_jackknife;  // from the caller's Resampling
   std::optional<double> omega_err_particle_bootstrap;
-  // Slit-to-slit consistency: chi2 of the used slits' Omega_p about their
-  // mean against their own errors (needs per-slit errors), and its dof.
+  // Consistency checks (docs/TW_METHOD.md, "Consistency"): chi2 of the used
+  // slits' Omega_p about their mean against their own errors (needs per-slit
+  // errors), and the profile drift: Omega_p minus the same variant on slits
+  // cut at 1.2 a_bar (where a bar's profile has converged, paper Sect. 4.1),
+  // with its noise from the resamplings.
   std::optional<double> chi2_slits;
+  int chi2_dof = 0;
+  std::optional<double> omega_p_bar_end;
+  std::optional<double> drift_err;
   int n_slits = 0;
   int n_pairs = 0;  // independent opposite pairs among the used slits
   TwStatus status = TwStatus::undefined;
@@ -121,6 +128,7 @@ struct TwResult {
   std::optional<double> inner_extent_kpc;
   std::string inner_rule;  // how inner slits were chosen
   bool error_maps = false;  // the maps carried FLUX_ERR or VEL_ERR
+  std::optional<double> slit_rms;  // rms of the used slits' Omega_p about their mean
 
   // The method with that name, or nullptr.
   const MethodResult* method(const std::string& name) const;

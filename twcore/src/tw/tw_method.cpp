@@ -125,12 +125,17 @@ void slit_moments(const MapSet& maps, const TwOptions& options, Workspace& ws, T
   ws.slits = lay_slits(maps, options);
   ws.sums.clear();
   ws.sums.reserve(ws.slits.size());
+  ws.bar_end_sums.clear();
   res.slits.assign(ws.slits.size(), SlitResult{});
   for (std::size_t k = 0; k < ws.slits.size(); ++k) {
     const Slit& sl = ws.slits[k];
     SlitResult& r = res.slits[k];
     const SlitSums s = slit_sums(sl, maps);
     ws.sums.push_back(s);
+    if (options.bar_half_length_kpc > 0.0) {
+      const double l_bar = 1.2 * options.bar_half_length_kpc;
+      ws.bar_end_sums.push_back(l_bar < sl.half_length_kpc ? slit_sums(sl, maps, l_bar) : s);
+    }
     r.spec = sl.spec;
     r.offset_kpc = sl.spec.offset_arcsec * kpc_per_arcsec;
     r.half_length_kpc = sl.half_length_kpc;
@@ -288,6 +293,11 @@ void per_slit_tw(const MapSet& maps, const Workspace& ws, TwResult& res) {
       degrade(r.status, r.reason, TwStatus::undefined,
               "inclination 0 deg: Omega_p sin i cannot be deprojected");
     }
+    if (!ws.bar_end_sums.empty() && sin_i > 0.0) {
+      const SlitSums& b = ws.bar_end_sums[k];
+      const double den_b = b.x_sigma - xc * b.sigma;
+      if (const auto rb = safe_ratio(b.v_sigma - vsys * b.sigma, den_b, scale)) r.omega_p_bar_end = *rb / sin_i;
+    }
     if (*ratio < 0.0)
       degrade(r.status, r.reason, TwStatus::flagged,
               "negative Omega_p: the slit's TW integrals have opposite signs (counter-rotating pattern, wrong "
@@ -335,7 +345,7 @@ TwResult measure(const MapSet& maps, const TwOptions& options, bool extras,
   }
   // A slit undefined only because i = 0 still carries Omega_p sin i.
   for (auto& r : res.slits) r.used = r.selected && r.omega_sin_i.has_value();
-  variants(options, maps.losvd.has_value(), res);
+  variants(options, maps.losvd.has_value(), ws, res);
   variant_flags(options, res);
   jackknife(maps, options, ws, res);
   if (extras) {

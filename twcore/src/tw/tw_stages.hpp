@@ -27,6 +27,9 @@ struct PairIndex {
 struct Workspace {
   std::vector<Slit> slits;
   std::vector<SlitSums> sums;
+  // The sums with the slit cut at the bar end, 1.2 a_bar (paper Sect. 4.1: a
+  // bar's Omega_p profile has converged there); empty without a bar length.
+  std::vector<SlitSums> bar_end_sums;
   std::vector<PairIndex> centre_pairs;  // inner opposite pairs with both slits defined (Xc, Vsys)
 };
 
@@ -60,7 +63,7 @@ void convergence(const MapSet& maps, const ConvergenceOptions& options, const Wo
 void flag_profile_inner(std::vector<SlitResult>& slits);
 
 // The variants over the used slits (paper Sect. 2.1) and the two-pattern fit.
-void variants(const TwOptions& options, bool has_cube, TwResult& res);
+void variants(const TwOptions& options, bool has_cube, const Workspace& ws, TwResult& res);
 // Flags of a whole variant: negative Omega_p, Xc/Vsys, too few pairs,
 // selected slits left out.
 void variant_flags(const TwOptions& options, TwResult& res);

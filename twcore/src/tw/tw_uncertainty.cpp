@@ -79,6 +79,28 @@ std::optional<double> spread(const std::vector<double>& v, ErrorMethod kind) {
   return std::sqrt(ss * (v.size() - 1.0) / v.size());
 }
 
+// Consistency thresholds (docs/TW_METHOD.md, "Consistency"). A drift is
+// taken as real beyond 4 sigma of its noise (on the built-in galaxy, whose
+// profiles are exact at any length, the largest of 72 cases was 3.7 sigma)
+// and beyond 2% of Omega_p (the paper's inner slits with spirals are ~5%
+// low; the built-in galaxy's ~1%). chi2 per dof beyond 3: the slits' errors
+// are correlated (PSF, Vsys), so chi2/dof stays below ~1.5 on the built-in
+// galaxy. The paper's unfavourable range near the minor axis is 75-105 deg.
+constexpr double kDriftSigma = 4.0;
+constexpr double kDriftFloor = 0.02;
+constexpr double kChi2PerDof = 3.0;
+constexpr double kMinorAxisDeg = 15.0;
+
+// Spread over draws of a variant's profile drift (omega_p - omega_p_bar_end).
+std::optional<double> drift_spread(const MethodResult& m, std::span<const TwResult> draws, ErrorMethod kind) {
+  if (!m.omega_p || !m.omega_p_bar_end) return std::nullopt;
+  std::vector<double> drift;
+  for (const TwResult& t : draws)
+    if (const MethodResult* mr = t.method(m.variant); mr && mr->omega_p && mr->omega_p_bar_end)
+      drift.push_back(*mr->omega_p - *mr->omega_p_bar_end);
+  return drift.size() == draws.size() ? spread(drift, kind) : std::nullopt;
+}
+
 // Slope / sin i of <V> against <X> by least squares, or York with errors.
 std::optional<double> slope_omega(const std::vector<double>& x, const std::vector<double>& v,
                                   const std::vector<double>* sx, const std::vector<double>* sv, double sin_i) {
@@ -182,6 +204,7 @@ void monte_carlo(const MapSet& maps, const TwOptions& options, TwResult& res) {
     for (const TwResult& t : ok)
       if (const MethodResult* mr = t.method(m.variant); mr && mr->omega_p) v.push_back(*mr->omega_p);
     m.omega_err_monte_carlo = std_dev(v);
+    m.drift_err = drift_spread(m, ok, ErrorMethod::monte_carlo);
     if (failed > 0)
       degrade(m.status, m.reason, TwStatus::flagged,
               "Monte Carlo: " + std::to_string(failed) + " of " + std::to_string(n) +
@@ -271,7 +294,45 @@ void uncertainties(const MapSet& maps, const TwOptions& options, TwResult& res) 
   if (options.uncertainty.n_monte_carlo > 0) monte_carlo(maps, options, res);
 }
 
+void consistency(TwResult& res) {
+  // chi2 of the used slits' Omega_p about their mean, each with its own
+  // error (error maps or resampling). The slits are not independent (the
+  // PSF couples neighbours, Vsys couples a pair), so this is a screen with a
+  // generous threshold, not a test at a nominal level.
+  double sw = 0.0, swx = 0.0;
+  int n = 0;
+  for (const auto& s : res.slits) {
+    if (!s.used || !s.omega_p || !s.omega_err || !(*s.omega_err > 0.0)) continue;
+    const double w = 1.0 / (*s.omega_err * *s.omega_err);
+    sw += w;
+    swx += w * *s.omega_p;
+    ++n;
+  }
+  int used = 0;
+  for (const auto& s : res.slits)
+    if (s.used && s.omega_p) ++used;
+  if (used >= 2) {
+    double mean = 0.0, ss = 0.0;
+    for (const auto& s : res.slits)
+      if (s.used && s.omega_p) mean += *s.omega_p;
+    mean /= used;
+    for (const auto& s : res.slits)
+      if (s.used && s.omega_p) ss += (*s.omega_p - mean) * (*s.omega_p - mean);
+    res.slit_rms = std::sqrt(ss / used);
+  }
+  if (n < 2 || n != used) return;
+  const double mean = swx / sw;
+  double chi2 = 0.0;
+  for (const auto& s : res.slits)
+    if (s.used && s.omega_p) chi2 += (*s.omega_p - mean) * (*s.omega_p - mean) / (*s.omega_err * *s.omega_err);
+  for (auto& m : res.methods) {
+    m.chi2_slits = chi2;
+    m.chi2_dof = n - 1;
+  }
+}
+
 void adopt_errors(const TwOptions& options, TwResult& res) {
+  consistency(res);
   const ErrorMethod wanted = options.uncertainty.omega_err;
   const int min_pairs = options.uncertainty.min_pairs;
   for (auto& m : res.methods) {
@@ -331,6 +392,38 @@ void adopt_errors(const TwOptions& options, TwResult& res) {
       }
       m.omega_err = e;
     }
+    // Failed consistency checks are flagged whatever the estimator; the
+    // automatic error bar then takes in the inconsistency found (the
+    // systematic a noise estimate cannot see).
+    const bool automatic = wanted == ErrorMethod::automatic;
+    auto widen = [&](double by, const char* what) {
+      if (!automatic || !m.omega_err) return;
+      m.omega_err = std::hypot(*m.omega_err, by);
+      m.omega_err_method += std::string("+") + what;
+    };
+    if (m.omega_p && m.omega_p_bar_end && m.drift_err && *m.drift_err > 0.0) {
+      const double drift = *m.omega_p - *m.omega_p_bar_end;
+      if (std::fabs(drift) > kDriftSigma * *m.drift_err && std::fabs(drift) > kDriftFloor * std::fabs(*m.omega_p)) {
+        degrade(m.status, m.reason, TwStatus::flagged,
+                "Omega_p profiles drift beyond the bar: " + fmt_g(drift) + " km/s/kpc (" +
+                    fmt_g(std::fabs(drift) / *m.drift_err) +
+                    " sigma) between the full slits and slits cut at 1.2 a_bar; structure beyond the bar with "
+                    "another pattern speed biases TW (paper Sect. 4.1-4.2)");
+        widen(std::fabs(drift), "profile_drift");
+      }
+    }
+    if (m.chi2_slits && m.chi2_dof >= 2 && *m.chi2_slits > kChi2PerDof * m.chi2_dof) {
+      degrade(m.status, m.reason, TwStatus::flagged,
+              "the slits disagree beyond their errors (chi2 = " + fmt_g(*m.chi2_slits) + " for " +
+                  std::to_string(m.chi2_dof) + " dof): not one rigid pattern");
+      if (res.slit_rms) widen(*res.slit_rms, "slit_scatter");
+    }
+    if (res.phi_bar_deg && std::fabs(*res.phi_bar_deg - 90.0) < kMinorAxisDeg)
+      degrade(m.status, m.reason, TwStatus::flagged,
+              "bar within " + fmt_g(kMinorAxisDeg) + " deg of the minor axis (phi_bar = " +
+                  fmt_g(*res.phi_bar_deg) +
+                  " deg): the bar's TW integrals vanish and other structure dominates; omega_err does not "
+                  "bound that bias (paper Sect. 4.6)");
     const bool slit_based = chosen == ErrorMethod::scatter || chosen == ErrorMethod::pair_jackknife ||
                             chosen == ErrorMethod::slit_bootstrap;
     auto say = [&m](const std::string& why) { degrade(m.status, m.reason, TwStatus::flagged, why); };
@@ -352,6 +445,7 @@ void adopt_errors(const TwOptions& options, TwResult& res) {
 }
 
 void apply_resamples(const std::vector<TwResult>& draws, ErrorMethod kind, TwResult& result) {
+  const std::span<const TwResult> all(draws);
   const std::size_t n = draws.size();
   for (auto& m : result.methods) {
     std::vector<double> v;
@@ -359,6 +453,7 @@ void apply_resamples(const std::vector<TwResult>& draws, ErrorMethod kind, TwRes
       if (const MethodResult* mr = t.method(m.variant); mr && mr->omega_p) v.push_back(*mr->omega_p);
     // A replica where the variant is undefined leaves the spread undefined.
     const std::optional<double> sd = v.size() == n ? spread(v, kind) : std::nullopt;
+    if (!m.drift_err) m.drift_err = drift_spread(m, all, kind);
     if (kind == ErrorMethod::particle_jackknife)
       m.omega_err_particle_jackknife = sd;
     else if (kind == ErrorMethod::particle_bootstrap)

@@ -26,10 +26,27 @@ int count_flagged(const std::vector<SlitResult>& rs) {
   return n;
 }
 
-void note_flagged_slits(MethodResult& m, int flagged) {
-  if (flagged > 0)
-    degrade(m.status, m.reason, TwStatus::flagged,
-            std::to_string(flagged) + " of " + std::to_string(m.n_slits) + " slits flagged");
+// "k of n slits flagged (their distinct reasons)": a row of results.csv says
+// why without slits.csv.
+void note_flagged_slits(MethodResult& m, int flagged, const std::vector<SlitResult>& rs) {
+  if (flagged <= 0) return;
+  std::vector<std::string> why;
+  for (const auto& r : rs) {
+    if (!r.used || r.status != TwStatus::flagged) continue;
+    std::size_t start = 0;
+    while (start <= r.reason.size()) {
+      const std::size_t end = std::min(r.reason.find("; ", start), r.reason.size());
+      std::string one = r.reason.substr(start, end - start);
+      const std::size_t colon = one.find(':');  // "Omega_p profile not converged: ..." -> the head
+      if (colon != std::string::npos) one.resize(colon);
+      if (!one.empty() && std::find(why.begin(), why.end(), one) == why.end()) why.push_back(one);
+      start = end + 2;
+    }
+  }
+  std::string list;
+  for (const auto& w : why) list += (list.empty() ? "" : ", ") + w;
+  degrade(m.status, m.reason, TwStatus::flagged,
+          std::to_string(flagged) + " of " + std::to_string(m.n_slits) + " slits flagged (" + list + ")");
 }
 
 MethodResult average_method(const std::vector<SlitResult>& rs) {
@@ -63,11 +80,12 @@ MethodResult average_method(const std::vector<SlitResult>& rs) {
     for (const double v : om) ss += (v - mean) * (v - mean);
     m.omega_err_scatter = std::sqrt(ss / om.size());  // rms scatter across slits (paper Sect. 4.6)
   }
-  note_flagged_slits(m, count_flagged(rs));
+  note_flagged_slits(m, count_flagged(rs), rs);
   return m;
 }
 
-MethodResult fit_method(TwVariant v, int n, const LineFit& fit, double sin_i, int flagged) {
+MethodResult fit_method(TwVariant v, int n, const LineFit& fit, double sin_i, int flagged,
+                        const std::vector<SlitResult>& rs) {
   MethodResult m = named(v);
   m.n_slits = n;
   m.status = fit.status;
@@ -82,7 +100,7 @@ MethodResult fit_method(TwVariant v, int n, const LineFit& fit, double sin_i, in
     m.status = TwStatus::undefined;
     m.reason = "inclination 0 deg: Omega_p sin i cannot be deprojected";
   }
-  note_flagged_slits(m, flagged);
+  note_flagged_slits(m, flagged, rs);
   return m;
 }
 
@@ -167,7 +185,7 @@ int count_used_pairs(const std::vector<SlitResult>& slits) {
   return n;
 }
 
-void variants(const TwOptions& options, bool has_cube, TwResult& res) {
+void variants(const TwOptions& options, bool has_cube, const Workspace& ws, TwResult& res) {
   const double sin_i = res.sin_i;
   std::vector<double> fx, fv, fsx, fsv, mkv, mkx;
   int flagged = 0, mk_flagged = 0;
@@ -196,10 +214,10 @@ void variants(const TwOptions& options, bool has_cube, TwResult& res) {
     if (m == TwMethod::tw_average) {
       res.methods.push_back(average_method(res.slits));
     } else if (m == TwMethod::tw_fit) {
-      res.methods.push_back(fit_method(TwVariant::tw_fit, n, ols, sin_i, flagged));
+      res.methods.push_back(fit_method(TwVariant::tw_fit, n, ols, sin_i, flagged, res.slits));
       if (all_errors && !fx.empty()) {
         res.methods.push_back(
-            fit_method(TwVariant::tw_fit_odr, n, fit_line_york(fx, fv, fsx, fsv), sin_i, flagged));
+            fit_method(TwVariant::tw_fit_odr, n, fit_line_york(fx, fv, fsx, fsv), sin_i, flagged, res.slits));
       } else {
         MethodResult odr = named(TwVariant::tw_fit_odr);
         odr.n_slits = n;
@@ -211,13 +229,13 @@ void variants(const TwOptions& options, bool has_cube, TwResult& res) {
     } else if (m == TwMethod::mk) {
       if (has_cube) {
         MethodResult mk =
-            fit_method(TwVariant::mk, static_cast<int>(mkx.size()), fit_line_ols(mkx, mkv), sin_i, mk_flagged);
+            fit_method(TwVariant::mk, static_cast<int>(mkx.size()), fit_line_ols(mkx, mkv), sin_i, mk_flagged, res.slits);
         if (mkx.size() < fx.size())
           degrade(mk.status, mk.reason, TwStatus::flagged,
                   std::to_string(fx.size() - mkx.size()) + " slits with an empty collapsed spectrum");
         res.methods.push_back(mk);
       } else {
-        MethodResult mk = fit_method(TwVariant::mk, n, ols, sin_i, flagged);
+        MethodResult mk = fit_method(TwVariant::mk, n, ols, sin_i, flagged, res.slits);
         degrade(mk.status, mk.reason, TwStatus::flagged,
                 "no LOSVD cube: MK reported identical to TW fitting (<V> from the velocity map)");
         res.methods.push_back(mk);
@@ -225,6 +243,33 @@ void variants(const TwOptions& options, bool has_cube, TwResult& res) {
     }
   }
   res.two_pattern = two_pattern_fit(res.slits, sin_i);
+  // The same variants on the slits cut at the bar end (the profile drift).
+  if (ws.bar_end_sums.empty() || !(sin_i > 0.0)) return;
+  double sum = 0.0;
+  int n_avg = 0;
+  std::vector<double> bx, bv;
+  for (std::size_t k = 0; k < res.slits.size(); ++k) {
+    const SlitResult& r = res.slits[k];
+    if (!r.used) continue;
+    if (r.omega_p_bar_end) {
+      sum += *r.omega_p_bar_end;
+      ++n_avg;
+    }
+    const SlitSums& b = ws.bar_end_sums[k];
+    if (b.sigma > 0.0) {
+      bx.push_back(b.x_sigma / b.sigma);
+      bv.push_back(b.v_sigma / b.sigma);
+    }
+  }
+  const LineFit bar_fit = fit_line_ols(bx, bv);
+  for (auto& m : res.methods) {
+    if (!m.omega_p) continue;
+    if (m.variant == TwVariant::tw_average && n_avg == m.n_slits && n_avg > 0)
+      m.omega_p_bar_end = sum / n_avg;
+    else if (m.variant != TwVariant::tw_average && bar_fit.status != TwStatus::undefined &&
+             static_cast<int>(bx.size()) == n)
+      m.omega_p_bar_end = bar_fit.slope / sin_i;
+  }
 }
 
 void variant_flags(const TwOptions& options, TwResult& res) {

@@ -16,6 +16,7 @@
 
 #include "mock/galaxy_model.hpp"
 #include "mock/observe.hpp"
+#include "pipelines/particle_resampling.hpp"
 #include "twcore/tw_method.hpp"
 
 namespace science {
@@ -97,6 +98,29 @@ inline std::optional<double> measure(const mock::ParticleSet& p, const mock::Vie
                                      twcore::TwOptions t) {
   const twcore::MapSet maps = view_maps(p, v, o);
   return omega(twcore::measure_tw_core(maps, t), method);
+}
+
+// measure_tw with the default error bar of a campaign task (the executor's
+// particle jackknife, tw.uncertainty.particle_groups groups, replicas
+// re-observed as the view was) and, with n_bootstrap > 0, the particle
+// bootstrap too.
+inline twcore::TwResult measure_with_particle_errors(const mock::ParticleSet& p, const mock::ViewParams& v,
+                                                     const twcore::TwOptions& t,
+                                                     const mock::ObservationOptions& o = paper_observation(),
+                                                     int n_bootstrap = 0) {
+  const twcore::MapSet maps = view_maps(p, v, o);
+  const mock::FineGrid grid = mock::make_fine_grid(o);
+  const pipelines::TaskObservation task{&v, &grid, &o, &convolver(), nullptr};
+  pipelines::ParticleResampler resampler;
+  std::vector<twcore::Resampling> r;
+  r.push_back({twcore::ErrorMethod::particle_jackknife, [&](const twcore::TwOptions& core) {
+                 return resampler.jackknife(p, task, t.uncertainty.particle_groups, core);
+               }});
+  if (n_bootstrap > 0)
+    r.push_back({twcore::ErrorMethod::particle_bootstrap, [&](const twcore::TwOptions& core) {
+                   return resampler.bootstrap(p, task, n_bootstrap, core);
+                 }});
+  return twcore::measure_tw(maps, t, r);
 }
 
 inline double median(std::vector<double> v) {

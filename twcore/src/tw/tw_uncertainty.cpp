@@ -80,13 +80,14 @@ std::optional<double> spread(const std::vector<double>& v, ErrorMethod kind) {
 }
 
 // Consistency thresholds (docs/TW_METHOD.md, "Consistency"). A drift is
-// taken as real beyond 4 sigma of its noise (on the built-in galaxy, whose
-// profiles are exact at any length, the largest of 72 cases was 3.7 sigma)
-// and beyond 2% of Omega_p (the paper's inner slits with spirals are ~5%
-// low; the built-in galaxy's ~1%). chi2 per dof beyond 3: the slits' errors
+// taken as real beyond 2.5 sigma of its noise and beyond 2% of Omega_p: on
+// the built-in galaxy, whose profiles are exact at any length, 144 rows of
+// 1e6-particle mocks had |drift| <= 0.9% (one at 3.7 sigma), while an oval
+// beyond a short bar drifted by 4-15% (2.9-12 sigma); the paper's inner
+// slits with spirals are ~5% low. chi2 per dof beyond 3: the slits' errors
 // are correlated (PSF, Vsys), so chi2/dof stays below ~1.5 on the built-in
 // galaxy. The paper's unfavourable range near the minor axis is 75-105 deg.
-constexpr double kDriftSigma = 4.0;
+constexpr double kDriftSigma = 2.5;
 constexpr double kDriftFloor = 0.02;
 constexpr double kChi2PerDof = 3.0;
 constexpr double kMinorAxisDeg = 15.0;

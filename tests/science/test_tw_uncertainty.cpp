@@ -1,0 +1,119 @@
+// Error bars that mean what they say (issue 8; docs/VALIDATION.md, checks 13
+// and 14): coverage of the default error bar over independent realisations
+// of the built-in galaxy, and the two-inner-slit case against the particle
+// bootstrap.
+#include <catch2/catch.hpp>
+#include <cmath>
+
+#include "science_support.hpp"
+
+using namespace science;
+
+namespace {
+
+// The 12 favourable views of the Xc/Vsys check (paper Sect. 3.4).
+const std::vector<std::pair<double, double>>& coverage_views() {
+  static const std::vector<std::pair<double, double>> v = {{20, 30},  {20, 60},  {45, 30},  {45, 60},
+                                                           {70, 30},  {70, 60},  {110, 30}, {110, 60},
+                                                           {135, 30}, {135, 60}, {160, 30}, {160, 60}};
+  return v;
+}
+
+}  // namespace
+
+// 6 seeds x 12 views = 72 independent cases (each seed is an independent
+// particle realisation of the model; the views of one seed share particles,
+// but a view's error is dominated by the particles its slits see). Paper
+// defaults, inner slits, particle noise only, the default estimator (Xc from
+// the light, Vsys by least squares; omega_err = particle jackknife, 16
+// groups). Acceptance (issue 8): the fraction with |Omega_p - Omega_b| <
+// 1 sigma in [0.55, 0.80] and < 2 sigma >= 0.90, for TW averaging and
+// fitting. For reference the slit-based estimates are counted too: they
+// cannot see the particle noise all (20 kpc long) slits share.
+TEST_CASE("coverage: the default error bar covers Omega_b as often as it claims", "[.][science][coverage]") {
+  struct Count {
+    int n = 0, in1 = 0, in2 = 0;
+    void add(double dev, std::optional<double> err) {
+      if (!err) return;
+      ++n;
+      in1 += dev < *err;
+      in2 += dev < 2.0 * *err;
+    }
+    double f1() const { return n ? double(in1) / n : 0.0; }
+    double f2() const { return n ? double(in2) / n : 0.0; }
+  };
+  for (const std::string method : {"tw_average", "tw_fit"}) {
+    Count adopted, scatter, jackknife;
+    int flagged = 0;
+    for (const unsigned long long seed : {1ull, 2ull, 3ull, 4ull, 5ull, 6ull}) {
+      SampleKey k;
+      k.seed = seed;
+      for (const auto& [phi, incl] : coverage_views()) {
+        const twcore::TwResult r = measure_with_particle_errors(particles(k), view(phi, incl), paper_tw(phi));
+        const twcore::MethodResult* m = r.method(method);
+        REQUIRE(m);
+        REQUIRE(m->omega_p);
+        const double dev = std::fabs(*m->omega_p - omega_b);
+        adopted.add(dev, m->omega_err);
+        scatter.add(dev, m->omega_err_scatter);
+        jackknife.add(dev, m->omega_err_jackknife);
+        CHECK(m->omega_err_method == "particle_jackknife");
+        // Favourable views of a model obeying continuity: nothing to flag.
+        if (m->status != twcore::TwStatus::ok) {
+          ++flagged;
+          report("coverage %s seed %llu phi %.0f i %.0f flagged: %s", method.c_str(), seed, phi, incl,
+                 m->reason.c_str());
+        }
+        report("coverage %s seed %llu phi %.0f i %.0f: Omega_p %.3f +- %.3f (%s), dev/err %.2f, n_pairs %d",
+               method.c_str(), seed, phi, incl, *m->omega_p, m->omega_err.value_or(0.0),
+               m->omega_err_method.c_str(), dev / m->omega_err.value_or(1.0), m->n_pairs);
+      }
+    }
+    report("coverage %s: %d cases; default (particle jackknife) within 1 sigma %.3f, 2 sigma %.3f; slit scatter "
+           "%.3f / %.3f; pair jackknife %.3f / %.3f; flagged %d",
+           method.c_str(), adopted.n, adopted.f1(), adopted.f2(), scatter.f1(), scatter.f2(), jackknife.f1(),
+           jackknife.f2(), flagged);
+    CHECK(adopted.n == 72);
+    CHECK(adopted.f1() >= 0.55);
+    CHECK(adopted.f1() <= 0.80);
+    CHECK(adopted.f2() >= 0.90);
+    CHECK(flagged == 0);
+  }
+}
+
+// A view with exactly two inner slits (one pair): with Vsys fitted the two
+// slits are forced to agree, so their scatter says nothing (the old 3e-12).
+// phi_bar = 20, i = 68 (inside the paper's favourable range): the bar
+// projects to 1.04 kpc, one 1.2" pair. The default error bar must not be
+// below the particle bootstrap's (40 draws, each re-projected on the fine
+// grid) by more than a factor 3 (the acceptance); it is the same noise
+// estimated two ways, so they agree to the bootstrap's ~11% precision plus
+// the jackknife's ~18%.
+TEST_CASE("two inner slits: omega_err is the particle noise, not the forced agreement of two slits",
+          "[.][science][coverage]") {
+  const double phi = 20.0, incl = 68.0;
+  const twcore::TwResult r = measure_with_particle_errors(particles(), view(phi, incl), paper_tw(phi),
+                                                          paper_observation(), 40);
+  int inner = 0;
+  for (const auto& s : r.slits) inner += s.inner;
+  REQUIRE(inner == 2);
+  for (const std::string method : {"tw_average", "tw_fit"}) {
+    const twcore::MethodResult* m = r.method(method);
+    REQUIRE(m->omega_p);
+    REQUIRE(m->omega_err);
+    REQUIRE(m->omega_err_particle_bootstrap);
+    REQUIRE(m->omega_err_particle_jackknife);
+    const double deflt = *m->omega_err_particle_jackknife, boot = *m->omega_err_particle_bootstrap;
+    report("two slits %s: Omega_p %.3f (error %+.3f), default omega_err (particle jackknife) %.4f, particle "
+           "bootstrap %.4f, slit scatter %.3g",
+           method.c_str(), *m->omega_p, *m->omega_p - omega_b, deflt, boot, m->omega_err_scatter.value_or(-1.0));
+    CHECK(m->n_pairs == 1);
+    CHECK(deflt > boot / 3.0);
+    CHECK(deflt < 3.0 * boot);
+    // Bootstrap draws, when asked for, win over the jackknife in the automatic choice.
+    CHECK(m->omega_err_method == "particle_bootstrap");
+    CHECK(*m->omega_err == boot);
+    // TW averaging: the two slits agree to rounding, which is no error bar.
+    if (method == "tw_average") CHECK(m->omega_err_scatter.value_or(0.0) < 1e-6 * *m->omega_p);
+  }
+}

@@ -65,9 +65,10 @@ int main() {
   for (const int k : {10, 16}) {
     const Cost split = best_of([&] { (void)resampler.jackknife(particles, t, k, tw); }, 3);
     const Cost jk = best_of([&] { (void)resampler.jackknife(shared, t, k, tw); }, 4);  // the split kept
-    std::printf("particle jackknife K = %2d, split kept cpu %7.1f ms  wall %7.1f ms  (splitting again each task: "
-                "cpu %.1f ms)\n",
-                k, 1e3 * jk.cpu, 1e3 * jk.wall, 1e3 * split.cpu);
+    std::printf(
+        "particle jackknife K = %2d, split kept cpu %7.1f ms  wall %7.1f ms  (splitting again each task: "
+        "cpu %.1f ms)\n",
+        k, 1e3 * jk.cpu, 1e3 * jk.wall, 1e3 * split.cpu);
   }
   const int draws = 10;
   const Cost pb = best_of([&] { (void)resampler.bootstrap(particles, t, draws, tw); }, 2);

@@ -72,7 +72,7 @@ twcore::MapSet model_maps() {
 }
 
 const std::map<std::string, std::string>& row_of(const std::vector<std::map<std::string, std::string>>& rows,
-                                                  const std::string& method) {
+                                                 const std::string& method) {
   for (const auto& r : rows)
     if (r.at("method") == method) return r;
   FAIL("no row for " << method);
@@ -102,9 +102,9 @@ TEST_CASE("twmock measure: an Xc beyond its range and a paper-box bound are flag
   // (half a spaxel: the slits are cut about the assumed centre).
   CHECK_THAT(std::stod(avg.at("xc")), Catch::Matchers::WithinAbs(5.0 * maps.geometry.spaxel_kpc(), 0.1));
   // The paper's box fit cannot reach it either: its minimum sits on the bound.
-  REQUIRE(run("measure " + (dir / "maps.fits").string() + " --xc-vsys paper_box --out " +
-                  (dir / "box").string(),
-              dir) == 0);
+  REQUIRE(
+      run("measure " + (dir / "maps.fits").string() + " --xc-vsys paper_box --out " + (dir / "box").string(),
+          dir) == 0);
   const auto box_rows = read_csv(dir / "box" / "results.csv");
   const auto& box = row_of(box_rows, "tw_average");
   CHECK(box.at("status") == "flagged");
@@ -141,7 +141,8 @@ TEST_CASE("twmock measure: a slit truncated by a masked spaxel is flagged in sli
   // rows centred at Y = +1.2", i.e. rows cy + 2 .. cy + 4), 15 spaxels (2.9 kpc)
   // along X from the minor axis: that slit is cut to |X| < 2.8 kpc on both sides.
   maps.mask.assign(maps.flux.size(), 1);
-  const int cx = static_cast<int>(maps.geometry.centre_x_pix), cy = static_cast<int>(maps.geometry.centre_y_pix);
+  const int cx = static_cast<int>(maps.geometry.centre_x_pix),
+            cy = static_cast<int>(maps.geometry.centre_y_pix);
   maps.mask[maps.flux.index(cx + 15, cy + 3)] = 0;
   twcore::write_maps(maps, dir / "maps.fits");
   REQUIRE(run("measure " + (dir / "maps.fits").string() + " --out " + (dir / "out").string(), dir) == 0);

@@ -128,6 +128,6 @@ TEST_CASE("Xc and Vsys on centred mocks are small and barely change Omega_p", "[
       CHECK_THAT(*omega(fitted, "tw_fit"), Catch::Matchers::WithinRel(*omega(fixed, "tw_fit"), 1e-12));
     }
   }
-  report("xc_vsys: median |Omega change| %.4f (light); paper box on a bound in %d of 12 views", median(changes),
-         box_on_bound);
+  report("xc_vsys: median |Omega change| %.4f (light); paper box on a bound in %d of 12 views",
+         median(changes), box_on_bound);
 }

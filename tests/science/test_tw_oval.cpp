@@ -52,8 +52,9 @@ TEST_CASE("a short bar inside an oval: the biased rows are flagged and their err
       const double noise = m->omega_err_particle_jackknife.value_or(0.0);
       const bool ok = m->status == twcore::TwStatus::ok;
       report("oval phi %.0f i %.0f: TW average %.2f (%+.1f%%) +- %.2f (%s; particle noise %.2f), %s%s%s", phi,
-             incl, *m->omega_p, 100.0 * dev / omega_b, m->omega_err.value_or(0.0), m->omega_err_method.c_str(),
-             noise, twcore::to_string(m->status), ok ? "" : ": ", m->reason.c_str());
+             incl, *m->omega_p, 100.0 * dev / omega_b, m->omega_err.value_or(0.0),
+             m->omega_err_method.c_str(), noise, twcore::to_string(m->status), ok ? "" : ": ",
+             m->reason.c_str());
       // The worst defect: a number off by more than 3 times its particle
       // noise, labelled ok.
       if (ok && std::fabs(dev) > 3.0 * noise) ++wrong_but_ok;
@@ -78,8 +79,9 @@ TEST_CASE("a short bar inside an oval: the biased rows are flagged and their err
       }
     }
   }
-  report("oval: %d flagged of 27 rows, %d with the error bar widened by the drift, %d of those within 2 sigma; "
-         "%d rows > 3 particle-noise sigma off and ok",
-         flagged, widened_rows, covered, wrong_but_ok);
+  report(
+      "oval: %d flagged of 27 rows, %d with the error bar widened by the drift, %d of those within 2 sigma; "
+      "%d rows > 3 particle-noise sigma off and ok",
+      flagged, widened_rows, covered, wrong_but_ok);
   CHECK(wrong_but_ok == 0);
 }

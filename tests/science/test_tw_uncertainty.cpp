@@ -69,10 +69,11 @@ TEST_CASE("coverage: the default error bar covers Omega_b as often as it claims"
                m->omega_err_method.c_str(), dev / m->omega_err.value_or(1.0), m->n_pairs);
       }
     }
-    report("coverage %s: %d cases; default (particle jackknife) within 1 sigma %.3f, 2 sigma %.3f; slit scatter "
-           "%.3f / %.3f; pair jackknife %.3f / %.3f; flagged %d",
-           method.c_str(), adopted.n, adopted.f1(), adopted.f2(), scatter.f1(), scatter.f2(), jackknife.f1(),
-           jackknife.f2(), flagged);
+    report(
+        "coverage %s: %d cases; default (particle jackknife) within 1 sigma %.3f, 2 sigma %.3f; slit scatter "
+        "%.3f / %.3f; pair jackknife %.3f / %.3f; flagged %d",
+        method.c_str(), adopted.n, adopted.f1(), adopted.f2(), scatter.f1(), scatter.f2(), jackknife.f1(),
+        jackknife.f2(), flagged);
     CHECK(adopted.n == 72);
     CHECK(adopted.f1() >= 0.55);
     CHECK(adopted.f1() <= 0.80);
@@ -92,8 +93,8 @@ TEST_CASE("coverage: the default error bar covers Omega_b as often as it claims"
 TEST_CASE("two inner slits: omega_err is the particle noise, not the forced agreement of two slits",
           "[.][science][coverage]") {
   const double phi = 20.0, incl = 68.0;
-  const twcore::TwResult r = measure_with_particle_errors(particles(), view(phi, incl), paper_tw(phi),
-                                                          paper_observation(), 40);
+  const twcore::TwResult r =
+      measure_with_particle_errors(particles(), view(phi, incl), paper_tw(phi), paper_observation(), 40);
   int inner = 0;
   for (const auto& s : r.slits) inner += s.inner;
   REQUIRE(inner == 2);
@@ -104,9 +105,10 @@ TEST_CASE("two inner slits: omega_err is the particle noise, not the forced agre
     REQUIRE(m->omega_err_particle_bootstrap);
     REQUIRE(m->omega_err_particle_jackknife);
     const double deflt = *m->omega_err_particle_jackknife, boot = *m->omega_err_particle_bootstrap;
-    report("two slits %s: Omega_p %.3f (error %+.3f), default omega_err (particle jackknife) %.4f, particle "
-           "bootstrap %.4f, slit scatter %.3g",
-           method.c_str(), *m->omega_p, *m->omega_p - omega_b, deflt, boot, m->omega_err_scatter.value_or(-1.0));
+    report(
+        "two slits %s: Omega_p %.3f (error %+.3f), default omega_err (particle jackknife) %.4f, particle "
+        "bootstrap %.4f, slit scatter %.3g",
+        method.c_str(), *m->omega_p, *m->omega_p - omega_b, deflt, boot, m->omega_err_scatter.value_or(-1.0));
     CHECK(m->n_pairs == 1);
     CHECK(deflt > boot / 3.0);
     CHECK(deflt < 3.0 * boot);

@@ -249,12 +249,7 @@ TEST_CASE("Omega_weighted of paper Eq. 8 weights the two speeds by the slit's fl
 TEST_CASE("PA error has the paper's sign: a larger bar - major-axis angle raises Omega_p",
           "[tw][analytic][pa]") {
   const mock::GalaxyModel model(tw_test::bar_params());
-  // The thin-bar extent a |sin phi| cos i: the wider default (bar ellipticity
-  // 0.47) also takes the slit at 4.8" (2.3 kpc), at the bar's edge, whose <X>
-  // a 3 deg PA error moves through zero (a pole, Omega_p ~ 4600, flagged "not
-  // converged"); this test is about the sign of the change, not the pole.
   TwOptions o;
-  o.bar_ellipticity = 1.0;
   for (const double phi : {45.0, 135.0}) {
     const double plus =
         *measure_tw(tw_test::model_maps(model, phi, 45.0, 90.0, 3.0), o).method("tw_average")->omega_p;

@@ -67,7 +67,8 @@ class ParticleResampler {
   // on the same set (a campaign's tasks share their particles): the shared
   // pointer keeps the set alive, so the split can never be stale.
   std::vector<twcore::TwResult> jackknife(const std::shared_ptr<const mock::ParticleSet>& particles,
-                                          const TaskObservation& task, int groups, const twcore::TwOptions& core);
+                                          const TaskObservation& task, int groups,
+                                          const twcore::TwOptions& core);
   // The bootstrap (draws >= 2), each draw on the task's own fine grid.
   std::vector<twcore::TwResult> bootstrap(const mock::ParticleSet& particles, const TaskObservation& task,
                                           int draws, const twcore::TwOptions& core);

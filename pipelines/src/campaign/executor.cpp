@@ -222,6 +222,27 @@ class PipelineExecutor : public TaskExecutor {
         }
         mock::convolve_and_rebin(fine_, psf, *convolver_);
       }
+      // The particle jackknife observes its replicas on the spaxel grid
+      // (ratio 1, particle_resampling.cpp): plan those shapes too, or a
+      // resumed run plans them under another load and differs in the last bits.
+      bool jackknife = false;
+      for (std::size_t k = g.first; k < g.last; ++k)
+        jackknife = jackknife || plan.tasks[k].config.tw.uncertainty.particle_groups > 0;
+      if (!jackknife) continue;
+      mock::FineGrid coarse = grid;
+      coarse.ratio = 1;
+      projected = false;
+      for (const mock::PsfOptions& psf : psfs) {
+        std::string key = grid_key + "coarse ";
+        for (const double v : {static_cast<double>(psf.type), psf.fwhm_arcsec, psf.beta})
+          key.append(num(v)).push_back(' ');
+        if (!seen.insert(key).second) continue;
+        if (!projected) {
+          projector_.project(none, plan.tasks[g.first].config.view, coarse, obs0.deposit, false, fine_);
+          projected = true;
+        }
+        mock::convolve_and_rebin(fine_, psf, *convolver_);
+      }
     }
     return mock::PsfConvolver::export_wisdom();
   }

@@ -78,12 +78,13 @@ std::vector<twcore::TwResult> ParticleResampler::jackknife(const mock::ParticleS
   return jackknife_split(task, static_cast<long long>(particles.size()), core);
 }
 
-std::vector<twcore::TwResult> ParticleResampler::jackknife(const std::shared_ptr<const mock::ParticleSet>& particles,
-                                                           const TaskObservation& task, int groups,
-                                                           const twcore::TwOptions& core) {
+std::vector<twcore::TwResult> ParticleResampler::jackknife(
+    const std::shared_ptr<const mock::ParticleSet>& particles, const TaskObservation& task, int groups,
+    const twcore::TwOptions& core) {
   if (groups < 2 || particles->size() < static_cast<std::size_t>(groups)) return {};
   const unsigned long long seed = core.uncertainty.seed;
-  if (split_source_ != particles || split_seed_ != seed || groups_.size() != static_cast<std::size_t>(groups)) {
+  if (split_source_ != particles || split_seed_ != seed ||
+      groups_.size() != static_cast<std::size_t>(groups)) {
     split(*particles, seed, groups);
     split_source_ = particles;
     split_seed_ = seed;

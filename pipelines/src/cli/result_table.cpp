@@ -24,7 +24,8 @@ void print_result_table(std::FILE* out, const std::vector<std::string>& label_co
     if (r.omega_p)
       value = r.omega_err ? fmt::format("{:.2f} +- {:.2f}", *r.omega_p, *r.omega_err)
                           : fmt::format("{:.2f} +- ?", *r.omega_p);
-    line += fmt::format("{:<10} {:>20} {:<30}", r.method, value, r.omega_err_method.empty() ? "-" : r.omega_err_method);
+    line += fmt::format("{:<10} {:>20} {:<30}", r.method, value,
+                        r.omega_err_method.empty() ? "-" : r.omega_err_method);
     if (with_truth)
       line += fmt::format(" {:>10} {:>8}", r.omega_true ? fmt::format("{:.2f}", *r.omega_true) : "-",
                           r.rel_error ? fmt::format("{:+.1f}%", 100.0 * *r.rel_error) : "-");
@@ -32,7 +33,8 @@ void print_result_table(std::FILE* out, const std::vector<std::string>& label_co
     std::fprintf(out, "%s\n", line.c_str());
     if (r.status != "ok" && !r.reason.empty()) std::fprintf(out, "    reason: %s\n", r.reason.c_str());
   }
-  if (total_rows > printed) std::fprintf(out, "... %zu more rows in %s\n", total_rows - printed, where.c_str());
+  if (total_rows > printed)
+    std::fprintf(out, "... %zu more rows in %s\n", total_rows - printed, where.c_str());
 }
 
 }  // namespace pipelines::cli

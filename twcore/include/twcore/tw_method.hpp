@@ -54,7 +54,7 @@ struct SlitResult {
   std::optional<double> mk_v_mean_kms;   // first moment of the collapsed LOSVD spectrum
   std::optional<double> omega_sin_i;     // paper Eq. 1a with the adopted Xc, Vsys
   std::optional<double> omega_p;
-  std::optional<double> omega_err;              // propagated noise (error maps) or particle bootstrap
+  std::optional<double> omega_err;  // propagated noise (error maps) or particle bootstrap
   ErrorMethod omega_err_method = ErrorMethod::none;
   std::optional<double> converge_dist_kpc;      // Omega_p (Sect. 4.1)
   std::optional<double> converge_dist_num_kpc;  // integral of (V - Vsys) Sigma
@@ -126,8 +126,8 @@ struct TwResult {
   std::optional<double> phi_bar_deg;  // used for the inner slits
   std::string phi_bar_source;         // "options", "provenance", "measured", "none"
   std::optional<double> inner_extent_kpc;
-  std::string inner_rule;  // how inner slits were chosen
-  bool error_maps = false;  // the maps carried FLUX_ERR or VEL_ERR
+  std::string inner_rule;          // how inner slits were chosen
+  bool error_maps = false;         // the maps carried FLUX_ERR or VEL_ERR
   std::optional<double> slit_rms;  // rms of the used slits' Omega_p about their mean
 
   // The method with that name, or nullptr.
@@ -154,7 +154,8 @@ struct Resampling {
 // resamplings of the source, if any, before the error bar is adopted. Throws
 // InputError if maps are inconsistent or no inclination is given
 // (geometry.incl_deg), and ConfigError for an impossible slit layout.
-TwResult measure_tw(const MapSet& maps, const TwOptions& options, std::span<const Resampling> resamplings = {});
+TwResult measure_tw(const MapSet& maps, const TwOptions& options,
+                    std::span<const Resampling> resamplings = {});
 
 // The same, without convergence profiles and uncertainties: what one Monte
 // Carlo realisation or one PA trial costs.

@@ -49,15 +49,15 @@ struct UncertaintyOptions {
   // Fewer independent opposite slit pairs than this: flagged (the slit
   // scatter is no error bar when the Vsys fit forces two slits to agree).
   int min_pairs = 3;
-  int n_bootstrap = 0;               // resamples of the slits (0 = off)
+  int n_bootstrap = 0;  // resamples of the slits (0 = off)
   // Realisations of the map noise and of PA / centre / inclination errors;
   // run only if the maps have error maps or a sigma_* > 0 (0 = off).
   int n_monte_carlo = 20;
   // Re-observations of the source made by the caller (pipelines: particles
   // left out by group, or re-drawn with replacement); twcore only takes their
   // measurements (apply_resamples).
-  int particle_groups = 16;      // jackknife groups (0 = off)
-  int n_particle_bootstrap = 0;  // bootstrap draws (0 = off)
+  int particle_groups = 16;          // jackknife groups (0 = off)
+  int n_particle_bootstrap = 0;      // bootstrap draws (0 = off)
   double sigma_pa_deg = 0.0;         // user's PA uncertainty
   double sigma_centre_arcsec = 0.0;  // user's centre uncertainty
   double sigma_incl_deg = 0.0;       // user's inclination uncertainty

@@ -25,7 +25,8 @@ CsvTable results_table(const TwResult& result);
 // converge_dist_kpc, status, then pair, side, selected, half_length_kpc,
 // length_limit, n_spaxels, sum_x_sigma, sum_v_sigma, x_mean_err, v_mean_err,
 // mk_v_mean, omega_sin_i, omega_err, omega_err_method, den_err,
-// converge_dist_num_kpc, converge_dist_den_kpc, reason. x in kpc, v in km/s.
+// omega_p_bar_end, converge_dist_num_kpc, converge_dist_den_kpc, reason. x in
+// kpc, v in km/s.
 CsvTable slits_table(const TwResult& result);
 
 // pa_scan_columns(): trial_dpa, trial_pa_disk (deg; the trial's equivalent

@@ -45,11 +45,12 @@ void compute_profile(const Slit& slit, const MapSet& maps, const ConvergenceOpti
     r.profile.push_back(p);
   }
   const double tol = conv.tolerance;
-  r.converge_dist_kpc = convergence_distance(r.profile, [](const ProfilePoint& p) { return p.omega_p; }, tol);
-  r.converge_dist_num_kpc =
-      convergence_distance(r.profile, [](const ProfilePoint& p) { return std::optional<double>(p.num); }, tol);
-  r.converge_dist_den_kpc =
-      convergence_distance(r.profile, [](const ProfilePoint& p) { return std::optional<double>(p.den); }, tol);
+  r.converge_dist_kpc = convergence_distance(
+      r.profile, [](const ProfilePoint& p) { return p.omega_p; }, tol);
+  r.converge_dist_num_kpc = convergence_distance(
+      r.profile, [](const ProfilePoint& p) { return std::optional<double>(p.num); }, tol);
+  r.converge_dist_den_kpc = convergence_distance(
+      r.profile, [](const ProfilePoint& p) { return std::optional<double>(p.den); }, tol);
 }
 
 }  // namespace

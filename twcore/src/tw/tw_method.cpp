@@ -206,10 +206,16 @@ void bar_angle(const MapSet& maps, const TwOptions& options, TwResult& res) {
 
 void inner_slits(const MapSet& maps, const TwOptions& options, const Workspace& ws, TwResult& res) {
   if (res.inner_extent_kpc) {
-    res.inner_rule = "|offset| <= cos i sqrt(a^2 sin^2 phi_bar + b^2 cos^2 phi_bar) = " +
+    // The whole band within the bar's projected extent (paper Sect. 4.2:
+    // slits "located within the bar region"): a slit straddling the bar's
+    // edge has |<X>| near zero, a pole that a 1-2 deg PA error crosses.
+    const double kpc_per_arcsec = maps.geometry.spaxel_kpc() / maps.geometry.spaxel_arcsec;
+    res.inner_rule = "|offset| + w/2 <= cos i sqrt(a^2 sin^2 phi_bar + b^2 cos^2 phi_bar) = " +
                      fmt_g(*res.inner_extent_kpc) + " kpc (a = " + fmt_g(options.bar_half_length_kpc) +
                      " kpc, ellipticity " + fmt_g(options.bar_ellipticity) + ")";
-    for (auto& r : res.slits) r.inner = std::fabs(r.offset_kpc) <= *res.inner_extent_kpc * (1.0 + 1.0e-12);
+    for (auto& r : res.slits)
+      r.inner = std::fabs(r.offset_kpc) + 0.5 * r.spec.width_arcsec * kpc_per_arcsec <=
+                *res.inner_extent_kpc * (1.0 + 1.0e-12);
   } else {
     // Data-driven only: profiles about the fixed Xc, Vsys.
     res.inner_rule = "data-driven (no bar half-length or bar angle): up to the |<X>| peak, converged";
@@ -255,7 +261,8 @@ XcVsysFit centre_and_vsys(const MapSet& maps, const XcVsysOptions& options, cons
   }
   std::optional<double> xc_light;
   int iterations = 0;
-  if (options.mode == XcVsysMode::light && !light.empty()) xc_light = light_centre_kpc(light, maps, &iterations);
+  if (options.mode == XcVsysMode::light && !light.empty())
+    xc_light = light_centre_kpc(light, maps, &iterations);
   XcVsysFit fit = fit_xc_vsys(terms, options, xc_light);
   if (options.mode == XcVsysMode::light) fit.n_evaluations = iterations;
   return fit;
@@ -296,12 +303,14 @@ void per_slit_tw(const MapSet& maps, const Workspace& ws, TwResult& res) {
     if (!ws.bar_end_sums.empty() && sin_i > 0.0) {
       const SlitSums& b = ws.bar_end_sums[k];
       const double den_b = b.x_sigma - xc * b.sigma;
-      if (const auto rb = safe_ratio(b.v_sigma - vsys * b.sigma, den_b, scale)) r.omega_p_bar_end = *rb / sin_i;
+      if (const auto rb = safe_ratio(b.v_sigma - vsys * b.sigma, den_b, scale))
+        r.omega_p_bar_end = *rb / sin_i;
     }
     if (*ratio < 0.0)
-      degrade(r.status, r.reason, TwStatus::flagged,
-              "negative Omega_p: the slit's TW integrals have opposite signs (counter-rotating pattern, wrong "
-              "PA or centre, or noise)");
+      degrade(
+          r.status, r.reason, TwStatus::flagged,
+          "negative Omega_p: the slit's TW integrals have opposite signs (counter-rotating pattern, wrong "
+          "PA or centre, or noise)");
     if (s.has_noise) {
       const double sn = std::sqrt(std::max(0.0, s.var_num(vsys)));
       const double sd = std::sqrt(std::max(0.0, s.var_den(xc)));

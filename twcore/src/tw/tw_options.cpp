@@ -51,7 +51,8 @@ void TwOptions::validate(const std::string& path) const {
   check_option(u.n_bootstrap >= 0, path, "uncertainty.n_bootstrap", std::to_string(u.n_bootstrap),
                "must be >= 0");
   check_option(u.particle_groups == 0 || (u.particle_groups >= 2 && u.particle_groups <= 255), path,
-               "uncertainty.particle_groups", std::to_string(u.particle_groups), "must be 0 (off) or in [2, 255]");
+               "uncertainty.particle_groups", std::to_string(u.particle_groups),
+               "must be 0 (off) or in [2, 255]");
   check_option(u.n_particle_bootstrap >= 0, path, "uncertainty.n_particle_bootstrap",
                std::to_string(u.n_particle_bootstrap), "must be >= 0");
   check_option(u.n_monte_carlo >= 0, path, "uncertainty.n_monte_carlo", std::to_string(u.n_monte_carlo),

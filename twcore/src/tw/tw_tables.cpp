@@ -75,6 +75,7 @@ CsvTable slits_table(const TwResult& result) {
               "omega_err",
               "omega_err_method",
               "den_err",
+              "omega_p_bar_end",
               "converge_dist_num_kpc",
               "converge_dist_den_kpc",
               "reason"});
@@ -104,6 +105,7 @@ CsvTable slits_table(const TwResult& result) {
                s.omega_err,
                s.omega_err ? to_string(s.omega_err_method) : "",
                s.den_err,
+               s.omega_p_bar_end,
                s.converge_dist_num_kpc,
                s.converge_dist_den_kpc,
                s.reason});

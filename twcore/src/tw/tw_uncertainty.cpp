@@ -104,7 +104,8 @@ std::optional<double> drift_spread(const MethodResult& m, std::span<const TwResu
 
 // Slope / sin i of <V> against <X> by least squares, or York with errors.
 std::optional<double> slope_omega(const std::vector<double>& x, const std::vector<double>& v,
-                                  const std::vector<double>* sx, const std::vector<double>* sv, double sin_i) {
+                                  const std::vector<double>* sx, const std::vector<double>* sv,
+                                  double sin_i) {
   const LineFit f = sx ? fit_line_york(x, v, *sx, *sv) : fit_line_ols(x, v);
   if (f.status == TwStatus::undefined) return std::nullopt;
   return f.slope / sin_i;
@@ -325,7 +326,8 @@ void consistency(TwResult& res) {
   const double mean = swx / sw;
   double chi2 = 0.0;
   for (const auto& s : res.slits)
-    if (s.used && s.omega_p) chi2 += (*s.omega_p - mean) * (*s.omega_p - mean) / (*s.omega_err * *s.omega_err);
+    if (s.used && s.omega_p)
+      chi2 += (*s.omega_p - mean) * (*s.omega_p - mean) / (*s.omega_err * *s.omega_err);
   for (auto& m : res.methods) {
     m.chi2_slits = chi2;
     m.chi2_dof = n - 1;
@@ -372,8 +374,8 @@ void adopt_errors(const TwOptions& options, TwResult& res) {
     } else {
       // Resampled re-observations of the source see the noise every slit
       // shares (docs/TW_METHOD.md); the map noise is added in quadrature.
-      for (const ErrorMethod e : {ErrorMethod::particle_bootstrap, ErrorMethod::particle_jackknife,
-                                  ErrorMethod::monte_carlo})
+      for (const ErrorMethod e :
+           {ErrorMethod::particle_bootstrap, ErrorMethod::particle_jackknife, ErrorMethod::monte_carlo})
         if (value(e)) {
           chosen = e;
           break;
@@ -386,8 +388,10 @@ void adopt_errors(const TwOptions& options, TwResult& res) {
     if (chosen != ErrorMethod::none) {
       double e = *value(chosen);
       m.omega_err_method = to_string(chosen);
-      const bool particles = chosen == ErrorMethod::particle_bootstrap || chosen == ErrorMethod::particle_jackknife;
-      if (wanted == ErrorMethod::automatic && particles && res.error_maps && value(ErrorMethod::monte_carlo)) {
+      const bool particles =
+          chosen == ErrorMethod::particle_bootstrap || chosen == ErrorMethod::particle_jackknife;
+      if (wanted == ErrorMethod::automatic && particles && res.error_maps &&
+          value(ErrorMethod::monte_carlo)) {
         e = std::hypot(e, *value(ErrorMethod::monte_carlo));
         m.omega_err_method += "+monte_carlo";
       }
@@ -404,12 +408,14 @@ void adopt_errors(const TwOptions& options, TwResult& res) {
     };
     if (m.omega_p && m.omega_p_bar_end && m.drift_err && *m.drift_err > 0.0) {
       const double drift = *m.omega_p - *m.omega_p_bar_end;
-      if (std::fabs(drift) > kDriftSigma * *m.drift_err && std::fabs(drift) > kDriftFloor * std::fabs(*m.omega_p)) {
-        degrade(m.status, m.reason, TwStatus::flagged,
-                "Omega_p profiles drift beyond the bar: " + fmt_g(drift) + " km/s/kpc (" +
-                    fmt_g(std::fabs(drift) / *m.drift_err) +
-                    " sigma) between the full slits and slits cut at 1.2 a_bar; structure beyond the bar with "
-                    "another pattern speed biases TW (paper Sect. 4.1-4.2)");
+      if (std::fabs(drift) > kDriftSigma * *m.drift_err &&
+          std::fabs(drift) > kDriftFloor * std::fabs(*m.omega_p)) {
+        degrade(
+            m.status, m.reason, TwStatus::flagged,
+            "Omega_p profiles drift beyond the bar: " + fmt_g(drift) + " km/s/kpc (" +
+                fmt_g(std::fabs(drift) / *m.drift_err) +
+                " sigma) between the full slits and slits cut at 1.2 a_bar; structure beyond the bar with "
+                "another pattern speed biases TW (paper Sect. 4.1-4.2)");
         widen(std::fabs(drift), "profile_drift");
       }
     }
@@ -421,8 +427,8 @@ void adopt_errors(const TwOptions& options, TwResult& res) {
     }
     if (res.phi_bar_deg && std::fabs(*res.phi_bar_deg - 90.0) < kMinorAxisDeg)
       degrade(m.status, m.reason, TwStatus::flagged,
-              "bar within " + fmt_g(kMinorAxisDeg) + " deg of the minor axis (phi_bar = " +
-                  fmt_g(*res.phi_bar_deg) +
+              "bar within " + fmt_g(kMinorAxisDeg) +
+                  " deg of the minor axis (phi_bar = " + fmt_g(*res.phi_bar_deg) +
                   " deg): the bar's TW integrals vanish and other structure dominates; omega_err does not "
                   "bound that bias (paper Sect. 4.6)");
     const bool slit_based = chosen == ErrorMethod::scatter || chosen == ErrorMethod::pair_jackknife ||
@@ -435,7 +441,8 @@ void adopt_errors(const TwOptions& options, TwResult& res) {
           "resample the simulation's particles");
     if (m.n_pairs < min_pairs && (slit_based || chosen == ErrorMethod::none))
       say("only " + std::to_string(m.n_pairs) + " independent slit pair" + (m.n_pairs == 1 ? "" : "s") +
-          " (tw.uncertainty.min_pairs = " + std::to_string(min_pairs) + "): the slit scatter is no error bar");
+          " (tw.uncertainty.min_pairs = " + std::to_string(min_pairs) +
+          "): the slit scatter is no error bar");
     if (chosen == ErrorMethod::none)
       say(wanted == ErrorMethod::automatic
               ? std::string("no omega_err: no resampling of the source (particles) or of the map noise "
@@ -471,7 +478,8 @@ void apply_resamples(const std::vector<TwResult>& draws, ErrorMethod kind, TwRes
       for (const auto& d : t.slits) {
         if (d.spec.pair != s.spec.pair || d.spec.side != s.spec.side) continue;
         if (d.omega_p) om.push_back(*d.omega_p);
-        if (d.n_spaxels > 0 && d.sum_sigma > 0.0) den.push_back(d.sum_x_sigma - t.xc_vsys.xc_kpc * d.sum_sigma);
+        if (d.n_spaxels > 0 && d.sum_sigma > 0.0)
+          den.push_back(d.sum_x_sigma - t.xc_vsys.xc_kpc * d.sum_sigma);
       }
     }
     if (!s.omega_err && om.size() == n) {
@@ -498,6 +506,5 @@ void apply_resamples(const std::vector<TwResult>& draws, ErrorMethod kind, TwRes
 }
 
 }  // namespace detail
-
 
 }  // namespace twcore

@@ -228,8 +228,8 @@ void variants(const TwOptions& options, bool has_cube, const Workspace& ws, TwRe
       }
     } else if (m == TwMethod::mk) {
       if (has_cube) {
-        MethodResult mk =
-            fit_method(TwVariant::mk, static_cast<int>(mkx.size()), fit_line_ols(mkx, mkv), sin_i, mk_flagged, res.slits);
+        MethodResult mk = fit_method(TwVariant::mk, static_cast<int>(mkx.size()), fit_line_ols(mkx, mkv),
+                                     sin_i, mk_flagged, res.slits);
         if (mkx.size() < fx.size())
           degrade(mk.status, mk.reason, TwStatus::flagged,
                   std::to_string(fx.size() - mkx.size()) + " slits with an empty collapsed spectrum");

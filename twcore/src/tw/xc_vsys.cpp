@@ -209,8 +209,9 @@ XcVsysFit paper_box(std::span<const PairTerms> pairs, const XcVsysOptions& optio
   fit.on_bound = fit.xc_on_bound || fit.vsys_on_bound;
   if (fit.on_bound) {
     degrade(fit.status, fit.reason, TwStatus::flagged,
-            std::string("Xc/Vsys: the paper-box minimum is on the bound of ") + (fit.xc_on_bound ? "Xc" : "") +
-                (fit.xc_on_bound && fit.vsys_on_bound ? " and " : "") + (fit.vsys_on_bound ? "Vsys" : "") +
+            std::string("Xc/Vsys: the paper-box minimum is on the bound of ") +
+                (fit.xc_on_bound ? "Xc" : "") + (fit.xc_on_bound && fit.vsys_on_bound ? " and " : "") +
+                (fit.vsys_on_bound ? "Vsys" : "") +
                 " (the pair-scatter objective is ill-posed: it falls toward any bound along Vsys / Xc = "
                 "const); use tw.xc_vsys.mode = light");
   }

@@ -5,7 +5,9 @@ twmock_test(test_twcore_fits
           ${CMAKE_CURRENT_LIST_DIR}/test_fits_user_ext.cpp
           ${CMAKE_CURRENT_LIST_DIR}/test_fits_errors.cpp
           ${CMAKE_CURRENT_LIST_DIR}/test_fits_atomic.cpp
-  LIBS twcore_fits PkgConfig::CFITSIO)
+          ${CMAKE_CURRENT_LIST_DIR}/test_fits_wcs.cpp
+          ${CMAKE_CURRENT_LIST_DIR}/test_fits_survey.cpp
+  LIBS twcore_fits twcore_tw PkgConfig::CFITSIO)
 
 # astropy check: a writer makes a sample file, scripts/check_fits_astropy.py
 # opens it with astropy.io.fits and astropy.wcs; skipped (exit 77) when
@@ -22,4 +24,12 @@ if(TWMOCK_SYSTEM_PYTHON)
             --expect-shape 15 21 --expect-centre 10 7 --expect-spaxel 0.4
             --expect-ext FLUX,VEL,SIGMA,FLUX_ERR,VEL_ERR,BINID,MASK,LOSVD)
   set_tests_properties(fits_astropy_check PROPERTIES FIXTURES_REQUIRED fits_sample SKIP_RETURN_CODE 77)
+  # The same maps with a celestial WCS (RA, Dec of the centre given).
+  set(fits_sky_sample ${CMAKE_BINARY_DIR}/test-scratch/fits_sky_sample.fits)
+  add_test(NAME fits_sky_sample_write COMMAND fits_sample_writer ${fits_sky_sample} 150.25 -20.5)
+  set_tests_properties(fits_sky_sample_write PROPERTIES FIXTURES_SETUP fits_sky_sample)
+  add_test(NAME fits_astropy_sky_check
+    COMMAND ${TWMOCK_SYSTEM_PYTHON} ${CMAKE_SOURCE_DIR}/scripts/check_fits_astropy.py ${fits_sky_sample}
+            --expect-shape 15 21 --expect-centre 10 7 --expect-spaxel 0.4 --expect-sky 150.25 -20.5)
+  set_tests_properties(fits_astropy_sky_check PROPERTIES FIXTURES_REQUIRED fits_sky_sample SKIP_RETURN_CODE 77)
 endif()

@@ -21,7 +21,41 @@ struct SpiralParams {
   void validate(const std::string& path) const;  // path: "model.spiral"
 };
 
+// Optional co-rotating m = 2 response beyond the bar (Zou et al., Sect. 4.1:
+// in their N-body disk a feature turning at the bar's pattern speed extends
+// to ~8 kpc, so the TW integrals converge there). It adds
+// amplitude sin^2(pi (R - r_inner) / (r_outer - r_inner)) to the bar
+// population's A(R) on (r_inner, r_outer), aligned with the bar, so the bar
+// population's pattern, and continuity at Omega_b, are unchanged in kind.
+struct OuterM2Params {
+  double amplitude = 0.0;    // peak of the added A(R); 0 = off
+  double r_inner_kpc = 4.0;  // from inside the bar end (4.6 kpc), so A(R) has no gap there,
+  double r_outer_kpc = 8.0;  // to the paper's ~8 kpc
+  void validate(const std::string& path) const;  // path: "model.outer_m2"
+};
+
+// Which built-in galaxy: the kinematic model (its mean field constructed to
+// satisfy continuity at Omega_b, mock/galaxy_model.hpp) or the response
+// galaxy (test particles on orbits in a rotating bar potential,
+// mock/response_model.hpp; docs/MODEL.md).
+enum class ModelKind { kinematic, response };
+
+// The response galaxy's bar potential and integration (model.response.*).
+// The axisymmetric potential is the cored logarithmic one whose circular
+// speed is the kinematic model's rotation curve (v_flat_kms, r_turn_kpc).
+struct ResponseParams {
+  // Bar potential Phi_b = -bar_strength v_flat^2 (x^2 - y^2) r_b^2 / (r_b^2 + r^2)^2
+  // in the bar frame (x along the bar), r_b = bar_radius_kpc.
+  double bar_strength = 0.25;
+  double bar_radius_kpc = 3.0;
+  double grow_gyr = 1.0;     // the bar grows smoothly from 0 over this time (Dehnen 2000)
+  double settle_gyr = 1.0;   // then the particles phase-mix in the steady bar
+  int steps_per_orbit = 64;  // leapfrog steps per circular period at the particle's radius
+  void validate(const std::string& path) const;  // path: "model.response"
+};
+
 struct GalaxyModelParams {
+  ModelKind kind = ModelKind::kinematic;
   long long n_particles = 1000000;
   unsigned long long seed = 1;
   double disk_mass_msun = 4.25e10;
@@ -43,6 +77,8 @@ struct GalaxyModelParams {
   double r_turn_kpc = 2.5;
   double dispersion_kms = 20.0;  // isotropic random velocity dispersion on top of the mean field
   SpiralParams spiral;
+  OuterM2Params outer_m2;
+  ResponseParams response;
   void validate(const std::string& path) const;  // path: "model"
 };
 

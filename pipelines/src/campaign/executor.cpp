@@ -15,6 +15,7 @@
 #include "mock/observe.hpp"
 #include "mock/photometry.hpp"
 #include "mock/recast.hpp"
+#include "mock/response_model.hpp"
 #include "mock/snapshot_io.hpp"
 #include "mock/snapshot_tools.hpp"
 #include "mock/voronoi.hpp"
@@ -112,7 +113,7 @@ class ParticleCache {
   }
 
   static mock::ParticleSet load(const RunConfig& c) {
-    if (c.uses_model()) return mock::GalaxyModel(c.model).sample();  // already in the disk frame
+    if (c.uses_model()) return mock::sample_builtin_galaxy(c.model);  // already in the disk frame
     mock::SnapshotReadOptions read;
     read.format = mock::parse_snapshot_format(c.snapshot.format);
     read.types = c.snapshot.types;
@@ -313,13 +314,18 @@ class PipelineExecutor : public TaskExecutor {
       std::filesystem::create_directories(settings_.out_dir / "maps");
       char name[32];
       std::snprintf(name, sizeof name, "task_%06zu.fits", task.id);
-      twcore::write_maps(maps, settings_.out_dir / "maps" / name);
+      twcore::FitsWriteOptions fits;  // a celestial WCS when the sky centre is given (tasks.cpp checks both)
+      if (c.output.ra_deg && c.output.dec_deg)
+        fits.centre_sky = twcore::SkyCoord{*c.output.ra_deg, *c.output.dec_deg};
+      twcore::write_maps(maps, settings_.out_dir / "maps" / name, fits);
       times["write_maps"] += seconds_since(t0);
     }
 
     t0 = Clock::now();
     twcore::TwOptions tw = c.tw;
-    tw.phi_bar_deg = c.view.phi_bar_deg;  // known for a mock: sets the projected bar extent
+    // Known for a mock: sets the projected bar extent. A bar is the same bar
+    // after a half turn, so view.phi_bar (any angle) is passed modulo 180.
+    tw.phi_bar_deg = c.view.phi_bar_deg - 180.0 * std::floor(c.view.phi_bar_deg / 180.0);
     double resampling_s = 0.0;
     try {
       // Particle-noise error bars (particle_resampling.hpp): replicas

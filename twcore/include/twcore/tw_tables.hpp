@@ -14,12 +14,14 @@
 namespace twcore {
 
 // method, omega_p, omega_err, omega_err_method, n_slits, n_pairs, xc, vsys,
-// status, reason, then what was used and every error estimate computed:
-// xc_vsys_mode, incl_used, pa_disk_used, omega_sin_i, intercept_kms,
-// omega_err_scatter, omega_err_jackknife, omega_err_bootstrap,
-// omega_err_monte_carlo, omega_err_particle_bootstrap. xc in kpc, vsys in
-// km/s (the adopted values), angles in deg.
-CsvTable results_table(const TwResult& result);
+// status, reason, then how Xc/Vsys were obtained and every error estimate
+// computed: xc_vsys_mode, omega_sin_i, intercept_kms, omega_err_scatter,
+// omega_err_jackknife, omega_err_bootstrap, omega_err_monte_carlo,
+// omega_err_particle_jackknife, omega_err_particle_bootstrap; then
+// `extra_columns`, with `extra_values` on every row (`twmock measure`: the
+// geometry used). xc in kpc, vsys in km/s (the adopted values).
+CsvTable results_table(const TwResult& result, const std::vector<std::string>& extra_columns = {},
+                       const std::vector<CsvValue>& extra_values = {});
 
 // slit, offset_arcsec, inner, sum_sigma, x_mean, v_mean, omega_p,
 // converge_dist_kpc, status, then pair, side, selected, half_length_kpc,

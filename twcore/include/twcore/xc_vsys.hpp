@@ -13,7 +13,8 @@
 // The default (mode light) is well posed:
 //   1. Xc from the light: the X at which the flux-weighted mean X of the cells
 //      of the inner opposite pairs, taken over a window symmetric about Xc
-//      itself, equals Xc (a fixed point; sub-spaxel, cells cut by the window
+//      itself and the same for both slits of a pair,
+//      equals Xc (a fixed point; sub-spaxel, cells cut by the window
 //      count by the fraction of their X extent inside it). For a
 //      point-symmetric disk this is its centre.
 //   2. Vsys at that Xc by least squares over the pairs: each Omega_+- is linear
@@ -61,8 +62,8 @@ double pair_objective(std::span<const PairTerms> pairs, double xc_kpc, double vs
 // nullopt if no pair has both denominators away from zero.
 std::optional<double> vsys_at_xc(std::span<const PairTerms> pairs, double xc_kpc);
 
-// Step 1 above over the cells of `slits` (the inner opposite pairs), with
-// their spaxel fluxes. nullopt if no positive flux. iterations: fixed-point
+// Step 1 above over the cells of `slits` (the inner opposite pairs, the two
+// slits of a pair consecutive), with their spaxel fluxes. nullopt if no positive flux. iterations: fixed-point
 // steps taken.
 std::optional<double> light_centre_kpc(std::span<const Slit* const> slits, const MapSet& maps,
                                        int* iterations = nullptr);

@@ -48,15 +48,17 @@ void TwOptions::validate(const std::string& path) const {
   const auto& u = uncertainty;
   check_option(u.min_pairs >= 1 && u.min_pairs <= 10000, path, "uncertainty.min_pairs",
                std::to_string(u.min_pairs), "must be in [1, 10000]");
-  check_option(u.n_bootstrap >= 0, path, "uncertainty.n_bootstrap", std::to_string(u.n_bootstrap),
-               "must be >= 0");
+  // 1e6 resamples: far beyond any useful error bar, and a bound on the run time.
+  check_option(u.n_bootstrap >= 0 && u.n_bootstrap <= 1000000, path, "uncertainty.n_bootstrap",
+               std::to_string(u.n_bootstrap), "must be in [0, 1000000]");
   check_option(u.particle_groups == 0 || (u.particle_groups >= 2 && u.particle_groups <= 255), path,
                "uncertainty.particle_groups", std::to_string(u.particle_groups),
                "must be 0 (off) or in [2, 255]");
-  check_option(u.n_particle_bootstrap >= 0, path, "uncertainty.n_particle_bootstrap",
-               std::to_string(u.n_particle_bootstrap), "must be >= 0");
-  check_option(u.n_monte_carlo >= 0, path, "uncertainty.n_monte_carlo", std::to_string(u.n_monte_carlo),
-               "must be >= 0");
+  check_option(u.n_particle_bootstrap >= 0 && u.n_particle_bootstrap <= 1000000, path,
+               "uncertainty.n_particle_bootstrap", std::to_string(u.n_particle_bootstrap),
+               "must be in [0, 1000000]");
+  check_option(u.n_monte_carlo >= 0 && u.n_monte_carlo <= 1000000, path, "uncertainty.n_monte_carlo",
+               std::to_string(u.n_monte_carlo), "must be in [0, 1000000]");
   check_option(std::isfinite(u.sigma_pa_deg) && u.sigma_pa_deg >= 0.0, path, "uncertainty.sigma_pa_deg",
                u.sigma_pa_deg, "must be >= 0");
   check_option(std::isfinite(u.sigma_centre_arcsec) && u.sigma_centre_arcsec >= 0.0, path,

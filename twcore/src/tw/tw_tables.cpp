@@ -1,9 +1,15 @@
 #include "twcore/tw_tables.hpp"
 
+#include "twcore/error.hpp"
+
 namespace twcore {
 
-CsvTable results_table(const TwResult& result) {
-  CsvTable t({"method",
+CsvTable results_table(const TwResult& result, const std::vector<std::string>& extra_columns,
+                       const std::vector<CsvValue>& extra_values) {
+  if (extra_columns.size() != extra_values.size())
+    throw Error("results_table: " + std::to_string(extra_columns.size()) + " extra columns but " +
+                std::to_string(extra_values.size()) + " values");
+  std::vector<std::string> columns({"method",
               "omega_p",
               "omega_err",
               "omega_err_method",
@@ -14,8 +20,6 @@ CsvTable results_table(const TwResult& result) {
               "status",
               "reason",
               "xc_vsys_mode",
-              "incl_used",
-              "pa_disk_used",
               "omega_sin_i",
               "intercept_kms",
               "omega_err_scatter",
@@ -24,8 +28,10 @@ CsvTable results_table(const TwResult& result) {
               "omega_err_monte_carlo",
               "omega_err_particle_jackknife",
               "omega_err_particle_bootstrap"});
+  columns.insert(columns.end(), extra_columns.begin(), extra_columns.end());
+  CsvTable t(std::move(columns));
   for (const auto& m : result.methods) {
-    t.add_row({m.name,
+    std::vector<CsvValue> row({m.name,
                m.omega_p,
                m.omega_err,
                m.omega_err_method,
@@ -36,8 +42,6 @@ CsvTable results_table(const TwResult& result) {
                to_string(m.status),
                m.reason,
                to_string(result.xc_vsys.mode),
-               result.incl_deg,
-               result.pa_disk_deg,
                m.omega_sin_i,
                m.intercept_kms,
                m.omega_err_scatter,
@@ -46,6 +50,8 @@ CsvTable results_table(const TwResult& result) {
                m.omega_err_monte_carlo,
                m.omega_err_particle_jackknife,
                m.omega_err_particle_bootstrap});
+    row.insert(row.end(), extra_values.begin(), extra_values.end());
+    t.add_row(std::move(row));
   }
   return t;
 }

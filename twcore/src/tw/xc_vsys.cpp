@@ -5,6 +5,7 @@
 #include <cmath>
 #include <cstdio>
 
+#include "twcore/error.hpp"
 #include "twcore/units.hpp"
 
 namespace twcore {
@@ -106,16 +107,22 @@ std::optional<double> vsys_at_xc(std::span<const PairTerms> pairs, double xc_kpc
 
 std::optional<double> light_centre_kpc(std::span<const Slit* const> slits, const MapSet& maps,
                                        int* iterations) {
-  // Fixed point of xc = <X> over the window |X - xc| <= L - |xc| (each slit
-  // its own usable L, so the window stays inside the slit). A cell's flux is
-  // taken as uniform over its X extent [x_lo, x_hi], so a cell cut by the
-  // window counts by the fraction inside: the centroid moves continuously
+  if (slits.size() % 2 != 0) throw Error("light_centre_kpc: the slits come in opposite pairs");
+  // Fixed point of xc = <X> over the window |X - xc| <= L - |xc|, L the
+  // shorter usable half-length of the pair's two slits: the window stays
+  // inside both, and the two see the same window, so a point-symmetric
+  // source gives xc = 0 even when a mask cuts one slit of the pair shorter
+  // (each slit's own <X> is the TW signal; only the pair's cancels). A cell's
+  // flux is taken as uniform over its X extent [x_lo, x_hi], so a cell cut by
+  // the window counts by the fraction inside: the centroid moves continuously
   // with xc and the result is sub-spaxel.
   auto centroid = [&](double xc, double& flux) {
     double fx = 0.0;
     flux = 0.0;
-    for (const Slit* sl : slits) {
-      const double half = sl->half_length_kpc - std::fabs(xc);
+    for (std::size_t k = 0; k < slits.size(); ++k) {
+      const Slit* sl = slits[k];
+      const Slit* other = slits[k ^ 1u];
+      const double half = std::min(sl->half_length_kpc, other->half_length_kpc) - std::fabs(xc);
       if (!(half > 0.0)) continue;
       const double lo = xc - half, hi = xc + half;
       for (const SlitCell& c : sl->cells) {

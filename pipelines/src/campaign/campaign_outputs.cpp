@@ -45,9 +45,10 @@ std::vector<std::string> parameter_cells(const CampaignPlan& plan, const Task& t
     if (!is_standard(plan.config.axes[a].path)) cells.push_back(plan.axis_label(t, a));
   const RunConfig& c = t.config;
   cells.push_back(c.uses_model() ? "model" : c.snapshot.path);
-  for (const double v :
-       {c.view.phi_bar_deg, c.view.incl_deg, c.view.pa_disk_deg, c.view.dpa_deg,
-        c.observation.psf.fwhm_arcsec, c.tw.slit_width_arcsec, c.observation.binning.target_sn})
+  // Without a PSF the seeing is 0, whatever psf.fwhm_arcsec says.
+  const double seeing = c.observation.psf.type == mock::PsfType::none ? 0.0 : c.observation.psf.fwhm_arcsec;
+  for (const double v : {c.view.phi_bar_deg, c.view.incl_deg, c.view.pa_disk_deg, c.view.dpa_deg, seeing,
+                         c.tw.slit_width_arcsec, c.observation.binning.target_sn})
     cells.push_back(format_number(v));
   return cells;
 }
@@ -62,6 +63,22 @@ std::string footprint_name(twcore::SlitFootprint f) {
       return "exact";
   }
   return "";
+}
+
+// Where the truth of the rows comes from (manifest.json "truth"; the values
+// are in results.csv, the intrinsic analyses in intrinsic/<source>/).
+std::string truth_json(const RunConfig& c) {
+  const SnapshotSection& s = c.snapshot;
+  std::string omega = c.uses_model() ? "model (omega_bar_kms_kpc)" : (s.omega_true ? "config" : "none");
+  if (s.omega_true_intrinsic)
+    omega = s.series.empty() ? "intrinsic: the snapshot's velocities (Dehnen, Semczuk & Schoenrich 2023)"
+                             : "intrinsic: the bar angle of snapshot.series against time";
+  const std::string bar = c.bar_length_intrinsic.empty() ? "config" : "intrinsic:" + c.bar_length_intrinsic;
+  const std::string re =
+      s.re_intrinsic ? "intrinsic: projected half-mass radius" : (s.re_kpc ? "config" : "none");
+  const std::string eps = c.bar_ellipticity_intrinsic ? "intrinsic: first ellipticity maximum" : "config";
+  return "{\"omega_true\": " + json_quote(omega) + ", \"bar_half_length_kpc\": " + json_quote(bar) +
+         ", \"bar_ellipticity\": " + json_quote(eps) + ", \"re_kpc\": " + json_quote(re) + "}";
 }
 
 }  // namespace
@@ -87,8 +104,9 @@ static bool writes_pa_scan(const CampaignPlan& plan) {
 std::vector<std::string> result_columns(const CampaignPlan& plan) {
   std::vector<std::string> cols = task_parameter_columns(plan);
   for (const char* c : {"n_bins", "recast", "footprint", "method", "n_slits", "n_pairs", "omega_p", "omega_err",
-                        "omega_err_method", "omega_true", "rel_error", "xc", "vsys", "xc_vsys_mode",
-                        "converge_dist_kpc", "status", "reason"})
+                        "omega_err_method", "omega_true", "omega_true_source", "rel_error", "xc", "vsys",
+                        "xc_vsys_mode", "converge_dist_kpc", "converge_dist_re", "bar_half_length_kpc", "status",
+                        "reason"})
     cols.emplace_back(c);
   return cols;
 }
@@ -105,6 +123,12 @@ GroupRows run_group_rows(const CampaignPlan& plan, TaskExecutor& executor, std::
     const Task& t = plan.tasks[g.first + k];
     const TaskResult& r = results[k];
     const std::vector<std::string> params = parameter_cells(plan, t);
+    // The truth: the executor's (intrinsic) when it measured one, else the task's.
+    const bool intrinsic = !r.omega_true_source.empty();
+    const std::optional<double> omega_true = intrinsic ? r.omega_true : t.omega_true;
+    const std::string truth_source =
+        intrinsic ? r.omega_true_source : (t.config.uses_model() ? "model" : (t.omega_true ? "config" : ""));
+    const std::optional<double> re = r.re_kpc ? r.re_kpc : t.config.snapshot.re_kpc;
     for (const MethodResult& m : r.methods) {
       std::vector<std::string> row = params;
       std::string status = m.status, reason = m.reason;
@@ -114,8 +138,11 @@ GroupRows run_group_rows(const CampaignPlan& plan, TaskExecutor& executor, std::
         status = "undefined";
         reason += (reason.empty() ? "" : "; ") + std::string("non-finite omega_p");
       }
+      if (!r.truth_note.empty()) reason += (reason.empty() ? "" : "; ") + r.truth_note;
       std::optional<double> rel;
-      if (omega && t.omega_true && *t.omega_true != 0.0) rel = (*omega - *t.omega_true) / *t.omega_true;
+      if (omega && omega_true && *omega_true != 0.0) rel = (*omega - *omega_true) / *omega_true;
+      std::optional<double> converge_re;
+      if (m.converge_dist_kpc && re && *re > 0.0) converge_re = *m.converge_dist_kpc / *re;
       row.push_back(r.n_bins ? std::to_string(*r.n_bins) : "");
       row.push_back(t.config.observation.recast ? "true" : "false");
       row.push_back(footprint_name(t.config.tw.footprint));
@@ -125,12 +152,15 @@ GroupRows run_group_rows(const CampaignPlan& plan, TaskExecutor& executor, std::
       row.push_back(cell(omega));
       row.push_back(omega ? cell(m.omega_err) : "");
       row.push_back(omega && m.omega_err ? m.omega_err_method : "");
-      row.push_back(cell(t.omega_true));
+      row.push_back(cell(omega_true));
+      row.push_back(truth_source);
       row.push_back(cell(rel));
       row.push_back(cell(m.xc_kpc));
       row.push_back(cell(m.vsys_kms));
       row.push_back(m.xc_vsys_mode);
       row.push_back(cell(m.converge_dist_kpc));
+      row.push_back(cell(converge_re));
+      row.push_back(cell(r.bar_half_length_kpc));
       row.push_back(status);
       row.push_back(reason);
       rows.results.push_back(std::move(row));
@@ -159,7 +189,14 @@ std::filesystem::path run_state_path(const std::filesystem::path& out_dir) {
 }
 
 namespace {
+// FFTW wisdom is a few kB of text: a FIFO or a device here would hang or
+// fill memory, so only a regular file of at most 64 MB is read.
 std::string read_text(const std::filesystem::path& path) {
+  std::error_code ec;
+  const auto st = std::filesystem::status(path, ec);
+  const auto size = std::filesystem::is_regular_file(st) ? std::filesystem::file_size(path, ec) : 0;
+  if (!std::filesystem::is_regular_file(st) || ec || size > (std::uintmax_t{64} << 20))
+    throw twcore::InputError(path.string() + ": not an FFTW wisdom file (expected a regular text file of at most 64 MB)");
   std::ifstream in(path, std::ios::binary);
   if (!in) throw twcore::InputError(path.string() + ": cannot read the FFTW wisdom file");
   std::stringstream ss;
@@ -168,12 +205,18 @@ std::string read_text(const std::filesystem::path& path) {
 }
 }  // namespace
 
-std::string stored_run_state(const RunOptions& options) {
+std::filesystem::path stored_run_state_file(const RunOptions& options) {
   const std::filesystem::path own = run_state_path(options.out_dir);
-  if (options.resume && std::filesystem::exists(own)) return read_text(own);
-  if (!options.fft_wisdom_file.empty() && std::filesystem::exists(options.fft_wisdom_file))
-    return read_text(options.fft_wisdom_file);
+  std::error_code ec;
+  if (options.resume && std::filesystem::exists(std::filesystem::symlink_status(own, ec))) return own;
+  if (!options.fft_wisdom_file.empty() && std::filesystem::exists(options.fft_wisdom_file, ec))
+    return options.fft_wisdom_file;
   return {};
+}
+
+std::string stored_run_state(const RunOptions& options) {
+  const std::filesystem::path file = stored_run_state_file(options);
+  return file.empty() ? std::string() : read_text(file);
 }
 
 void store_run_state(const RunOptions& options, const std::string& state) {
@@ -198,8 +241,9 @@ std::size_t tasks_in(const CampaignPlan& plan, const std::vector<std::optional<G
   return n;
 }
 
-void write_outputs(const CampaignPlan& plan, const std::vector<std::optional<GroupRows>>& done,
-                   const RunOptions& options, const OutputContext& context, RunSummary& summary) {
+std::vector<std::string> write_outputs(const CampaignPlan& plan, const std::vector<std::optional<GroupRows>>& done,
+                                       const RunOptions& options, const OutputContext& context,
+                                       RunSummary& summary) {
   const auto& dir = options.out_dir;
   auto table = [&](std::vector<std::string> columns, auto member) {
     twcore::CsvTable t(std::move(columns));
@@ -227,6 +271,9 @@ void write_outputs(const CampaignPlan& plan, const std::vector<std::optional<Gro
     outputs.push_back("pa_scan.csv");
   }
   if (plan.config.base.output.maps) outputs.push_back("maps/");
+  bool intrinsic = false;
+  for (const auto& t : plan.tasks) intrinsic = intrinsic || t.config.uses_intrinsic();
+  if (intrinsic) outputs.push_back("intrinsic/");
   twcore::write_text_atomically(dir / "resolved_config.yaml",
                                 "# twmock " + options.version + " (git " + options.git_hash +
                                     "): the resolved config of this run, defaults included\n" +
@@ -265,12 +312,15 @@ void write_outputs(const CampaignPlan& plan, const std::vector<std::optional<Gro
          ", \"count\": " + std::to_string(plan.config.axes[a].values.size()) + "}";
   j += "],\n  \"outputs\": [";
   for (std::size_t k = 0; k < outputs.size(); ++k) j += std::string(k ? ", " : "") + json_quote(outputs[k]);
-  j += "],\n  \"config\": ";
+  j += "],\n  \"truth\": " + truth_json(plan.config.base);
+  j += ",\n  \"config\": ";
   // Indent the resolved config by two spaces.
   const std::string cfg = plan.config.resolved_json();
   for (const char c : cfg) j += c == '\n' ? std::string("\n  ") : std::string(1, c);
   j += "\n}\n";
   twcore::write_text_atomically(dir / "manifest.json", j);
+  outputs.push_back("manifest.json");
+  return outputs;
 }
 
 }  // namespace detail

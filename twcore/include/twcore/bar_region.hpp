@@ -9,11 +9,11 @@
 namespace twcore {
 
 // Largest |offset| of an inner slit: the extent perpendicular to the major
-// axis of the bar, an ellipse of semi-axes a = a_bar and b = a_bar (1 -
-// ellipticity) at phi_bar in the disk plane, seen at inclination i:
-// cos i sqrt(a^2 sin^2 phi_bar + b^2 cos^2 phi_bar) (the ellipse's extent
-// along disk y, times cos i: conventions.hpp, sky Y = y cos i). Ellipticity 1
-// is a thin bar, a |sin phi_bar| cos i.
+// axis of a bar of half-length a_bar at phi_bar (disk plane) seen at
+// inclination i (conventions.hpp: sky Y = y cos i). The bar is an ellipse
+// of semi-axes a_bar and b = a_bar (1 - ellipticity), whose extent in y is
+// sqrt(a^2 sin^2 phi + b^2 cos^2 phi); ellipticity 1 is the thin bar,
+// a_bar |sin phi_bar| cos i.
 double projected_bar_extent_kpc(double bar_half_length_kpc, double phi_bar_deg, double incl_deg,
                                 double ellipticity = 1.0);
 

@@ -5,6 +5,7 @@
 #include <string>
 #include <utility>
 
+#include "fits/fits_sanity.hpp"
 #include "fits/survey_internal.hpp"
 #include "twcore/error.hpp"
 #include "twcore/survey_maps.hpp"
@@ -254,6 +255,7 @@ SurveyMaps resolve_geometry(LayoutRead&& read, const SurveyReadOptions& options)
   }
   out.n_masked = count_masked(m);
   m.validate(where);
+  check_map_values(m, where);
   return out;
 }
 

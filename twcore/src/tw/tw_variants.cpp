@@ -208,7 +208,15 @@ void variants(const TwOptions& options, bool has_cube, const Workspace& ws, TwRe
     }
   }
   const int n = static_cast<int>(fx.size());
-  const LineFit ols = fit_line_ols(fx, fv);
+  LineFit ols = fit_line_ols(fx, fv);
+  // Two points (one pair) leave no residual, so no slope error from the
+  // slits: that concerns the error bar, and adopt_errors flags it when the
+  // error bar would be slit-based (too few pairs) or missing, as for TW
+  // averaging; a resampled error bar (particles, Monte Carlo) stands.
+  if (n == 2 && ols.status == TwStatus::flagged && ols.reason == "two points: no error on the slope") {
+    ols.status = TwStatus::ok;
+    ols.reason.clear();
+  }
   res.methods.clear();
   for (const TwMethod m : options.methods) {
     if (m == TwMethod::tw_average) {

@@ -1,5 +1,5 @@
-// Error bars that mean what they say (issue 8; docs/VALIDATION.md, checks 13
-// and 14): coverage of the default error bar over independent realisations
+// Error bars that mean what they say (issue 8; docs/VALIDATION.md, check
+// 14): coverage of the default error bar over independent realisations
 // of the built-in galaxy, and the two-inner-slit case against the particle
 // bootstrap.
 #include <catch2/catch.hpp>

@@ -27,39 +27,7 @@ int run(const std::string& args, const twmock_test::ScratchDir& dir) {
   return WIFEXITED(status) ? WEXITSTATUS(status) : -1;
 }
 
-// Rows of a CSV file keyed by column name (RFC 4180 quotes).
-std::vector<std::map<std::string, std::string>> read_csv(const fs::path& p) {
-  std::ifstream in(p);
-  std::string line;
-  auto split = [](const std::string& s) {
-    std::vector<std::string> f(1);
-    bool quoted = false;
-    for (std::size_t k = 0; k < s.size(); ++k) {
-      const char c = s[k];
-      if (quoted && c == '"' && k + 1 < s.size() && s[k + 1] == '"') {
-        f.back() += '"';
-        ++k;
-      } else if (c == '"') {
-        quoted = !quoted;
-      } else if (c == ',' && !quoted) {
-        f.emplace_back();
-      } else {
-        f.back() += c;
-      }
-    }
-    return f;
-  };
-  std::vector<std::map<std::string, std::string>> rows;
-  if (!std::getline(in, line)) return rows;
-  const auto head = split(line);
-  while (std::getline(in, line)) {
-    const auto f = split(line);
-    std::map<std::string, std::string> row;
-    for (std::size_t k = 0; k < head.size() && k < f.size(); ++k) row[head[k]] = f[k];
-    rows.push_back(row);
-  }
-  return rows;
-}
+using twmock_test::read_csv;
 
 // The built-in galaxy's analytic maps at phi_bar = i = 45 deg (exact TW).
 twcore::MapSet model_maps() {

@@ -271,44 +271,38 @@ class PipelineExecutor : public TaskExecutor {
       std::vector<mock::PsfOptions> psfs;
       for (std::size_t k = g.first; k < g.last; ++k) psfs.push_back(plan.tasks[k].config.observation.psf);
       const mock::ObservationOptions& obs0 = plan.tasks[g.first].config.observation;
-      const mock::FineGrid grid = mock::make_fine_grid(obs0, psfs);
-      std::string grid_key;
-      for (const double v : {grid.distance_mpc, grid.spaxel_arcsec, static_cast<double>(grid.ratio),
-                             static_cast<double>(grid.n_spaxels), static_cast<double>(grid.margin_spaxels),
-                             static_cast<double>(obs0.deposit)})
-        grid_key.append(num(v)).push_back(' ');
-      bool projected = false;
-      for (const mock::PsfOptions& psf : psfs) {
-        std::string key = grid_key;
-        for (const double v : {static_cast<double>(psf.type), psf.fwhm_arcsec, psf.beta})
-          key.append(num(v)).push_back(' ');
-        if (!seen.insert(key).second) continue;
-        if (!projected) {
-          projector_.project(none, plan.tasks[g.first].config.view, grid, obs0.deposit, false, fine_);
-          projected = true;
+      // One zero-flux convolution per distinct grid and seeing. The particle
+      // jackknife observes its replicas on the spaxel grid (ratio 1,
+      // particle_resampling.cpp): those shapes are planned too, or a resumed
+      // run plans them under another load and differs in the last bits.
+      auto plan_grid = [&](const mock::FineGrid& grid) {
+        std::string grid_key;
+        for (const double v : {grid.distance_mpc, grid.spaxel_arcsec, static_cast<double>(grid.ratio),
+                               static_cast<double>(grid.n_spaxels), static_cast<double>(grid.margin_spaxels),
+                               static_cast<double>(obs0.deposit)})
+          grid_key.append(num(v)).push_back(' ');
+        bool projected = false;
+        for (const mock::PsfOptions& psf : psfs) {
+          std::string key = grid_key;
+          for (const double v : {static_cast<double>(psf.type), psf.fwhm_arcsec, psf.beta})
+            key.append(num(v)).push_back(' ');
+          if (!seen.insert(key).second) continue;
+          if (!projected) {
+            projector_.project(none, plan.tasks[g.first].config.view, grid, obs0.deposit, false, fine_);
+            projected = true;
+          }
+          mock::convolve_and_rebin(fine_, psf, *convolver_);
         }
-        mock::convolve_and_rebin(fine_, psf, *convolver_);
-      }
-      // The particle jackknife observes its replicas on the spaxel grid
-      // (ratio 1, particle_resampling.cpp): plan those shapes too, or a
-      // resumed run plans them under another load and differs in the last bits.
+      };
+      const mock::FineGrid grid = mock::make_fine_grid(obs0, psfs);
+      plan_grid(grid);
       bool jackknife = false;
       for (std::size_t k = g.first; k < g.last; ++k)
         jackknife = jackknife || plan.tasks[k].config.tw.uncertainty.particle_groups > 0;
-      if (!jackknife) continue;
-      mock::FineGrid coarse = grid;
-      coarse.ratio = 1;
-      projected = false;
-      for (const mock::PsfOptions& psf : psfs) {
-        std::string key = grid_key + "coarse ";
-        for (const double v : {static_cast<double>(psf.type), psf.fwhm_arcsec, psf.beta})
-          key.append(num(v)).push_back(' ');
-        if (!seen.insert(key).second) continue;
-        if (!projected) {
-          projector_.project(none, plan.tasks[g.first].config.view, coarse, obs0.deposit, false, fine_);
-          projected = true;
-        }
-        mock::convolve_and_rebin(fine_, psf, *convolver_);
+      if (jackknife) {
+        mock::FineGrid coarse = grid;
+        coarse.ratio = 1;
+        plan_grid(coarse);
       }
     }
     return mock::PsfConvolver::export_wisdom();

@@ -50,7 +50,10 @@ struct Slit {
   SlitFootprint footprint = SlitFootprint::exact;
   double spaxel_kpc = 0.0;       // spaxel side, for area fractions
   double half_length_kpc = 0.0;  // usable half-length, the same on both sides of the minor axis
-  std::string length_limit;      // what set it: "requested", "field of view", "masked spaxel"
+  // What set it: "requested", "field of view", "coverage edge" (masked
+  // spaxels with no valid one beyond: the data end there), "masked spaxel"
+  // (a masked hole with valid data beyond it: flagged, tw_method.cpp).
+  std::string length_limit;
   std::vector<SlitCell> cells;
   // Geometry, to re-clip a spaxel at a shorter length (exact footprint).
   double y0_kpc = 0.0, y1_kpc = 0.0;  // band edges in Y

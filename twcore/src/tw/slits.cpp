@@ -254,31 +254,46 @@ Slit build_slit(const MapSet& maps, const SlitSpec& spec, SlitFootprint footprin
   };
 
   // Pass 1: the first masked spaxel on either side limits the usable length.
-  double l_mask = l_cap;
+  // Per side (X > 0, X < 0), the nearest masked |X| and the nearest |X| of
+  // the farthest valid spaxel tell a hole in the data (valid spaxels beyond
+  // that side's mask: "masked spaxel", flagged) from the end of the coverage
+  // on both sides (an IFU footprint, off-centre or not: "coverage edge",
+  // like the field of view).
+  double mask_at[2] = {l_cap, l_cap}, valid_to[2] = {0.0, 0.0};  // [0]: X > 0, [1]: X < 0
+  auto note = [](double* side, double lo, double hi, bool masked) {
+    // The cell's nearest |X| on each side it touches.
+    for (int k = 0; k < 2; ++k) {
+      const bool touches = k == 0 ? hi >= 0.0 : lo <= 0.0;
+      if (!touches) continue;
+      const double near = k == 0 ? std::max(0.0, lo) : std::max(0.0, -hi);
+      side[k] = masked ? std::min(side[k], near) : std::max(side[k], near);
+    }
+  };
   if (!maps.mask.empty()) {
     for (int iy = iy0; iy <= iy1; ++iy) {
       for (int ix = ix0; ix <= ix1; ++ix) {
-        if (maps.valid(ix, iy)) continue;
+        const bool masked = !maps.valid(ix, iy);
+        double lo = 0.0, hi = 0.0;
         if (exact) {
           ConvexPolygon part;
           if (!clip_part(ix, iy, l_cap, part)) continue;
-          const double lo = part.min_x(), hi = part.max_x();
-          if (lo >= 0.0)
-            l_mask = std::min(l_mask, lo);
-          else if (hi <= 0.0)
-            l_mask = std::min(l_mask, -hi);
-          else
-            l_mask = 0.0;
+          lo = part.min_x();
+          hi = part.max_x();
         } else {
           SkyPoint p;
-          if (centre_in(ix, iy, l_cap, p))
-            l_mask = std::min(l_mask, std::max(0.0, std::fabs(p.x) - 0.5 * spk));
+          if (!centre_in(ix, iy, l_cap, p)) continue;
+          // A masked spaxel cuts at its near edge; a valid one counts at its centre.
+          lo = hi = !masked ? p.x : p.x >= 0.0 ? std::max(0.0, p.x - 0.5 * spk) : std::min(0.0, p.x + 0.5 * spk);
         }
+        note(masked ? mask_at : valid_to, lo, hi, masked);
       }
     }
   }
+  const double l_mask = std::min(mask_at[0], mask_at[1]);
   if (l_mask < l_cap) {
-    slit.length_limit = "masked spaxel";
+    const double eps = 1.0e-9 * spk;
+    const bool hole = valid_to[0] > mask_at[0] + eps || valid_to[1] > mask_at[1] + eps;
+    slit.length_limit = hole ? "masked spaxel" : "coverage edge";
     l_cap = l_mask;
   }
   slit.half_length_kpc = l_cap;

@@ -207,10 +207,25 @@ def v_dap_star_masked(ctx):
     # A foreground star 5 spaxels from the nucleus, radius 2, FORESTAR | DONOTUSE.
     # The slits through it are cut at the star on both sides of the minor
     # axis and flagged as the reference's are (the same masked spaxels).
+    # Two inner slits are cut to almost nothing on both sides (0.01 and 0.1
+    # kpc of 10): their Omega_p carries no information and moves with the
+    # last digit of Xc, so neither the truth nor the reference bounds TW
+    # averaging here. What must hold: every row flagged for the truncated
+    # slits, its error bar covering the truth (2 sigma), and TW fitting,
+    # which weights slits by their lever arm, still within 1% of Omega_b.
     path, field, phi, w = dap(ctx, star=(field_x(0) + 5, field_y(0) + 3, 2.0))
     r = ctx.measure(path, ONE_LINER + " --pa 30")
-    ctx.recovered(r, dap_reference(ctx, field, phi, w, ONE_LINER + " --slit-width 2spx"))
-    ctx.check("masked by STELLAR_VEL_MASK" in r[1], "the masked count is printed")
+    code, out, err, rows = r
+    ctx.check(code == 0, "exit 0 (got %d: %s)" % (code, err.strip()))
+    for m in ("tw_average", "tw_fit"):
+        row = rows.get(m, {})
+        om, oe = float(row.get("omega_p") or "nan"), float(row.get("omega_err") or "nan")
+        ctx.check(row.get("status") == "flagged" and "truncated slit" in row.get("reason", ""),
+                  "%s flagged for the truncated slits (got %s: %s)" % (m, row.get("status"), row.get("reason")))
+        ctx.check(abs(om - OMEGA_B) <= 2.0 * oe, "%s Omega_p %.3f +- %.3f covers %g at 2 sigma" % (m, om, oe, OMEGA_B))
+    om = float(rows.get("tw_fit", {}).get("omega_p") or "nan")
+    ctx.check(abs(om / OMEGA_B - 1) < TRUTH_TOL, "tw_fit Omega_p %.4f within %g of %g" % (om, TRUTH_TOL, OMEGA_B))
+    ctx.check("masked by STELLAR_VEL_MASK" in out, "the masked count is printed")
 
 
 def v_dap_star_unmasked(ctx):
@@ -341,8 +356,9 @@ def ngist(ctx, pa=90.0, bins=False, **kw):
 def ngist_reference(ctx, field, phi, w, flags, vel_offset=0.0):
     ids = w["ids"]
     vel = np.where(ids >= 0, w["vbin"][np.maximum(ids, 0)] - vel_offset, 0.0)
+    # write_ngist_run's default FORM_ERR_V (5 km/s); nGIST has no flux error.
     return ctx.reference(field.flux, vel, ids >= 0, field.centre, pa_disk_of(phi), field.spaxel,
-                         MUSE["distance"], flags)
+                         MUSE["distance"], flags, vel_err=np.full(field.shape, 5.0))
 
 
 def v_ngist_tables(ctx):
@@ -396,8 +412,9 @@ def v_phangs_absolute_rotated(ctx):
     # Absolute velocities (+3000 km/s), a mosaic rotated -40 deg, NaN outside,
     # the centre given on the sky, BIN_ID with NaN outside.
     path, field, phi, flags, good = phangs(ctx, vsys=3000.0)
+    # write_phangs_maps' default FORM_ERR_V_STARS (4 km/s); no stellar flux error.
     ref = ctx.reference(field.flux, field.vel, good, field.centre, pa_disk_of(phi), field.spaxel,
-                        MUSE["distance"], MUSE_FLAGS + " --slit-width 6spx")
+                        MUSE["distance"], MUSE_FLAGS + " --slit-width 6spx", vel_err=np.full(field.shape, 4.0))
     r = ctx.measure(path, flags)
     ctx.recovered(r, ref)
     check_vsys(ctx, r, ref, 3000.0)
@@ -421,7 +438,7 @@ def v_phangs_voronoi(ctx):
     sw.write_phangs_maps(path, field, vsys=1500.0, bins=(ids.astype(float), vbin))
     good = field.valid & (field.flux > 0)
     ref = ctx.reference(field.flux, vbin, good, field.centre, pa_disk_of(phi), field.spaxel,
-                        MUSE["distance"], MUSE_FLAGS + " --slit-width 6spx")
+                        MUSE["distance"], MUSE_FLAGS + " --slit-width 6spx", vel_err=np.full(field.shape, 4.0))
     ra, dec = field.centre_sky()
     r = ctx.measure(path, MUSE_FLAGS + " --pa %.6f --centre %.10f,%.10f" % (field.sky_pa_of_grid_angle(phi), ra, dec))
     ctx.recovered(r, ref, truth=False)

@@ -50,9 +50,10 @@ struct Slit {
   SlitFootprint footprint = SlitFootprint::exact;
   double spaxel_kpc = 0.0;       // spaxel side, for area fractions
   double half_length_kpc = 0.0;  // usable half-length, the same on both sides of the minor axis
-  // What set it: "requested", "field of view", "coverage edge" (masked
-  // spaxels with no valid one beyond: the data end there), "masked spaxel"
-  // (a masked hole with valid data beyond it: flagged, tw_method.cpp).
+  // What set it: "requested", "field of view", "coverage edge" (the data end
+  // there: the cutting masked spaxel has no valid spaxel beyond it in its
+  // grid row or column), "masked spaxel" (a hole the valid data enclose in
+  // its row and column: flagged, tw_method.cpp).
   std::string length_limit;
   std::vector<SlitCell> cells;
   // Geometry, to re-clip a spaxel at a shorter length (exact footprint).

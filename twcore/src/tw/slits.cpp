@@ -254,45 +254,59 @@ Slit build_slit(const MapSet& maps, const SlitSpec& spec, SlitFootprint footprin
   };
 
   // Pass 1: the first masked spaxel on either side limits the usable length.
-  // Per side (X > 0, X < 0), the nearest masked |X| and the nearest |X| of
-  // the farthest valid spaxel tell a hole in the data (valid spaxels beyond
-  // that side's mask: "masked spaxel", flagged) from the end of the coverage
-  // on both sides (an IFU footprint, off-centre or not: "coverage edge",
-  // like the field of view).
-  double mask_at[2] = {l_cap, l_cap}, valid_to[2] = {0.0, 0.0};  // [0]: X > 0, [1]: X < 0
-  auto note = [](double* side, double lo, double hi, bool masked) {
-    // The cell's nearest |X| on each side it touches.
+  // Per side (X > 0, X < 0), the nearest masked |X| and the spaxel that sets
+  // it; that spaxel tells a hole in the data ("masked spaxel", flagged: a
+  // star, a bad region) from the end of the coverage ("coverage edge", like
+  // the field of view: an IFU footprint seen obliquely by the slit).
+  double mask_at[2] = {l_cap, l_cap};  // [0]: X > 0, [1]: X < 0
+  int cut_ix[2] = {-1, -1}, cut_iy[2] = {-1, -1};
+  auto note = [&](int ix, int iy, double lo, double hi) {
     for (int k = 0; k < 2; ++k) {
       const bool touches = k == 0 ? hi >= 0.0 : lo <= 0.0;
-      if (!touches) continue;
       const double near = k == 0 ? std::max(0.0, lo) : std::max(0.0, -hi);
-      side[k] = masked ? std::min(side[k], near) : std::max(side[k], near);
+      if (touches && near < mask_at[k]) {
+        mask_at[k] = near;
+        cut_ix[k] = ix;
+        cut_iy[k] = iy;
+      }
     }
   };
   if (!maps.mask.empty()) {
     for (int iy = iy0; iy <= iy1; ++iy) {
       for (int ix = ix0; ix <= ix1; ++ix) {
-        const bool masked = !maps.valid(ix, iy);
-        double lo = 0.0, hi = 0.0;
+        if (maps.valid(ix, iy)) continue;
         if (exact) {
           ConvexPolygon part;
           if (!clip_part(ix, iy, l_cap, part)) continue;
-          lo = part.min_x();
-          hi = part.max_x();
+          note(ix, iy, part.min_x(), part.max_x());
         } else {
           SkyPoint p;
           if (!centre_in(ix, iy, l_cap, p)) continue;
-          // A masked spaxel cuts at its near edge; a valid one counts at its centre.
-          lo = hi = !masked ? p.x : p.x >= 0.0 ? std::max(0.0, p.x - 0.5 * spk) : std::min(0.0, p.x + 0.5 * spk);
+          // A masked spaxel cuts at its near edge.
+          const double near = p.x >= 0.0 ? std::max(0.0, p.x - 0.5 * spk) : std::min(0.0, p.x + 0.5 * spk);
+          note(ix, iy, near, near);
         }
-        note(masked ? mask_at : valid_to, lo, hi, masked);
       }
     }
   }
+  // A masked spaxel is a hole when valid data enclose it: valid spaxels on
+  // both sides of it in its grid row and in its grid column. Outside a convex
+  // footprint (MaNGA's hexagon, a MUSE field) a row or a column is empty on
+  // one side, however the slit crosses the edge.
+  auto enclosed = [&](int ix, int iy) {
+    bool left = false, right = false, below = false, above = false;
+    for (int j = 0; j < nx && !(left && right); ++j)
+      if (j != ix && maps.valid(j, iy)) (j < ix ? left : right) = true;
+    for (int j = 0; j < ny && !(below && above); ++j)
+      if (j != iy && maps.valid(ix, j)) (j < iy ? below : above) = true;
+    return left && right && below && above;
+  };
   const double l_mask = std::min(mask_at[0], mask_at[1]);
   if (l_mask < l_cap) {
     const double eps = 1.0e-9 * spk;
-    const bool hole = valid_to[0] > mask_at[0] + eps || valid_to[1] > mask_at[1] + eps;
+    bool hole = false;
+    for (int k = 0; k < 2; ++k)
+      if (cut_ix[k] >= 0 && mask_at[k] <= l_mask + eps) hole = hole || enclosed(cut_ix[k], cut_iy[k]);
     slit.length_limit = hole ? "masked spaxel" : "coverage edge";
     l_cap = l_mask;
   }

@@ -105,19 +105,26 @@ def xc_vsys(o):
     rows = o.csv("xc_vsys")
     cfg = tp.config(o.run("xc_vsys"))
     spaxel = cfg["observation"]["spaxel_arcsec"] * tp.kpc_per_arcsec(cfg["observation"]["distance_mpc"])
-    fit = {k: r for k, r in by_view(rows, "tw_average", ("tw.xc_vsys.fit",)).items() if k[2] == "true"}
-    fixed = {k[:2]: r for k, r in by_view(rows, "tw_average", ("tw.xc_vsys.fit",)).items() if k[2] == "false"}
+    # The paper's estimator is the box fit (tw.xc_vsys.mode paper_box); twmock's
+    # default (light) is reported beside it in 3.4b.
+    modes = by_view(rows, "tw_average", ("tw.xc_vsys.mode",))
+    fit = {k: r for k, r in modes.items() if k[2] == "paper_box"}
+    light = {k[:2]: r for k, r in modes.items() if k[2] == "light"}
+    fixed = {k[:2]: r for k, r in modes.items() if k[2] == "fixed"}
     box = [(k, r) for k, r in fit.items() if in_box(k[0], k[1]) and f(r, "xc") is not None]
     xc = [abs(f(r, "xc")) / spaxel for _, r in box]
     vs = [abs(f(r, "vsys")) for _, r in box]
     rng = cfg["tw"]["xc_vsys"]
     bound = sum(1 for _, r in box if abs(abs(f(r, "xc")) * 1e3 - rng["xc_range_pc"][1]) < 1
                 or abs(abs(f(r, "vsys")) - rng["vsys_range_kms"][1]) < 1e-3)
-    ch = []
-    for k, r in box:
-        o0 = fixed.get(k[:2])
-        if o0 is not None and f(o0, "omega_p") and f(r, "omega_p") is not None:
-            ch.append(abs(f(r, "omega_p") - f(o0, "omega_p")) / f(o0, "omega_p"))
+    def changes(fitted):
+        out = []
+        for k in (k for k, _ in box):
+            r, o0 = fitted.get(k[:2] if fitted is light else k), fixed.get(k[:2])
+            if r is not None and o0 is not None and f(o0, "omega_p") and f(r, "omega_p") is not None:
+                out.append(abs(f(r, "omega_p") - f(o0, "omega_p")) / f(o0, "omega_p"))
+        return out
+    ch, ch_light = changes(fit), changes(light)
     n = len(box)
     yield row("3.4a", "Xc, Vsys fitted offsets (in-box views)",
               "Vsys <~ 8 km/s, Xc <~ 1 spaxel (always <~ 2)",
@@ -128,7 +135,8 @@ def xc_vsys(o):
               "('generally')", "fig06_xc_vsys.png")
     yield row("3.4b", "Omega_p change from the offsets (TW averaging, in-box views)", "<~ 3%",
               f"median {apct(median(ch))}, max {apct(max(ch, default=math.nan))}; {sum(c > 0.03 for c in ch)} of "
-              f"{len(ch)} views > 3%", len(ch) > 0 and max(ch) <= 0.03, "every in-box view <= 3%",
+              f"{len(ch)} views > 3% (paper box); light (twmock's default): median {apct(median(ch_light))}, max "
+              f"{apct(max(ch_light, default=math.nan))}", len(ch) > 0 and max(ch) <= 0.03, "every in-box view <= 3%",
               "fig07_xc_vsys_change.png")
 
 

@@ -108,7 +108,7 @@ run views configs/reproduce/views.yaml
 run mock_maps configs/reproduce/mock_maps.yaml
 run binned_maps configs/paper/binning.yaml --set view.phi_bar=45 --set view.incl=45 \
   --set 'observation.binning.target_sn=[0, 50, 100, 150, 200]' --set output.maps=true
-run pa_diagnostic_fixed configs/paper/pa_diagnostic.yaml --set view.dpa=0 --set tw.xc_vsys.fit=false
+run pa_diagnostic_fixed configs/paper/pa_diagnostic.yaml --set view.dpa=0 --set tw.xc_vsys.mode=fixed
 fewest=$("$py" -c "import csv; print(min(int(r['n_bins']) for r in csv.DictReader(open('$out/runs/binning/results.csv')) if r['n_bins']))" 2> /dev/null || echo 0)
 if [ "$fewest" -gt 50 ]; then  # the config's S/N scale stops short of the paper's 36 bins
   run binning_severe configs/paper/binning.yaml --set 'observation.binning.target_sn=[300, 400, 600]'

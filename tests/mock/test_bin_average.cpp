@@ -53,7 +53,7 @@ struct Tw {
 Tw tw(const twcore::MapSet& maps) {
   twcore::TwOptions t;
   t.phi_bar_deg = 45.0;
-  t.xc_vsys.fit = false;
+  t.xc_vsys.mode = twcore::XcVsysMode::fixed;
   const twcore::TwResult r = twcore::measure_tw(maps, t);
   return {r.method("tw_average")->omega_p.value(), r.method("tw_fit")->omega_p.value()};
 }

@@ -17,6 +17,7 @@
 #include <vector>
 
 #include "cli/commands.hpp"
+#include "cli/result_table.hpp"
 #include "pipelines/config_loader.hpp"
 #include "twcore/csv_table.hpp"
 #include "twcore/error.hpp"
@@ -42,7 +43,11 @@ struct TwFlags {
   std::optional<int> n_pairs;
   std::optional<double> bar_half_length_kpc;
   std::optional<double> phi_bar_deg;
+  std::optional<double> bar_ellipticity;
+  std::optional<std::string> xc_vsys;  // light, paper_box, fixed
   bool no_xc_vsys_fit = false;
+  std::optional<std::string> omega_err;  // auto, scatter, pair_jackknife, slit_bootstrap, monte_carlo
+  std::optional<int> min_pairs;
   std::optional<int> n_bootstrap, n_monte_carlo;
   std::optional<double> sigma_pa_deg, sigma_centre_arcsec, sigma_incl_deg;
   std::optional<unsigned long long> seed;
@@ -104,7 +109,10 @@ const std::map<std::string, std::string> tw_key_flags = {
     {"n_slit_pairs", "--n-pairs"},
     {"bar_half_length_kpc", "--bar-half-length"},
     {"phi_bar_deg", "--phi-bar"},
-    {"xc_vsys.fit", "--no-xc-vsys-fit"},
+    {"bar_ellipticity", "--bar-ellipticity"},
+    {"xc_vsys.mode", "--xc-vsys"},
+    {"uncertainty.omega_err", "--omega-err"},
+    {"uncertainty.min_pairs", "--min-pairs"},
     {"uncertainty.n_bootstrap", "--bootstrap"},
     {"uncertainty.n_monte_carlo", "--monte-carlo"},
     {"uncertainty.sigma_pa_deg", "--sigma-pa"},
@@ -204,7 +212,40 @@ TwSetup tw_setup(const MeasureArgs& a) {
       throw twcore::ConfigError("--footprint " + *f.footprint +
                                 ": expected auto, aligned, irregular or exact");
   }
-  if (f.no_xc_vsys_fit) set(o.xc_vsys.fit, false, "xc_vsys.fit");
+  if (f.bar_ellipticity) set(o.bar_ellipticity, *f.bar_ellipticity, "bar_ellipticity");
+  if (f.xc_vsys) {
+    bool known = false;
+    for (const auto m : {twcore::XcVsysMode::light, twcore::XcVsysMode::paper_box, twcore::XcVsysMode::fixed})
+      if (*f.xc_vsys == twcore::to_string(m)) {
+        set(o.xc_vsys.mode, m, "xc_vsys.mode");
+        known = true;
+      }
+    if (!known) throw twcore::ConfigError("--xc-vsys " + *f.xc_vsys + ": expected light, paper_box or fixed");
+  }
+  if (f.no_xc_vsys_fit) {
+    if (f.xc_vsys && *f.xc_vsys != "fixed")
+      throw twcore::ConfigError("--no-xc-vsys-fit contradicts --xc-vsys " + *f.xc_vsys);
+    o.xc_vsys.mode = twcore::XcVsysMode::fixed;
+    o.xc_vsys.xc_pc = 0.0;
+    o.xc_vsys.vsys_kms = 0.0;
+    s.from_flag["xc_vsys.mode"] = "--no-xc-vsys-fit";
+  }
+  if (f.omega_err) {
+    // The estimates twcore computes itself; the particle ones need a simulation (twmock run).
+    bool known = false;
+    for (const auto e : {twcore::ErrorMethod::automatic, twcore::ErrorMethod::scatter,
+                         twcore::ErrorMethod::pair_jackknife, twcore::ErrorMethod::slit_bootstrap,
+                         twcore::ErrorMethod::monte_carlo})
+      if (*f.omega_err == twcore::to_string(e)) {
+        set(o.uncertainty.omega_err, e, "uncertainty.omega_err");
+        known = true;
+      }
+    if (!known)
+      throw twcore::ConfigError("--omega-err " + *f.omega_err +
+                                ": expected auto, scatter, pair_jackknife, slit_bootstrap or monte_carlo (the "
+                                "particle resamplings need the simulation: twmock run)");
+  }
+  if (f.min_pairs) set(o.uncertainty.min_pairs, *f.min_pairs, "uncertainty.min_pairs");
   if (f.n_bootstrap) set(o.uncertainty.n_bootstrap, *f.n_bootstrap, "uncertainty.n_bootstrap");
   if (f.n_monte_carlo) set(o.uncertainty.n_monte_carlo, *f.n_monte_carlo, "uncertainty.n_monte_carlo");
   if (f.sigma_pa_deg) set(o.uncertainty.sigma_pa_deg, *f.sigma_pa_deg, "uncertainty.sigma_pa_deg");
@@ -293,15 +334,6 @@ twcore::SurveyReadOptions read_options(const MeasureArgs& a, const twcore::TwOpt
   return r;
 }
 
-twcore::CsvTable pa_table(const twcore::PaDiagnostic& d) {
-  twcore::CsvTable t({"dpa_deg", "pa_disk_deg", "omega_p", "n_slits", "s_pairs", "s_mean", "s_sum",
-                      "goodness_pairs", "goodness_mean", "goodness_sum", "status", "reason"});
-  for (const auto& p : d.trials)
-    t.add_row({p.dpa_deg, p.pa_disk_deg, p.omega_p, p.n_slits, p.s_pairs, p.s_mean, p.s_sum, p.goodness_pairs,
-               p.goodness_mean, p.goodness_sum, twcore::to_string(p.status), p.reason});
-  return t;
-}
-
 void print_geometry(const std::string& name, const twcore::SurveyMaps& s, const twcore::TwOptions& o,
                     const std::string& width_note, const std::string& footprint_note) {
   const auto& g = s.maps.geometry;
@@ -338,11 +370,19 @@ void print_result(const twcore::TwResult& r) {
                 cell(s.converge_dist_kpc, "{:.2f}").c_str(), twcore::to_string(s.status),
                 s.reason.empty() ? "" : ": ", s.reason.c_str());
   }
-  std::printf("%-11s %10s %10s %7s  %s\n", "method", "Omega_p", "error", "n_slits", "status");
-  for (const auto& m : r.methods)
-    std::printf("%-11s %10s %10s %7d  %s%s%s\n", m.name.c_str(), cell(m.omega_p).c_str(),
-                cell(m.omega_err).c_str(), m.n_slits, twcore::to_string(m.status),
-                m.reason.empty() ? "" : ": ", m.reason.c_str());
+  std::vector<PrintedRow> rows;
+  for (const auto& m : r.methods) {
+    PrintedRow p;
+    p.labels = {std::to_string(m.n_slits), std::to_string(m.n_pairs)};
+    p.method = m.name;
+    p.omega_p = m.omega_p;
+    p.omega_err = m.omega_err;
+    p.omega_err_method = m.omega_err_method;
+    p.status = twcore::to_string(m.status);
+    p.reason = m.reason;
+    rows.push_back(p);
+  }
+  print_result_table(stdout, {"n_slits", "n_pairs"}, rows, false, rows.size(), rows.size(), "");
   if (r.two_pattern.omega_inner && r.two_pattern.omega_outer)
     std::printf("two patterns: inner %.4f, outer %.4f km/s/kpc, break at %.2f\" (%s)\n",
                 *r.two_pattern.omega_inner, *r.two_pattern.omega_outer,
@@ -350,33 +390,19 @@ void print_result(const twcore::TwResult& r) {
                 r.two_pattern.preferred ? "preferred over one line by BIC" : "one line suffices by BIC");
 }
 
-// results.csv with the geometry actually used appended to every row: the
-// same for every method (the map's), with the file-frame Vsys = what the
-// reader subtracted + the TW fit's Vsys.
-std::string results_with_geometry(const twcore::TwResult& r, const twcore::SurveyMaps& s) {
+// results.csv: twcore::results_table with the geometry actually used as
+// columns of every row (the map's, the same for every method), the file-frame
+// Vsys being what the reader subtracted + the TW estimate's Vsys.
+twcore::CsvTable results_with_geometry(const twcore::TwResult& r, const twcore::SurveyMaps& s) {
   const auto& g = s.maps.geometry;
-  twcore::CsvTable geo({"layout", "pa_sky_deg", "pa_disk_deg", "incl_deg", "centre_x_pix", "centre_y_pix",
-                        "centre_ra_deg", "centre_dec_deg", "spaxel_arcsec", "distance_mpc",
-                        "vsys_subtracted_kms", "vsys_file_kms", "n_masked"});
-  geo.add_row({twcore::to_string(s.layout), s.sky_pa_deg, g.pa_disk_deg, r.incl_deg, g.centre_x_pix,
-               g.centre_y_pix, s.centre_sky ? std::optional<double>(s.centre_sky->ra_deg) : std::nullopt,
-               s.centre_sky ? std::optional<double>(s.centre_sky->dec_deg) : std::nullopt, g.spaxel_arcsec,
-               g.distance_mpc, s.vsys_kms, s.vsys_kms + r.xc_vsys.vsys_kms, s.n_masked});
-  const std::string geo_text = geo.to_string();
-  const auto nl = geo_text.find('\n');
-  const std::string geo_head = geo_text.substr(0, nl);
-  const std::string geo_row = geo_text.substr(nl + 1, geo_text.size() - nl - 2);
-  const std::string base = twcore::results_table(r).to_string();
-  std::string out;
-  std::size_t start = 0;
-  bool head = true;
-  while (start < base.size()) {
-    const auto end = base.find('\n', start);
-    out += base.substr(start, end - start) + "," + (head ? geo_head : geo_row) + "\n";
-    head = false;
-    start = end + 1;
-  }
-  return out;
+  return twcore::results_table(
+      r,
+      {"layout", "pa_sky_deg", "pa_disk_deg", "incl_deg", "centre_x_pix", "centre_y_pix", "centre_ra_deg",
+       "centre_dec_deg", "spaxel_arcsec", "distance_mpc", "vsys_subtracted_kms", "vsys_file_kms", "n_masked"},
+      {twcore::to_string(s.layout), s.sky_pa_deg, g.pa_disk_deg, r.incl_deg, g.centre_x_pix, g.centre_y_pix,
+       s.centre_sky ? std::optional<double>(s.centre_sky->ra_deg) : std::nullopt,
+       s.centre_sky ? std::optional<double>(s.centre_sky->dec_deg) : std::nullopt, g.spaxel_arcsec,
+       g.distance_mpc, s.vsys_kms, s.vsys_kms + r.xc_vsys.vsys_kms, s.n_masked});
 }
 
 void run_measure(const MeasureArgs& a) {
@@ -432,9 +458,9 @@ void run_measure(const MeasureArgs& a) {
 
   // Every table is complete before anything is written; each file goes
   // through a temporary name.
-  const std::string results = results_with_geometry(result, survey);
+  const twcore::CsvTable results = results_with_geometry(result, survey);
   const twcore::CsvTable slits = twcore::slits_table(result);
-  const std::string pa_text = pa ? pa_table(*pa).to_string() : std::string();
+  const std::string pa_text = pa ? twcore::pa_scan_table(*pa).to_string() : std::string();
   const std::filesystem::path dir(a.out);
   std::error_code ec;
   std::filesystem::create_directories(dir, ec);
@@ -443,7 +469,7 @@ void run_measure(const MeasureArgs& a) {
   print_result(result);
   slits.write(dir / "slits.csv");
   if (pa) twcore::write_text_atomically(dir / "pa_scan.csv", pa_text);
-  twcore::write_text_atomically(dir / "results.csv", results);
+  results.write(dir / "results.csv");
   std::printf("wrote %s, %s%s\n", (dir / "results.csv").c_str(), (dir / "slits.csv").c_str(),
               pa ? (", " + (dir / "pa_scan.csv").string()).c_str() : "");
 }
@@ -491,10 +517,18 @@ void add_measure_command(CLI::App& app) {
                   "bar half-length [kpc] for inner slits (0 = data-driven)");
   cmd->add_option("--phi-bar", t.phi_bar_deg,
                   "bar angle in the disk plane [deg] (default: header, else measured)");
-  cmd->add_flag("--no-xc-vsys-fit", t.no_xc_vsys_fit, "keep Xc and Vsys fixed instead of fitting them");
+  cmd->add_option("--bar-ellipticity", t.bar_ellipticity,
+                  "bar ellipticity 1 - b/a for the inner slits (default 0.47; 1 = a thin line)");
+  cmd->add_option("--xc-vsys", t.xc_vsys,
+                  "Xc/Vsys: light (Xc from the light, Vsys by least squares; default), paper_box, fixed");
+  cmd->add_flag("--no-xc-vsys-fit", t.no_xc_vsys_fit, "keep Xc = Vsys = 0 (--xc-vsys fixed at zero)");
+  cmd->add_option("--omega-err", t.omega_err,
+                  "error bar: auto (default), scatter, pair_jackknife, slit_bootstrap, monte_carlo");
+  cmd->add_option("--min-pairs", t.min_pairs, "fewer independent slit pairs: flagged (default 3)");
   cmd->add_option("--bootstrap", t.n_bootstrap, "bootstrap resamples of the slits");
   cmd->add_option("--monte-carlo", t.n_monte_carlo,
-                  "Monte Carlo realisations (noise, PA, centre, inclination)");
+                  "Monte Carlo realisations (noise, PA, centre, inclination; default 20, run with error "
+                  "maps or a --sigma-*)");
   cmd->add_option("--sigma-pa", t.sigma_pa_deg, "PA uncertainty [deg] for Monte Carlo");
   cmd->add_option("--sigma-centre", t.sigma_centre_arcsec, "centre uncertainty [arcsec] for Monte Carlo");
   cmd->add_option("--sigma-incl", t.sigma_incl_deg, "inclination uncertainty [deg] for Monte Carlo");

@@ -20,7 +20,7 @@ SCATTERS = [("goodness_pairs", "tab:red", "(a) pairs"), ("goodness_mean", "tab:g
 def main():
     ap = tp.parser(__doc__)
     ap.add_argument("run", help="twmock run directory with pa_scan.csv")
-    ap.add_argument("--no-offsets", default=None, help="the same campaign with tw.xc_vsys.fit: false (dashed)")
+    ap.add_argument("--no-offsets", default=None, help="the same campaign with tw.xc_vsys.mode: fixed (dashed)")
     ap.add_argument("--dpa", type=float, default=0.0, help="the mocks' true misalignment view.dpa [deg]")
     args = ap.parse_args()
     runs = [(tp.where(tp.run_file(args.run, "pa_scan.csv"), dpa=args.dpa), "-")]

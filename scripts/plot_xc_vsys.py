@@ -17,8 +17,8 @@ def main():
     ap.add_argument("run", help="twmock run directory (configs/paper/xc_vsys.yaml)")
     args = ap.parse_args()
     rows = tp.where(tp.run_file(args.run, "results.csv"), method="tw_average")
-    if "tw.xc_vsys.fit" in rows[0]:
-        rows = [r for r in rows if r["tw.xc_vsys.fit"] == "true"]
+    if "tw.xc_vsys.mode" in rows[0]:  # the paper's estimator: the box fit (Sect. 3.4)
+        rows = [r for r in rows if r["tw.xc_vsys.mode"] == "paper_box"]
     cfg = tp.config(args.run)
     obs, xcv = cfg["observation"], cfg["tw"]["xc_vsys"]
     spaxel_kpc = obs["spaxel_arcsec"] * tp.kpc_per_arcsec(obs["distance_mpc"])

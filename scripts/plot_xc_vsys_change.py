@@ -3,7 +3,8 @@
 applied, (Omega_p - Omega_p,0) / Omega_p,0 against the fixed-centre value
 Omega_p,0, for TW averaging (filled) and TW fitting (small grey), against the
 inclination for each bar angle (paper Fig. 7). From a twmock run of
-configs/paper/xc_vsys.yaml (tw.xc_vsys.fit swept over true, false).
+configs/paper/xc_vsys.yaml (tw.xc_vsys.mode swept over light, paper_box,
+fixed; the fitted offsets are the paper's box fit, paper_box).
 
     /usr/bin/python3 scripts/plot_xc_vsys_change.py out/xc_vsys -o fig07_xc_vsys_change.png
 """
@@ -15,10 +16,10 @@ import twplot as tp
 def paired_changes(rows, method):
     """(phi, incl, change) for every view with both a fitted and a fixed row."""
     fixed = {(r["phi_bar"], r["incl"]): tp.num(r, "omega_p") for r in rows
-             if r["method"] == method and r["tw.xc_vsys.fit"] == "false"}
+             if r["method"] == method and r["tw.xc_vsys.mode"] == "fixed"}
     out = []
     for r in rows:
-        if r["method"] != method or r["tw.xc_vsys.fit"] != "true":
+        if r["method"] != method or r["tw.xc_vsys.mode"] != "paper_box":
             continue
         o, o0 = tp.num(r, "omega_p"), fixed.get((r["phi_bar"], r["incl"]))
         if o is not None and o0:
@@ -31,8 +32,8 @@ def main():
     ap.add_argument("run", help="twmock run directory (configs/paper/xc_vsys.yaml)")
     args = ap.parse_args()
     rows = tp.run_file(args.run, "results.csv")
-    if "tw.xc_vsys.fit" not in rows[0]:
-        tp.die(f"{args.run}: tw.xc_vsys.fit is not swept (configs/paper/xc_vsys.yaml sweeps it)")
+    if "tw.xc_vsys.mode" not in rows[0]:
+        tp.die(f"{args.run}: tw.xc_vsys.mode is not swept (configs/paper/xc_vsys.yaml sweeps it)")
     phis = tp.values(rows, "phi_bar")
     fig, ax = plt.subplots(figsize=(5.4, 4.2))
     for phi, incl, ch in paired_changes(rows, "tw_fit"):

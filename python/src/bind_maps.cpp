@@ -27,8 +27,6 @@
 
 namespace twmock_python {
 
-namespace {
-
 // One PSF convolver for the process, as one campaign shares one between its
 // threads: its kernel transforms and FFTW plans serve every later view.
 // FFTW_ESTIMATE plans, the same in every process: numbers equal
@@ -37,6 +35,8 @@ mock::PsfConvolver& shared_convolver() {
   static mock::PsfConvolver convolver(mock::ConvolverOptions{false, 1});
   return convolver;
 }
+
+namespace {
 
 py::array image_view(const py::object& owner, twcore::Image& image) {
   return py::array_t<double>(
@@ -157,15 +157,18 @@ py::object opt(const std::optional<double>& v) {
 twcore::MapSet observe_view(const mock::ParticleSet& particles, const pipelines::RunConfig& c,
                             std::optional<double> omega_true,
                             std::optional<mock::VoronoiResult>* bins = nullptr,
-                            std::string* no_field = nullptr) {
+                            std::string* no_field = nullptr,
+                            std::optional<twcore::FieldOfView>* field = nullptr) {
   mock::Projector projector;
   twcore::MapSet maps = mock::observe(particles, c.view, c.observation, shared_convolver(), projector);
   maps.provenance.omega_true_kms_kpc = omega_true;
   // The instrument's field of view as a mask (slits end at its edge).
   if (pipelines::detail::has_field_of_view(c)) {
     std::string why;
-    if (const auto fov = pipelines::detail::task_field_of_view(c, c.snapshot.re_kpc, why))
+    if (const auto fov = pipelines::detail::task_field_of_view(c, c.snapshot.re_kpc, why)) {
       twcore::apply_field_of_view(maps, *fov);
+      if (field) *field = *fov;
+    }
     if (no_field) *no_field = why;
   }
   mock::apply_photometry(maps, c.observation.noise);
@@ -313,7 +316,7 @@ void bind_maps(py::module_& m) {
           py::gil_scoped_release release;
           ThreadsGuard guard(threads);
           *out.maps = observe_view(*observed->particles, observed->config, snap.omega_true, &observed->bins,
-                                   &observed->no_field);
+                                   &observed->no_field, &observed->field);
         }
         out.observed = std::move(observed);
         return out;

@@ -10,7 +10,10 @@
 
 #include "fov_verdict.hpp"  // pipelines: the instrument field of a task
 #include "maps.hpp"
+#include "mock/fine_grid.hpp"
 #include "module.hpp"
+#include "pipelines/config_loader.hpp"
+#include "pipelines/particle_resampling.hpp"
 #include "twcore/csv_table.hpp"
 #include "twcore/error.hpp"
 #include "twcore/pa_diagnostic.hpp"
@@ -21,16 +24,6 @@
 namespace twmock_python {
 
 namespace {
-
-// The PA diagnostic's table, with the columns `twmock measure` writes to pa_scan.csv.
-std::string pa_csv(const twcore::PaDiagnostic& d) {
-  twcore::CsvTable t({"dpa_deg", "pa_disk_deg", "omega_p", "n_slits", "s_pairs", "s_mean", "s_sum",
-                      "goodness_pairs", "goodness_mean", "goodness_sum", "status", "reason"});
-  for (const auto& p : d.trials)
-    t.add_row({p.dpa_deg, p.pa_disk_deg, p.omega_p, p.n_slits, p.s_pairs, p.s_mean, p.s_sum, p.goodness_pairs,
-               p.goodness_mean, p.goodness_sum, twcore::to_string(p.status), p.reason});
-  return t.to_string();
-}
 
 py::object opt(const std::optional<double>& v) {
   return v ? py::object(py::float_(*v)) : py::object(py::none());
@@ -59,6 +52,13 @@ void bind_measure(py::module_& m) {
           throw twcore::ConfigError(
               "twmock.measure: the maps have no inclination: set maps.incl_deg (or give "
               "incl_deg to read_maps / Maps.from_arrays)");
+        if (!maps.observed) {
+          // Maps not made by observe(): the seed as given, as `twmock measure`
+          // uses it (a campaign task's seed is derived from it, plan_campaign).
+          pipelines::ConfigOverrides given;
+          given.sets = planning;
+          o.uncertainty.seed = pipelines::load_campaign_config(std::nullopt, given).base.tw.uncertainty.seed;
+        }
         if (maps.observed && !o.phi_bar_deg) {
           // As the executor measures its task: the view's bar angle, a bar
           // being the same after a half turn (modulo 180).
@@ -79,8 +79,36 @@ void bind_measure(py::module_& m) {
         {
           py::gil_scoped_release release;
           ThreadsGuard guard(threads);
-          r = twcore::measure_tw(ms, o);
-          if (c.pa_scan.enabled) pa = pa_csv(twcore::pa_diagnostic(ms, o, c.pa_scan.range));
+          // Observed maps: the particle resamplings of the error bars, as the
+          // executor makes them for its task (executor.cpp, run_task).
+          std::vector<twcore::Resampling> resamplings;
+          pipelines::ParticleResampler resampler;
+          mock::FineGrid grid;
+          pipelines::TaskObservation task;
+          if (maps.observed) {
+            const Observation& ob = *maps.observed;
+            grid = mock::make_fine_grid(ob.config.observation);  // the grid observe() projected on
+            task = {&ob.config.view,
+                    &grid,
+                    &ob.config.observation,
+                    &shared_convolver(),
+                    ob.bins ? &*ob.bins : nullptr,
+                    ob.field ? &*ob.field : nullptr};
+            const auto& u = o.uncertainty;
+            if (u.particle_groups > 0)
+              resamplings.push_back(
+                  {twcore::ErrorMethod::particle_jackknife, [&](const twcore::TwOptions& core) {
+                     return resampler.jackknife(ob.particles, task, u.particle_groups, core);
+                   }});
+            if (u.n_particle_bootstrap > 0)
+              resamplings.push_back(
+                  {twcore::ErrorMethod::particle_bootstrap, [&](const twcore::TwOptions& core) {
+                     return resampler.bootstrap(*ob.particles, task, u.n_particle_bootstrap, core);
+                   }});
+          }
+          r = twcore::measure_tw(ms, o, resamplings);
+          if (c.pa_scan.enabled)
+            pa = twcore::pa_scan_table(twcore::pa_diagnostic(ms, o, c.pa_scan.range)).to_string();
         }
         if (maps.observed && pipelines::detail::has_field_of_view(maps.observed->config)) {
           // The convergence verdict at the field's edge, as the executor

@@ -8,6 +8,7 @@
 #include "mock/particles.hpp"
 #include "mock/voronoi.hpp"
 #include "pipelines/run_config.hpp"
+#include "twcore/field_of_view.hpp"
 #include "twcore/survey_maps.hpp"
 
 namespace twmock_python {
@@ -19,6 +20,7 @@ struct Observation {
   std::shared_ptr<const mock::ParticleSet> particles;
   pipelines::RunConfig config;
   std::optional<mock::VoronoiResult> bins;
+  std::optional<twcore::FieldOfView> field;  // the instrument's field, when it masked the maps
   std::string no_field;  // why the instrument's field could not be placed (size_re without Re)
 };
 

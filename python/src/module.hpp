@@ -9,6 +9,7 @@
 #include <string>
 #include <vector>
 
+#include "mock/psf_convolver.hpp"
 #include "pipelines/run_config.hpp"
 
 namespace twmock_python {
@@ -34,6 +35,9 @@ class ThreadsGuard {
   int previous_;
   bool set_;
 };
+
+// The process's PSF convolver (FFTW_ESTIMATE plans; bind_maps.cpp).
+mock::PsfConvolver& shared_convolver();
 
 void bind_config(py::module_& m);
 void bind_snapshot(py::module_& m);

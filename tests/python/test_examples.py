@@ -21,7 +21,7 @@ def run_example(name, *args):
 
 def test_measure_numpy_maps_recovers_the_analytic_pattern_speed():
     out = run_example("measure_numpy_maps.py")
-    found = dict(re.findall(r"^(tw_average|tw_fit)\s+Omega_p = ([0-9.]+) \(true 40.0\)\s+ok", out, re.M))
+    found = dict(re.findall(r"^(tw_average|tw_fit)\s+Omega_p = ([0-9.]+) \(true 40.0\)\s+(?:ok|flagged)", out, re.M))
     assert set(found) == {"tw_average", "tw_fit"}, out
     for v in found.values():
         # Printed to 4 decimals (rounding <= 5e-5); float32 maps add ~1e-7

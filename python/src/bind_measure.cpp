@@ -1,0 +1,157 @@
+// twmock.measure: the TW method on a Maps object with the tw: section's keys,
+// and the map-dependent choices `twmock measure` makes when a key is not
+// given (pipelines/src/cli/cmd_measure.cpp, run_measure): the slit width is
+// the whole number of spaxels nearest 1.2", the footprint aligned where whole
+// spaxel rows tile the slits and exact otherwise. The tables are twcore's
+// (results_table, slits_table): new columns reach Python by themselves.
+#include <pybind11/stl.h>
+
+#include <cmath>
+
+#include "fov_verdict.hpp"  // pipelines: the instrument field of a task
+#include "maps.hpp"
+#include "mock/fine_grid.hpp"
+#include "module.hpp"
+#include "pipelines/config_loader.hpp"
+#include "pipelines/particle_resampling.hpp"
+#include "twcore/csv_table.hpp"
+#include "twcore/error.hpp"
+#include "twcore/pa_diagnostic.hpp"
+#include "twcore/slits.hpp"
+#include "twcore/tw_method.hpp"
+#include "twcore/tw_tables.hpp"
+
+namespace twmock_python {
+
+namespace {
+
+py::object opt(const std::optional<double>& v) {
+  return v ? py::object(py::float_(*v)) : py::object(py::none());
+}
+
+}  // namespace
+
+void bind_measure(py::module_& m) {
+  m.def(
+      "_measure",
+      [](const Maps& maps, const std::vector<std::string>& sets, bool width_given, bool footprint_given,
+         int threads) {
+        // The planner checks an aligned footprint against the config's own
+        // grid; here the grid is the maps', checked when the slits are laid
+        // (twcore::check_slit_footprint, the same check): plan with exact
+        // slits, then take the footprint given.
+        std::vector<std::string> planning = sets;
+        planning.push_back("tw.footprint=exact");
+        const pipelines::RunConfig c = resolve_config(planning, "twmock.measure");
+        twcore::TwOptions o = c.tw;
+        for (const auto& s : sets)
+          if (s.rfind("tw.footprint=", 0) == 0)
+            o.footprint = resolve_config({s}, "twmock.measure").tw.footprint;
+        const twcore::MapSet& ms = *maps.maps;
+        if (!ms.geometry.incl_deg)
+          throw twcore::ConfigError(
+              "twmock.measure: the maps have no inclination: set maps.incl_deg (or give "
+              "incl_deg to read_maps / Maps.from_arrays)");
+        if (!maps.observed) {
+          // Maps not made by observe(): the seed as given, as `twmock measure`
+          // uses it (a campaign task's seed is derived from it, plan_campaign).
+          pipelines::ConfigOverrides given;
+          given.sets = planning;
+          o.uncertainty.seed = pipelines::load_campaign_config(std::nullopt, given).base.tw.uncertainty.seed;
+        }
+        if (maps.observed && !o.phi_bar_deg) {
+          // As the executor measures its task: the view's bar angle, a bar
+          // being the same after a half turn (modulo 180).
+          const double phi = maps.observed->config.view.phi_bar_deg;
+          o.phi_bar_deg = phi - 180.0 * std::floor(phi / 180.0);
+        }
+        if (!width_given) o.slit_width_arcsec = twcore::default_slit_width_arcsec(ms.geometry.spaxel_arcsec);
+        if (!footprint_given) {
+          const bool tiles = twcore::aligned_footprint_tiles(ms, o.slit_width_arcsec);
+          o.footprint =
+              tiles && !c.pa_scan.enabled ? twcore::SlitFootprint::aligned : twcore::SlitFootprint::exact;
+        }
+        if (maps.observed && !maps.observed->no_field.empty())
+          throw twcore::NumericalError(maps.observed->no_field);  // the executor's undefined rows
+        o.validate("tw");
+        twcore::TwResult r;
+        std::string pa;
+        {
+          py::gil_scoped_release release;
+          ThreadsGuard guard(threads);
+          // Observed maps: the particle resamplings of the error bars, as the
+          // executor makes them for its task (executor.cpp, run_task).
+          std::vector<twcore::Resampling> resamplings;
+          pipelines::ParticleResampler resampler;
+          mock::FineGrid grid;
+          pipelines::TaskObservation task;
+          if (maps.observed) {
+            const Observation& ob = *maps.observed;
+            grid = mock::make_fine_grid(ob.config.observation);  // the grid observe() projected on
+            task = {&ob.config.view,
+                    &grid,
+                    &ob.config.observation,
+                    &shared_convolver(),
+                    ob.bins ? &*ob.bins : nullptr,
+                    ob.field ? &*ob.field : nullptr};
+            const auto& u = o.uncertainty;
+            if (u.particle_groups > 0)
+              resamplings.push_back(
+                  {twcore::ErrorMethod::particle_jackknife, [&](const twcore::TwOptions& core) {
+                     return resampler.jackknife(ob.particles, task, u.particle_groups, core);
+                   }});
+            if (u.n_particle_bootstrap > 0)
+              resamplings.push_back(
+                  {twcore::ErrorMethod::particle_bootstrap, [&](const twcore::TwOptions& core) {
+                     return resampler.bootstrap(*ob.particles, task, u.n_particle_bootstrap, core);
+                   }});
+          }
+          r = twcore::measure_tw(ms, o, resamplings);
+          if (c.pa_scan.enabled)
+            pa = twcore::pa_scan_table(twcore::pa_diagnostic(ms, o, c.pa_scan.range)).to_string();
+        }
+        if (maps.observed && pipelines::detail::has_field_of_view(maps.observed->config)) {
+          // The convergence verdict at the field's edge, as the executor
+          // applies it to its rows (fov_verdict.hpp, apply_fov_verdict).
+          const auto& oc = maps.observed->config;
+          const pipelines::detail::FovVerdict v = pipelines::detail::fov_verdict(r, oc, oc.snapshot.re_kpc);
+          if (!v.converged) {
+            for (auto& mr : r.methods) {
+              if (mr.status == twcore::TwStatus::ok) mr.status = twcore::TwStatus::flagged;
+              mr.reason += (mr.reason.empty() ? "" : "; ") + v.reason;
+            }
+          }
+        }
+        py::dict d;
+        d["results_csv"] = twcore::results_table(r).to_string();
+        d["slits_csv"] = twcore::slits_table(r).to_string();
+        d["pa_scan_csv"] = pa;
+        py::dict fit;
+        fit["xc_kpc"] = r.xc_vsys.xc_kpc;
+        fit["vsys_kms"] = r.xc_vsys.vsys_kms;
+        fit["status"] = twcore::to_string(r.xc_vsys.status);
+        fit["reason"] = r.xc_vsys.reason;
+        d["xc_vsys"] = fit;
+        d["footprint"] = twcore::to_string(r.footprint);
+        d["slit_width_arcsec"] = o.slit_width_arcsec;
+        d["incl_deg"] = r.incl_deg;
+        d["pa_disk_deg"] = r.pa_disk_deg;
+        d["phi_bar_deg"] = opt(r.phi_bar_deg);
+        d["phi_bar_source"] = r.phi_bar_source;
+        d["inner_extent_kpc"] = opt(r.inner_extent_kpc);
+        d["inner_rule"] = r.inner_rule;
+        py::dict two;
+        two["status"] = twcore::to_string(r.two_pattern.status);
+        two["reason"] = r.two_pattern.reason;
+        two["omega_inner"] = opt(r.two_pattern.omega_inner);
+        two["omega_outer"] = opt(r.two_pattern.omega_outer);
+        two["break_offset_arcsec"] = opt(r.two_pattern.break_offset_arcsec);
+        two["preferred"] = r.two_pattern.preferred;
+        d["two_pattern"] = two;
+        return d;
+      },
+      py::arg("maps"), py::arg("sets"), py::arg("width_given"), py::arg("footprint_given"),
+      py::arg("threads") = 0);
+}
+
+}  // namespace twmock_python

@@ -32,6 +32,25 @@ constexpr std::size_t max_tasks = 100000;
 // Largest config file read: a config is a few kB; more is not a config.
 constexpr std::uintmax_t max_config_bytes = 4u << 20;
 
+// The product of the sweeps' sizes (path, points), refused beyond
+// max_tasks. Checked at every step: four axes of 65536 once wrapped to 0
+// tasks (an empty results.csv, exit 0).
+std::size_t checked_task_count(const std::string& source,
+                               const std::vector<std::pair<std::string, std::size_t>>& sizes) {
+  std::size_t n = 1;
+  std::string product;
+  for (std::size_t k = 0; k < sizes.size(); ++k) {
+    const auto& [path, points] = sizes[k];
+    product += (product.empty() ? "" : " x ") + path + ": " + std::to_string(points);
+    if (points > max_tasks || n * points > max_tasks)
+      throw ConfigError(source + ": the sweeps make more than " + std::to_string(max_tasks) + " tasks (" +
+                        product + (k + 1 == sizes.size() ? "" : " x ...") +
+                        "): split the campaign into several runs");
+    n *= points;
+  }
+  return n;
+}
+
 // The line of a node for messages ("" when unknown).
 std::string line_of(const YAML::Node& n) {
   const YAML::Mark m = n.Mark();
@@ -118,6 +137,13 @@ class Loader {
       return;
     }
     if (f.stage == Stage::output) throw ConfigError(w + ": output keys cannot be swept");
+    // The product of the sweeps is refused before this axis is built: each
+    // value is applied and labelled, seconds for 65536 of them.
+    std::vector<std::pair<std::string, std::size_t>> sizes;
+    for (const auto& a : out.axes)
+      if (a.path != f.path) sizes.emplace_back(a.path, a.values.size());
+    sizes.emplace_back(f.path, values.size());
+    (void)checked_task_count(out.source, sizes);
     SweepAxis axis;
     axis.path = f.path;
     RunConfig scratch = out.base;
@@ -326,19 +352,9 @@ std::vector<double> expand_range(double from, double to, double step, const std:
 }
 
 std::size_t CampaignConfig::task_count() const {
-  // Checked at every step: four axes of 65536 once wrapped to 0 tasks (an
-  // empty results.csv, exit 0).
-  std::size_t n = 1;
-  std::string product;
-  for (const auto& a : axes) {
-    product += (product.empty() ? "" : " x ") + a.path + ": " + std::to_string(a.values.size());
-    if (a.values.size() > max_tasks || n * a.values.size() > max_tasks)
-      throw ConfigError(source + ": the sweeps make more than " + std::to_string(max_tasks) + " tasks (" +
-                        product + (&a == &axes.back() ? "" : " x ...") +
-                        "): split the campaign into several runs");
-    n *= a.values.size();
-  }
-  return n;
+  std::vector<std::pair<std::string, std::size_t>> sizes;
+  for (const auto& a : axes) sizes.emplace_back(a.path, a.values.size());
+  return checked_task_count(source, sizes);
 }
 
 void CampaignConfig::apply_axis_value(RunConfig& config, std::size_t a, std::size_t index) const {

@@ -5,7 +5,8 @@
 # build-fuzz/corpus/<target>/, findings go to build-fuzz/findings/<target>/.
 #   scripts/fuzz.sh                          # every target, 60 s each
 #   FUZZ_SECONDS=600 scripts/fuzz.sh fits    # one target, 10 minutes
-# A finding (crash, sanitizer report, hang > 10 s, a single allocation > 1 GB)
+# A finding (crash, sanitizer report, hang > 10 s, RSS > 2.5 GB, a failed
+# allocation above 2 GB not handled)
 # makes the script exit non-zero; fix it and copy the input into
 # tests/fuzz/corpus/<target>/ as a regression input (docs/RELIABILITY.md).
 set -euo pipefail
@@ -30,16 +31,20 @@ cmake -S . -B "$build" -DCMAKE_C_COMPILER=clang -DCMAKE_CXX_COMPILER=clang++ -DC
 cmake --build "$build" -j "$jobs" --target "${targets[@]/#/fuzz_}"
 
 status=0
-export ASAN_OPTIONS=${ASAN_OPTIONS:-detect_leaks=0:allocator_may_return_null=1}
+export ASAN_OPTIONS=${ASAN_OPTIONS:-detect_leaks=0:allocator_may_return_null=1:max_allocation_size_mb=2048}
 export UBSAN_OPTIONS=${UBSAN_OPTIONS:-print_stacktrace=1:halt_on_error=1}
 for t in "${targets[@]}"; do
   mkdir -p "$build/corpus/$t" "$build/findings/$t"
   log="$build/fuzz-$t.log"
   echo "fuzz: $t for $seconds s (log $log)"
-  # -malloc_limit_mb: one allocation above 1 GB from an input of at most
-  # -max_len bytes is a memory blow-up; -timeout: a hang.
+  # -rss_limit_mb: memory used (ASan's shadow included) from an input of at
+  # most -max_len bytes; -timeout: a hang. Requests above 2 GB return NULL
+  # (ASAN_OPTIONS above), as on a machine without the memory, and the reader
+  # must then fail cleanly: libhdf5 asks for 4.2 GB for an object header a
+  # file claims before any check of ours can run
+  # (tests/fuzz/corpus/hdf5/finding-libhdf5-object-header-4gb).
   if ! "$build/tests/fuzz_$t" "$build/corpus/$t" "tests/fuzz/corpus/$t" -max_total_time="$seconds" -seed="$fuzz_seed" \
-      -timeout=10 -rss_limit_mb=2560 -malloc_limit_mb=1024 -max_len=65536 -print_final_stats=1 \
+      -timeout=10 -rss_limit_mb=2560 -malloc_limit_mb=8192 -max_len=65536 -print_final_stats=1 \
       -artifact_prefix="$build/findings/$t/" > "$log" 2>&1; then
     echo "fuzz: $t: FINDING, see $log and $build/findings/$t/"
     status=1

@@ -20,7 +20,6 @@ namespace fs = std::filesystem;
 
 namespace {
 
-constexpr int n_value_columns = 7;  // x y z vx vy vz m
 constexpr const char* column_names[] = {"x", "y", "z", "vx", "vy", "vz", "m", "type"};
 constexpr int type_column = 7;
 

@@ -13,7 +13,7 @@
 #include "mock/snapshot_io.hpp"
 #include "mock/snapshot_tools.hpp"
 #include "module.hpp"
-#include "pipelines/particle_order.hpp"
+#include "mock/particle_order.hpp"
 #include "snapshot.hpp"
 #include "twcore/error.hpp"
 
@@ -261,7 +261,7 @@ void bind_snapshot(py::module_& m) {
             // As the executor says it: the centring and bar steps know no file.
             throw twcore::InputError(c.snapshot.path + ": " + e.what());
           }
-          pipelines::sort_for_locality(*s.particles);  // the campaign's order (particle_order.hpp)
+          mock::sort_for_locality(*s.particles);  // the campaign's order (particle_order.hpp)
         }
         return s;
       },
@@ -276,7 +276,7 @@ void bind_snapshot(py::module_& m) {
         py::gil_scoped_release release;
         ThreadsGuard guard(threads);
         *s.particles = mock::sample_builtin_galaxy(c.model);  // already in the disk frame
-        pipelines::sort_for_locality(*s.particles);
+        mock::sort_for_locality(*s.particles);
         return s;
       },
       py::arg("sets"), py::arg("threads") = 0);

@@ -125,7 +125,7 @@ def test_to_disk_frame_is_read_snapshots_frame(galaxy, tmp_path):
     # read_snapshot centres and aligns as the campaign does; from_arrays + to_disk_frame() is the same step.
     path = tmp_path / "g.hdf5"
     galaxy.write_hdf5(path)
-    # read_snapshot then keeps the campaign's particle order (Morton, particle_order.hpp): compare as sets.
+    # read_snapshot then keeps the campaign's particle order (Morton, mock/particle_order.hpp): compare as sets.
     read = twmock.read_snapshot(path)
     s = twmock.Snapshot.from_arrays(*particle_arrays(galaxy))
     report = s.to_disk_frame()

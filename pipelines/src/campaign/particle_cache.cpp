@@ -8,7 +8,7 @@
 #include "mock/snapshot_tools.hpp"
 #include "pipelines/config_schema.hpp"
 #include "pipelines/config_value.hpp"
-#include "pipelines/particle_order.hpp"
+#include "mock/particle_order.hpp"
 #include "twcore/error.hpp"
 
 namespace pipelines {
@@ -93,7 +93,7 @@ std::shared_ptr<ParticleCache::Entry> ParticleCache::entry(const RunConfig& conf
   std::lock_guard<std::mutex> lock(entry->mutex);
   if (!entry->particles) {
     mock::ParticleSet p = load(config);
-    sort_for_locality(p);
+    mock::sort_for_locality(p);
     entry->particles = std::make_shared<const mock::ParticleSet>(std::move(p));
   }
   return entry;

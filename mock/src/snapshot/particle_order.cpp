@@ -1,5 +1,5 @@
-// The particle order of a campaign's sources (particle_order.hpp).
-#include "pipelines/particle_order.hpp"
+// The particle order of twmock's sources (particle_order.hpp).
+#include "mock/particle_order.hpp"
 
 #include <algorithm>
 #include <cmath>
@@ -7,9 +7,9 @@
 #include <utility>
 #include <vector>
 
-namespace pipelines {
+namespace mock {
 
-void sort_for_locality(mock::ParticleSet& p) {
+void sort_for_locality(ParticleSet& p) {
   const std::size_t n = p.size();
   if (n < 2) return;
   float extent = 0.0f;
@@ -39,4 +39,4 @@ void sort_for_locality(mock::ParticleSet& p) {
   permute(p.type);
 }
 
-}  // namespace pipelines
+}  // namespace mock

@@ -4,7 +4,6 @@
 
 #include <optional>
 
-#include "intrinsic_truth.hpp"  // pipelines' snapshot.* -> SnapshotReadOptions
 #include "module.hpp"
 #include "pipelines/campaign.hpp"
 #include "pipelines/config_loader.hpp"
@@ -77,7 +76,7 @@ void bind_run(py::module_& m) {
         if (in.snapshots.empty()) throw twcore::ConfigError("twmock.intrinsic: no snapshot given");
         std::vector<std::string> sets = read_sets;
         sets.push_back("snapshot.path=" + in.snapshots.front());
-        in.read = pipelines::detail::snapshot_read_options(resolve_config(sets, "twmock.intrinsic"));
+        in.read = resolve_config(sets, "twmock.intrinsic").snapshot.read;
         mock::IntrinsicOptions& o = in.options;
         // Keyword arguments named as the options of `twmock intrinsic`.
         const std::vector<std::string> names = {"method",      "times_gyr",        "time_unit_gyr",

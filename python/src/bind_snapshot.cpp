@@ -8,12 +8,12 @@
 
 #include <cmath>
 
-#include "intrinsic_truth.hpp"  // pipelines' snapshot.* -> SnapshotReadOptions
+#include "mock/particle_order.hpp"
 #include "mock/response_model.hpp"
 #include "mock/snapshot_io.hpp"
+#include "mock/snapshot_prepare.hpp"
 #include "mock/snapshot_tools.hpp"
 #include "module.hpp"
-#include "mock/particle_order.hpp"
 #include "snapshot.hpp"
 #include "twcore/error.hpp"
 
@@ -21,20 +21,13 @@ namespace twmock_python {
 
 namespace {
 
-// The disk frame as the campaign executor makes it from snapshot.centre and
-// snapshot.align_bar (pipelines/src/campaign/executor.cpp, ParticleCache::
-// to_frame; tests/python/test_cli_equality.py pins the two together).
-void to_frame(mock::ParticleSet& p, bool centre, bool align_bar) {
-  if (centre && align_bar) {
-    mock::to_disk_frame(p);
-  } else if (centre) {
-    const mock::Vec3 c = mock::find_centre(p);
-    mock::recentre(p, c, mock::systemic_velocity(p, c, 2.0));
-    mock::make_prograde(p);
-  } else if (align_bar) {
-    const mock::A2Annulus peak = mock::a2_maximum(p, 10.0, 20);
-    mock::align_bar(p, peak.n > 0 ? peak.r_outer_kpc : 5.0);
-  }
+// The disk frame with one half of mock::to_disk_frame switched off, as
+// snapshot.centre: false or snapshot.align_bar: false make it.
+void to_frame(mock::ParticleSet& p, bool recentre, bool align_bar) {
+  mock::DiskFrameOptions o;
+  o.recentre = recentre;
+  o.align_bar = align_bar;
+  mock::to_disk_frame(p, o);
 }
 
 // Column k of an (n, 3) array, or a 1-D array of n values, into `out`;
@@ -251,17 +244,10 @@ void bind_snapshot(py::module_& m) {
         {
           py::gil_scoped_release release;
           ThreadsGuard guard(threads);
-          mock::SnapshotInfo info;
-          *s.particles =
-              mock::read_snapshot(c.snapshot.path, pipelines::detail::snapshot_read_options(c), &info);
-          if (!info.selection_note.empty()) s.notes.push_back(info.selection_note);
-          try {
-            to_frame(*s.particles, c.snapshot.centre, c.snapshot.align_bar);
-          } catch (const twcore::Error& e) {
-            // As the executor says it: the centring and bar steps know no file.
-            throw twcore::InputError(c.snapshot.path + ": " + e.what());
-          }
-          mock::sort_for_locality(*s.particles);  // the campaign's order (particle_order.hpp)
+          mock::PreparedSnapshot prepared =
+              mock::prepare_snapshot(c.snapshot.path, c.snapshot.read, c.snapshot.frame);  // the campaign's
+          if (!prepared.info.selection_note.empty()) s.notes.push_back(prepared.info.selection_note);
+          *s.particles = std::move(prepared.particles);
         }
         return s;
       },

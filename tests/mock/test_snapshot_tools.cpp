@@ -1,11 +1,16 @@
 // Centring, systemic velocity, spin flip, bar phase, A2 profiles and the
-// disk-frame recipe, on particle sets whose answers are known analytically.
+// disk-frame recipe (each half alone too, and prepare_snapshot), on particle
+// sets whose answers are known analytically.
+#include <algorithm>
 #include <catch2/catch.hpp>
 #include <cmath>
 #include <numbers>
 #include <random>
 
+#include "mock/particle_order.hpp"
+#include "mock/snapshot_prepare.hpp"
 #include "mock/snapshot_tools.hpp"
+#include "test_support.hpp"
 #include "twcore/error.hpp"
 
 using Catch::Matchers::WithinAbs;
@@ -163,4 +168,80 @@ TEST_CASE("to_disk_frame: centred, at rest, prograde, bar along +x", "[snapshot]
   // The flip mirrors the phase: 1.0 -> -1.0 rad, then the alignment rotates it to 0.
   CHECK_THAT(rep.bar.phase_rad, WithinAbs(-1.0, 0.02));  // ~1/sqrt(N) statistical error plus centring
   CHECK_THAT(bar_phase(p, 4.0).phase_rad, WithinAbs(0.0, 1e-4));
+}
+
+// snapshot.centre: false keeps the file's origin and velocities and only
+// turns the bar onto +x, by the recipe's own radius rule (the A2 peak within
+// R90, here about the origin); nothing else moves.
+TEST_CASE("to_disk_frame without recentre: the bar along +x about the file's origin",
+          "[snapshot][tools][analytic]") {
+  const Vec3 v{60.0, -25.0, 10.0};
+  ParticleSet p = gaussian_bar(100000, 2.0, 0.4, 1.0, 40.0, Vec3{}, v, 32);
+  const auto mean_velocity = [](const ParticleSet& s) {
+    double sx = 0.0, sy = 0.0, sz = 0.0;
+    for (std::size_t i = 0; i < s.size(); ++i) sx += s.vx[i], sy += s.vy[i], sz += s.vz[i];
+    const double n = static_cast<double>(s.size());
+    return Vec3{sx / n, sy / n, sz / n};
+  };
+  const Vec3 before = mean_velocity(p);  // v plus the rotation's sampling noise
+  DiskFrameOptions o;
+  o.recentre = false;
+  const DiskFrameReport rep = to_disk_frame(p, o);
+  CHECK(rep.centre.x == 0.0);  // nothing measured, nothing subtracted
+  CHECK(rep.velocity.x == 0.0);
+  CHECK_FALSE(rep.flipped);
+  CHECK(rep.bar_radius_kpc > 0.0);
+  // A rotation by -1 rad (the bar's angle; ~1/sqrt(N) statistical error):
+  // the systemic velocity is turned with the particles, not removed, so its
+  // length and z part stay (float columns: ~1e-7 relative per value).
+  CHECK_THAT(rep.rotation_rad, WithinAbs(-1.0, 0.02));
+  const Vec3 after = mean_velocity(p);
+  CHECK_THAT(std::hypot(after.x, after.y), WithinRel(std::hypot(before.x, before.y), 1e-6));
+  CHECK_THAT(after.z, WithinAbs(before.z, 1e-5));
+  CHECK_THAT(bar_phase(p, rep.bar_radius_kpc).phase_rad, WithinAbs(0.0, 1e-4));
+}
+
+// snapshot.align_bar: false: centred, at rest and prograde, the bar left
+// where the (flipped) file had it.
+TEST_CASE("to_disk_frame without align_bar: centred, at rest, prograde, not rotated",
+          "[snapshot][tools][analytic]") {
+  const Vec3 c{12.0, -7.0, 3.0}, v{110.0, -40.0, 25.0};
+  ParticleSet p = gaussian_bar(100000, 2.0, 0.4, 1.0, -40.0, c, v, 31);
+  DiskFrameOptions o;
+  o.align_bar = false;
+  const DiskFrameReport rep = to_disk_frame(p, o);
+  CHECK_THAT(rep.centre.x, WithinAbs(c.x, 0.1));  // as the whole recipe above
+  CHECK(rep.flipped);
+  CHECK(angular_momentum_z(p) > 0.0);
+  CHECK(rep.rotation_rad == 0.0);
+  CHECK(rep.bar_radius_kpc == 0.0);
+  CHECK_THAT(bar_phase(p, 4.0).phase_rad, WithinAbs(-1.0, 0.02));  // the flip mirrors 1.0 -> -1.0 rad
+}
+
+TEST_CASE("prepare_snapshot is read_snapshot, to_disk_frame and sort_for_locality, and names the file",
+          "[snapshot][tools]") {
+  twmock_test::ScratchDir dir("snap-prepare");
+  const auto file = dir / "bar.hdf5";
+  write_snapshot_hdf5(gaussian_bar(20000, 2.0, 0.4, 1.0, 40.0, Vec3{1.0, 2.0, 0.5}, Vec3{}, 33), file);
+  for (const bool recentre : {true, false}) {
+    for (const bool align : {true, false}) {
+      DiskFrameOptions o;
+      o.recentre = recentre;
+      o.align_bar = align;
+      const PreparedSnapshot s = prepare_snapshot(file, {}, o);
+      ParticleSet p = read_snapshot(file);
+      const DiskFrameReport rep = to_disk_frame(p, o);
+      sort_for_locality(p);
+      CHECK(s.particles.x == p.x);  // the same steps, so the same floats
+      CHECK(s.particles.vy == p.vy);
+      CHECK(s.particles.type == p.type);
+      CHECK(s.frame.rotation_rad == rep.rotation_rad);
+    }
+  }
+  // Zero mass: the centring fails, and the error names the file.
+  ParticleSet empty = gaussian_bar(100, 1.0, 0.5, 0.0, 0.0, Vec3{}, Vec3{}, 34);
+  std::fill(empty.mass.begin(), empty.mass.end(), 0.0f);
+  const auto massless = dir / "massless.hdf5";
+  write_snapshot_hdf5(empty, massless);
+  CHECK_THROWS_WITH(prepare_snapshot(massless, {}, {}), Catch::Contains(massless.string()));
 }

@@ -19,6 +19,7 @@ struct SpiralParams {
   double r_outer_kpc = 12.0;    // and fade beyond here
   double streaming = 0.0;       // radial streaming along the arms, as bar_streaming
   void validate(const std::string& path) const;  // path: "model.spiral"
+  bool operator==(const SpiralParams&) const = default;
 };
 
 // Optional co-rotating m = 2 response beyond the bar (Zou et al., Sect. 4.1:
@@ -32,6 +33,7 @@ struct OuterM2Params {
   double r_inner_kpc = 4.0;  // from inside the bar end (4.6 kpc), so A(R) has no gap there,
   double r_outer_kpc = 8.0;  // to the paper's ~8 kpc
   void validate(const std::string& path) const;  // path: "model.outer_m2"
+  bool operator==(const OuterM2Params&) const = default;
 };
 
 // Which built-in galaxy: the kinematic model (its mean field constructed to
@@ -52,6 +54,7 @@ struct ResponseParams {
   double settle_gyr = 1.0;   // then the particles phase-mix in the steady bar
   int steps_per_orbit = 64;  // leapfrog steps per circular period at the particle's radius
   void validate(const std::string& path) const;  // path: "model.response"
+  bool operator==(const ResponseParams&) const = default;
 };
 
 struct GalaxyModelParams {
@@ -80,6 +83,7 @@ struct GalaxyModelParams {
   OuterM2Params outer_m2;
   ResponseParams response;
   void validate(const std::string& path) const;  // path: "model"
+  bool operator==(const GalaxyModelParams&) const = default;
 };
 
 }  // namespace mock

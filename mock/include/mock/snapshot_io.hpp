@@ -42,6 +42,7 @@ struct SnapshotUnits {
   std::optional<double> length_kpc;
   std::optional<double> velocity_kms;
   std::optional<double> mass_msun;
+  bool operator==(const SnapshotUnits&) const = default;
 };
 
 struct SnapshotReadOptions {
@@ -60,6 +61,7 @@ struct SnapshotReadOptions {
   std::size_t chunk_particles = std::size_t{1} << 18;
 
   void validate() const;  // ConfigError on a bad value
+  bool operator==(const SnapshotReadOptions&) const = default;
 };
 
 // What was found in a snapshot and how it was converted.

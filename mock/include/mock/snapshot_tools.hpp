@@ -31,6 +31,7 @@ struct ShrinkingSphereOptions {
   std::size_t min_particles = 1000;  // stop before fewer remain ...
   double min_fraction = 0.01;        // ... or fewer than this fraction of N
   void validate() const;             // ConfigError on a bad value
+  bool operator==(const ShrinkingSphereOptions&) const = default;
 };
 
 // InputError when particles is empty or has zero total mass.
@@ -94,15 +95,22 @@ std::vector<A2Annulus> a2_profile(const ParticleSet& particles, double r_max_kpc
 double mass_radius(const ParticleSet& particles, const Vec3& centre, double fraction);
 
 // The whole recipe: centre, remove the systemic velocity, spin along +z, bar
-// along +x.
+// along +x. Either half may be switched off (the config's snapshot.centre
+// and snapshot.align_bar): without recentre the bar is found and aligned
+// about the file's origin, by the same rule; without align_bar the centred
+// set keeps its orientation.
 struct DiskFrameOptions {
+  bool recentre = true;   // centre, remove the systemic velocity, spin along +z
+  bool align_bar = true;  // rotate about z so that the bar lies along +x
   ShrinkingSphereOptions centre;
   double velocity_radius_kpc = 2.0;  // sphere for the systemic velocity
   double spin_radius_kpc = 0.0;      // cylinder for the sign of Lz (0: all)
   double bar_radius_kpc = 0.0;       // region for the bar phase (0: radius of the A2 maximum)
   void validate() const;
+  bool operator==(const DiskFrameOptions&) const = default;
 };
 
+// What to_disk_frame did (zeros for a half switched off).
 struct DiskFrameReport {
   Vec3 centre;           // kpc, in the input frame
   Vec3 velocity;         // km/s, in the input frame

@@ -22,10 +22,13 @@ void DiskFrameOptions::validate() const {
 DiskFrameReport to_disk_frame(ParticleSet& p, const DiskFrameOptions& o) {
   o.validate();
   DiskFrameReport rep;
-  rep.centre = find_centre(p, o.centre);
-  rep.velocity = systemic_velocity(p, rep.centre, o.velocity_radius_kpc);
-  recentre(p, rep.centre, rep.velocity);
-  rep.flipped = make_prograde(p, o.spin_radius_kpc);
+  if (o.recentre) {
+    rep.centre = find_centre(p, o.centre);
+    rep.velocity = systemic_velocity(p, rep.centre, o.velocity_radius_kpc);
+    recentre(p, rep.centre, rep.velocity);
+    rep.flipped = make_prograde(p, o.spin_radius_kpc);
+  }
+  if (!o.align_bar) return rep;
   rep.bar_radius_kpc = o.bar_radius_kpc;
   if (rep.bar_radius_kpc <= 0.0) {
     // Out to the radius holding 90% of the mass, 20 annuli, each with enough

@@ -10,6 +10,8 @@
 
 #include "mock/galaxy_model_params.hpp"
 #include "mock/observation_options.hpp"
+#include "mock/snapshot_io.hpp"
+#include "mock/snapshot_tools.hpp"
 #include "mock/view.hpp"
 #include "twcore/field_of_view.hpp"
 #include "twcore/pa_diagnostic.hpp"
@@ -20,16 +22,14 @@ namespace pipelines {
 // `snapshot:` where the particles come from. An empty path means the
 // built-in galaxy of the `model:` section.
 struct SnapshotSection {
-  std::string path;             // empty = built-in model
-  std::string format = "auto";  // auto | hdf5 | gadget | ascii
-  std::vector<int> types;       // Gadget particle types; empty = those of 2, 3, 4 the file has
-  // One code unit in kpc, km/s, Msun; unset = from the file (else Gadget's).
-  std::optional<double> units_length_kpc;
-  std::optional<double> units_velocity_kms;
-  std::optional<double> units_mass_msun;
-  bool divide_by_h = true;           // Gadget: lengths and masses in units / h
-  bool centre = true;                // re-centre on the particles
-  bool align_bar = true;             // rotate so the bar lies along +x
+  std::string path;  // empty = built-in model
+  // snapshot.format, snapshot.types, snapshot.units.* (length_kpc,
+  // velocity_kms, mass_msun, divide_by_h); the other read options keep
+  // mock's defaults.
+  mock::SnapshotReadOptions read;
+  // snapshot.centre (frame.recentre) and snapshot.align_bar
+  // (frame.align_bar); the other frame options keep mock's defaults.
+  mock::DiskFrameOptions frame;
   std::optional<double> omega_true;  // km/s/kpc, when known (always known for the model)
   // The simulation's own truth (docs/INTRINSIC.md): snapshot.omega_true:
   // intrinsic measures Omega_p from the particles, from the series when one
@@ -39,6 +39,7 @@ struct SnapshotSection {
   std::vector<std::string> series;
   std::optional<double> re_kpc;
   bool re_intrinsic = false;
+  bool operator==(const SnapshotSection&) const = default;
 };
 
 // `output:` where and what to write.

@@ -10,17 +10,6 @@
 
 namespace pipelines::detail {
 
-mock::SnapshotReadOptions snapshot_read_options(const RunConfig& c) {
-  mock::SnapshotReadOptions read;
-  read.format = mock::parse_snapshot_format(c.snapshot.format);
-  read.types = c.snapshot.types;
-  read.units.length_kpc = c.snapshot.units_length_kpc;
-  read.units.velocity_kms = c.snapshot.units_velocity_kms;
-  read.units.mass_msun = c.snapshot.units_mass_msun;
-  read.divide_by_h = c.snapshot.divide_by_h;
-  return read;
-}
-
 namespace {
 
 // "<stem>_<hash>": one directory per source, named for people, unique by the hash.
@@ -73,7 +62,7 @@ IntrinsicTruth compute_intrinsic_truth(const RunConfig& c, const mock::ParticleS
     IntrinsicInputs in;
     for (const auto& s : c.snapshot.series)
       for (const auto& f : expand_snapshot_glob(s)) in.snapshots.push_back(f);
-    in.read = snapshot_read_options(c);
+    in.read = c.snapshot.read;
     in.method = mock::PatternSpeedMethod::series;
     try {
       const mock::IntrinsicReport series = run_intrinsic(in);

@@ -8,14 +8,10 @@
 #include <string>
 
 #include "mock/particles.hpp"
-#include "mock/snapshot_io.hpp"
 #include "pipelines/campaign.hpp"
 #include "pipelines/run_config.hpp"
 
 namespace pipelines::detail {
-
-// How the snapshot keys of a config read a file (executor and intrinsic truth alike).
-mock::SnapshotReadOptions snapshot_read_options(const RunConfig& config);
 
 struct IntrinsicTruth {
   std::optional<double> omega_kms_kpc;

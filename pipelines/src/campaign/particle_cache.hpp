@@ -4,7 +4,6 @@
 #include <list>
 #include <memory>
 #include <mutex>
-#include <string>
 
 #include "intrinsic_truth.hpp"
 #include "mock/particles.hpp"
@@ -28,8 +27,14 @@ class ParticleCache {
   static double check(const RunConfig& c);
 
  private:
+  // Which particles: every source key (snapshot.*, model.*), as typed.
+  struct SourceKey {
+    SnapshotSection snapshot;
+    mock::GalaxyModelParams model;
+    bool operator==(const SourceKey&) const = default;
+  };
   struct Entry {
-    std::string key;
+    SourceKey key;
     std::mutex mutex;
     std::shared_ptr<const mock::ParticleSet> particles;
     std::shared_ptr<const detail::IntrinsicTruth> truth;

@@ -1,9 +1,8 @@
 #pragma once
 // The snapshot-reading options of the commands that read snapshots
-// (`info`, `intrinsic`): one declaration of the flags and their mapping onto
+// (`info`, `intrinsic`): one declaration of the flags, bound to
 // mock::SnapshotReadOptions (docs/SNAPSHOTS.md).
 #include <CLI/CLI.hpp>
-#include <optional>
 #include <string>
 #include <vector>
 
@@ -12,34 +11,28 @@
 namespace pipelines::cli {
 
 struct SnapshotReadArgs {
+  mock::SnapshotReadOptions read;  // the flags bind to its members, but for these two:
   std::string format = "auto";
-  std::vector<int> types;
   bool no_h = false;
-  bool comoving = false;
-  std::optional<double> hubble, length_kpc, velocity_kms, mass_msun;
 
   void add_to(CLI::App* cmd) {
     cmd->add_option("--format", format, "auto (by content), hdf5, gadget2 or ascii")->capture_default_str();
-    cmd->add_option("--types", types, "Particle types, comma separated (default: those of 2,3,4 present)")
+    cmd->add_option("--types", read.types,
+                    "Particle types, comma separated (default: those of 2,3,4 present)")
         ->delimiter(',');
     cmd->add_flag("--no-h", no_h, "Do not divide lengths and masses by h (HubbleParam)");
-    cmd->add_option("--hubble", hubble, "Use this h instead of the file's HubbleParam");
-    cmd->add_flag("--comoving", comoving, "Convert comoving to physical (multiply by a^a_scaling)");
-    cmd->add_option("--length-unit-kpc", length_kpc, "One code length unit in kpc (before h)");
-    cmd->add_option("--velocity-unit-kms", velocity_kms, "One code velocity unit in km/s");
-    cmd->add_option("--mass-unit-msun", mass_msun, "One code mass unit in Msun (before h)");
+    cmd->add_option("--hubble", read.hubble_param, "Use this h instead of the file's HubbleParam");
+    cmd->add_flag("--comoving", read.comoving_to_physical,
+                  "Convert comoving to physical (multiply by a^a_scaling)");
+    cmd->add_option("--length-unit-kpc", read.units.length_kpc, "One code length unit in kpc (before h)");
+    cmd->add_option("--velocity-unit-kms", read.units.velocity_kms, "One code velocity unit in km/s");
+    cmd->add_option("--mass-unit-msun", read.units.mass_msun, "One code mass unit in Msun (before h)");
   }
 
   mock::SnapshotReadOptions options() const {
-    mock::SnapshotReadOptions o;
+    mock::SnapshotReadOptions o = read;
     o.format = mock::parse_snapshot_format(format);
-    o.types = types;
     o.divide_by_h = !no_h;
-    o.comoving_to_physical = comoving;
-    o.hubble_param = hubble;
-    o.units.length_kpc = length_kpc;
-    o.units.velocity_kms = velocity_kms;
-    o.units.mass_msun = mass_msun;
     return o;
   }
 };

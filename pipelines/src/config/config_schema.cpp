@@ -175,8 +175,10 @@ const Choices<mock::PoissonCounts> poisson_counts_choices = {{"electrons", mock:
                                                              {"adu", mock::PoissonCounts::adu}};
 const Choices<mock::ModelKind> model_kind_choices = {{"kinematic", mock::ModelKind::kinematic},
                                                      {"response", mock::ModelKind::response}};
-const Choices<std::string> format_choices = {
-    {"auto", "auto"}, {"hdf5", "hdf5"}, {"gadget", "gadget"}, {"ascii", "ascii"}};
+const Choices<mock::SnapshotFormat> format_choices = {{"auto", mock::SnapshotFormat::automatic},
+                                                      {"hdf5", mock::SnapshotFormat::hdf5},
+                                                      {"gadget", mock::SnapshotFormat::gadget2},
+                                                      {"ascii", mock::SnapshotFormat::ascii}};
 
 class SchemaBuilder {
  public:
@@ -466,7 +468,7 @@ std::vector<Field> build_schema() {
       "snapshot.path", [](auto& c) -> auto& { return c.snapshot.path; },
       "snapshot file; empty or absent = the built-in galaxy of `model:`", src);
   s.choice(
-      "snapshot.format", [](auto& c) -> auto& { return c.snapshot.format; }, format_choices,
+      "snapshot.format", [](auto& c) -> auto& { return c.snapshot.read.format; }, format_choices,
       "file format; auto = from the file's contents", src);
   {
     Field f = SchemaBuilder::base(
@@ -482,33 +484,33 @@ std::vector<Field> build_schema() {
       std::vector<int> types;
       for (std::size_t k = 0; k < list.size(); ++k)
         types.push_back(static_cast<int>(checked_integer(list[k], w, Bounds{0.0, 5.0})));
-      c.snapshot.types = types;
+      c.snapshot.read.types = types;
     };
     f.emit = [](const RunConfig& c) {
       std::vector<ConfigValue> v;
-      for (const int t : c.snapshot.types) v.push_back(ConfigValue::make_int(t));
+      for (const int t : c.snapshot.read.types) v.push_back(ConfigValue::make_int(t));
       return ConfigValue::make_list(v);
     };
     s.add(f);
   }
   s.optional_number(
-      "snapshot.units.length_kpc", [](auto& c) -> auto& { return c.snapshot.units_length_kpc; }, positive,
-      "kpc", "one code length unit; null = from the file (Gadget: 1 kpc/h)", src);
+      "snapshot.units.length_kpc", [](auto& c) -> auto& { return c.snapshot.read.units.length_kpc; },
+      positive, "kpc", "one code length unit; null = from the file (Gadget: 1 kpc/h)", src);
   s.optional_number(
-      "snapshot.units.velocity_kms", [](auto& c) -> auto& { return c.snapshot.units_velocity_kms; }, positive,
-      "km/s", "one code velocity unit; null = from the file (Gadget: 1 km/s)", src);
+      "snapshot.units.velocity_kms", [](auto& c) -> auto& { return c.snapshot.read.units.velocity_kms; },
+      positive, "km/s", "one code velocity unit; null = from the file (Gadget: 1 km/s)", src);
   s.optional_number(
-      "snapshot.units.mass_msun", [](auto& c) -> auto& { return c.snapshot.units_mass_msun; }, positive,
-      "Msun", "one code mass unit; null = from the file (Gadget: 1e10 Msun/h)", src);
+      "snapshot.units.mass_msun", [](auto& c) -> auto& { return c.snapshot.read.units.mass_msun; },
+      positive, "Msun", "one code mass unit; null = from the file (Gadget: 1e10 Msun/h)", src);
   s.boolean(
-      "snapshot.units.divide_by_h", [](auto& c) -> auto& { return c.snapshot.divide_by_h; },
+      "snapshot.units.divide_by_h", [](auto& c) -> auto& { return c.snapshot.read.divide_by_h; },
       "divide lengths and masses by the file's HubbleParam h", src);
   s.boolean(
-      "snapshot.centre", [](auto& c) -> auto& { return c.snapshot.centre; }, "re-centre on the particles",
-      src);
+      "snapshot.centre", [](auto& c) -> auto& { return c.snapshot.frame.recentre; },
+      "re-centre on the particles, remove the systemic velocity, make the disk prograde", src);
   s.boolean(
-      "snapshot.align_bar", [](auto& c) -> auto& { return c.snapshot.align_bar; },
-      "rotate the disk so that the bar lies along +x", src);
+      "snapshot.align_bar", [](auto& c) -> auto& { return c.snapshot.frame.align_bar; },
+      "rotate the disk so that the bar lies along +x (without centre: about the file's origin)", src);
   add_intrinsic_fields(s, src);
 
   // model: (mock::GalaxyModelParams; member names are the keys)

@@ -1,7 +1,6 @@
 // The config schema as Python sees it: the key list (for keyword arguments
 // and their help), "did you mean", and the resolution of overrides into one
 // checked RunConfig. Nothing here knows a key by name.
-#include <omp.h>
 #include <pybind11/stl.h>
 
 #include <optional>
@@ -48,18 +47,20 @@ pipelines::RunConfig resolve_config(const std::vector<std::string>& sets, const 
   return std::move(plan.tasks.at(0).config);
 }
 
-ThreadsGuard::ThreadsGuard(int threads) : previous_(omp_get_max_threads()), set_(threads > 0) {
+namespace {
+
+int checked_threads(int threads) {
   if (threads < 0) throw twcore::ConfigError("threads = " + std::to_string(threads) + ": must be >= 0");
   if (threads > pipelines::max_thread_count())
     throw twcore::ConfigError("threads = " + std::to_string(threads) +
                               ": must be <= " + std::to_string(pipelines::max_thread_count()) +
                               " (4 per hardware thread of this machine)");
-  if (set_) omp_set_num_threads(threads);
+  return threads;
 }
 
-ThreadsGuard::~ThreadsGuard() {
-  if (set_) omp_set_num_threads(previous_);
-}
+}  // namespace
+
+ThreadsGuard::ThreadsGuard(int threads) : scoped_(checked_threads(threads)) {}
 
 void bind_config(py::module_& m) {
   m.def(

@@ -10,6 +10,7 @@
 #include <vector>
 
 #include "mock/psf_convolver.hpp"
+#include "mock/threads.hpp"
 #include "pipelines/run_config.hpp"
 
 namespace twmock_python {
@@ -27,13 +28,9 @@ pipelines::RunConfig resolve_config(const std::vector<std::string>& sets, const 
 class ThreadsGuard {
  public:
   explicit ThreadsGuard(int threads);
-  ~ThreadsGuard();
-  ThreadsGuard(const ThreadsGuard&) = delete;
-  ThreadsGuard& operator=(const ThreadsGuard&) = delete;
 
  private:
-  int previous_;
-  bool set_;
+  mock::ScopedThreads scoped_;
 };
 
 // The process's PSF convolver (FFTW_ESTIMATE plans; bind_maps.cpp).

@@ -243,5 +243,6 @@ TEST_CASE("FFTW threads (fftw3_omp) give the single-thread result", "[property][
     REQUIRE_THAT(a2.values()[i], WithinAbs(a1.values()[i], tol));
     REQUIRE_THAT(b2.values()[i], WithinAbs(b1.values()[i], tol));
   }
-  CHECK_THROWS_WITH(PsfConvolver(ConvolverOptions{true, 0}), Catch::Contains("fft_threads = 0"));
+  CHECK_NOTHROW(PsfConvolver(ConvolverOptions{true, 0}));  // 0: OpenMP's default (mock/threads.hpp)
+  CHECK_THROWS_WITH(PsfConvolver(ConvolverOptions{true, -1}), Catch::Contains("fft_threads = -1"));
 }

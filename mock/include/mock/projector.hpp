@@ -46,12 +46,14 @@ class Projector {
   FineMaps project(const ParticleSet& particles, const ViewParams& view, const FineGrid& grid,
                    DepositScheme scheme, bool with_v2 = false);
 
-  // Upper limit on the OpenMP threads used (each holds its own grid); 0 = no limit.
-  void set_max_threads(int n) { max_threads_ = n; }
+  // The OpenMP threads of a deposit (mock/threads.hpp: 0 = OpenMP's
+  // default). Fewer with fewer particles (one per 1e5), and at most 16, as
+  // each holds its own grid.
+  void set_threads(int threads) { threads_ = threads; }
 
  private:
   std::vector<std::vector<std::int64_t>> grids_;  // per thread, kept zeroed between calls
-  int max_threads_ = 16;
+  int threads_ = 0;
 };
 
 }  // namespace mock

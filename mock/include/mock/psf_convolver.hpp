@@ -39,7 +39,10 @@ struct ConvolverOptions {
   // docs/PERFORMANCE.md), chosen by timing, so another process may pick
   // another algorithm (and rounding) unless it imports this one's wisdom.
   bool measure = false;
-  int fft_threads = 1;  // FFTW threads per transform (fftw3_omp); 1 when the caller parallelises
+  // FFTW threads per transform (fftw3_omp; mock/threads.hpp: 0 = OpenMP's
+  // default). 1 when the caller parallelises, and to keep the bits: a
+  // threaded transform equals the serial one only to rounding.
+  int fft_threads = 1;
 };
 
 // Output spaxel (I, J) = sum of the fine pixels

@@ -8,11 +8,16 @@
 #include <cstddef>
 #include <string>
 
+#include "mock/threads.hpp"
 #include "twcore/error.hpp"
 #include "view_transform.hpp"
 
 namespace mock {
 namespace {
+
+// Each deposit thread holds a grid of its own (~10 MB at 1000^2 pixels):
+// more than this many would cost more memory than they save time.
+constexpr int max_deposit_threads = 16;
 
 // Largest power of two 2^k with bound * 2^k < 2^61: sums of |values| <= bound
 // then stay 4x below the int64 range.
@@ -172,8 +177,7 @@ void Projector::project(const ParticleSet& particles, const ViewParams& view, co
   const int stride = with_v2 ? 3 : 2;
   const std::size_t cells = d.trash + static_cast<std::size_t>(n) + 2;  // + scratch for dropped particles
   const std::size_t len = cells * static_cast<std::size_t>(stride);
-  int nt = std::max(1, omp_get_max_threads());
-  if (max_threads_ > 0) nt = std::min(nt, max_threads_);
+  int nt = std::min(std::max(1, resolve_threads(threads_)), max_deposit_threads);
   nt = static_cast<int>(
       std::min<std::size_t>(static_cast<std::size_t>(nt), std::max<std::size_t>(1, np / 100000)));
   if (grids_.size() < static_cast<std::size_t>(nt)) grids_.resize(static_cast<std::size_t>(nt));

@@ -14,6 +14,7 @@
 #include <type_traits>
 
 #include "mock/rebin.hpp"
+#include "mock/threads.hpp"
 #include "twcore/error.hpp"
 
 namespace mock {
@@ -215,11 +216,12 @@ struct PsfConvolver::Impl {
 };
 
 PsfConvolver::PsfConvolver(ConvolverOptions options) : impl_(std::make_unique<Impl>()) {
-  if (options.fft_threads < 1) {
+  if (options.fft_threads < 0) {
     throw twcore::ConfigError("PsfConvolver: fft_threads = " + std::to_string(options.fft_threads) +
-                              ": must be >= 1");
+                              ": must be >= 0 (0: OpenMP's default)");
   }
   impl_->options = options;
+  impl_->options.fft_threads = resolve_threads(options.fft_threads);
 }
 
 PsfConvolver::~PsfConvolver() = default;

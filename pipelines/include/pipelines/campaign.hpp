@@ -83,7 +83,7 @@ struct RunOptions {
   bool resume = false;
   bool quiet = false;
   double progress_interval_s = 5.0;  // between plain progress lines in a log (not a terminal)
-  int threads = 0;                   // 0 = OpenMP's default
+  int threads = 0;                   // 0 = OpenMP's default, n = at most n (mock/threads.hpp)
   // FFTW wisdom shared between runs (--fft-wisdom): read before planning if
   // it exists, written after. Runs sharing it give byte-identical outputs.
   // A resume prefers the wisdom stored in out_dir (.twmock-fft-wisdom).

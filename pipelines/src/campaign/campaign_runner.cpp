@@ -8,6 +8,7 @@
 #include <mutex>
 #include <thread>
 
+#include "mock/threads.hpp"
 #include "pipelines/mpi_session.hpp"
 #include "pipelines/progress.hpp"
 #include "run_directory.hpp"
@@ -45,8 +46,7 @@ RunSummary run_campaign(const CampaignPlan& plan, const ExecutorFactory& factory
     if (!done[g]) pending.push_back(g);
 
   // OMP_NUM_THREADS is bounded as --threads is.
-  const int max_threads =
-      std::min(options.threads > 0 ? options.threads : omp_get_max_threads(), max_thread_count());
+  const int max_threads = std::min(mock::resolve_threads(options.threads), max_thread_count());
   context.n_threads = max_threads;
   // Threads over groups when there are enough of them; otherwise one group
   // at a time, each stage using the threads itself.
@@ -77,7 +77,7 @@ RunSummary run_campaign(const CampaignPlan& plan, const ExecutorFactory& factory
     if (!pending.empty())
       detail::store_run_state(options, detail::prepare_run_state(plan, *probe, options));
     if (outer == 1) {
-      omp_set_num_threads(max_threads);
+      const mock::ScopedThreads threads(max_threads);  // each stage's regions; the caller's default after
       for (const std::size_t g : pending) {
         if (stop) break;
         finish_group(detail::run_group_named(plan, *probe, g));

@@ -212,7 +212,8 @@ void add_run_command(CLI::App& app) {
       ->excludes(measure)
       ->excludes(wisdom);
   cmd->add_option("--threads", args->threads,
-                  "OpenMP threads (default: OMP_NUM_THREADS or all cores; at most 4 per hardware thread)")
+                  "OpenMP threads: 0 (the default) = OMP_NUM_THREADS or all cores, N = at most N (at most 4 "
+                  "per hardware thread); no number depends on it")
       ->check(CLI::Validator(
           [](const std::string& text) -> std::string {
             long long v = -1;

@@ -11,12 +11,17 @@ target_compile_definitions(twmock_catch_main PUBLIC
   TWMOCK_SOURCE_DIR="${CMAKE_SOURCE_DIR}"
   TWMOCK_BINARY_DIR="${CMAKE_BINARY_DIR}")
 
+include(support/layering.cmake)
+
 # twmock_test(<name> SOURCES <files...> LIBS <targets...>)
 function(twmock_test name)
   cmake_parse_arguments(ARG "" "" "SOURCES;LIBS" ${ARGN})
   add_executable(${name} ${ARG_SOURCES})
   target_link_libraries(${name} PRIVATE twmock_catch_main ${ARG_LIBS})
   add_test(NAME ${name} COMMAND ${name})
+  if(CMAKE_CURRENT_LIST_DIR STREQUAL "${CMAKE_CURRENT_FUNCTION_LIST_DIR}/twcore")
+    twmock_require_layer_deferred(${name} twcore)  # support/layering.cmake
+  endif()
   add_test(NAME ${name}_science COMMAND ${name} "[science]")
   set_tests_properties(${name}_science PROPERTIES LABELS science)
   # An executable with no [science] test exits non-zero on an empty match:

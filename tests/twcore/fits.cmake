@@ -14,6 +14,7 @@ twmock_test(test_twcore_fits
 # astropy cannot be imported.
 add_executable(fits_sample_writer ${CMAKE_CURRENT_LIST_DIR}/test_fits_sample_writer.cpp)
 target_link_libraries(fits_sample_writer PRIVATE twcore_fits PkgConfig::CFITSIO)
+twmock_require_layer_deferred(fits_sample_writer twcore)
 find_program(TWMOCK_SYSTEM_PYTHON NAMES python3 PATHS /usr/bin NO_DEFAULT_PATH)
 if(TWMOCK_SYSTEM_PYTHON)
   set(fits_sample ${CMAKE_BINARY_DIR}/test-scratch/fits_sample.fits)

@@ -1,12 +1,13 @@
-// Acceptance of the TW core on the built-in model's analytic maps (razor-thin,
-// particle-free: the continuity equation holds exactly, so TW is exact up to
-// spaxel quadrature).
+// Acceptance of the TW core on analytic maps built here (analytic_bar_maps.hpp:
+// a rigidly turning bar in an axisymmetric disk, razor-thin, particle-free:
+// the continuity equation holds exactly, so TW is exact up to spaxel
+// quadrature). The same checks on mock's built-in galaxy, and those that need
+// its second pattern or mock's recast, are in tests/mock/test_tw_on_model.cpp.
 #include <algorithm>
 #include <catch2/catch.hpp>
 #include <cmath>
 
-#include "mock/recast.hpp"
-#include "tw_test_maps.hpp"
+#include "analytic_bar_maps.hpp"
 #include "twcore/bar_region.hpp"
 #include "twcore/tw_method.hpp"
 #include "twcore/units.hpp"
@@ -22,11 +23,10 @@ constexpr double omega_b = 36.3;
 
 TEST_CASE("favourable views: TW averaging and fitting recover Omega_b to 0.1%, each slit to 0.5%",
           "[tw][analytic]") {
-  const mock::GalaxyModel model(tw_test::bar_params());
   for (const double phi : {30.0, 45.0, 60.0}) {
     for (const double incl : {30.0, 45.0, 60.0}) {
       INFO("phi_bar " << phi << " i " << incl);
-      const MapSet maps = tw_test::model_maps(model, phi, incl);
+      const MapSet maps = tw_test::bar_maps(phi, incl);
       const TwResult r = measure_tw(maps, TwOptions{});
       // Paper-default slits: 1.2", aligned rows, inner slits, Xc/Vsys fitted.
       const auto* avg = r.method("tw_average");
@@ -63,13 +63,12 @@ TEST_CASE("favourable views: TW averaging and fitting recover Omega_b to 0.1%, e
 }
 
 TEST_CASE("maps shifted by a known Xc and Vsys are corrected back", "[tw][analytic][xcvsys]") {
-  const mock::GalaxyModel model(tw_test::bar_params());
   const double spk = twcore::units::arcsec_to_kpc(0.4, 100.0);
   for (const double shift_pix : {1.0, -0.6}) {
     for (const auto fp : {SlitFootprint::aligned, SlitFootprint::exact}) {
       if (fp == SlitFootprint::aligned && std::fabs(shift_pix - std::round(shift_pix)) > 0.0) continue;
       INFO("shift " << shift_pix << " pix, footprint " << to_string(fp));
-      MapSet maps = tw_test::model_maps(model, 45.0, 45.0);
+      MapSet maps = tw_test::bar_maps(45.0, 45.0);
       // Moving the assumed centre by -d puts the galaxy at X = +d.
       maps.geometry.centre_x_pix -= shift_pix;
       // Opposite signs: a shift d with Vsys = Omega sin i d would sit on the
@@ -143,13 +142,11 @@ TEST_CASE("the Xc/Vsys search finds an isolated minimum to better than its grid"
   // Two pairs whose Omegas differ unless Xc = 0.0123 kpc, Vsys = 1.234 km/s.
   const double xt = 0.0123, vt = 1.234;
   std::vector<PairTerms> pairs;
-  const double om[2][2] = {{20.0, 30.0}, {50.0, 10.0}};  // (+, -) pattern speeds differ between slits
   for (int k = 0; k < 2; ++k) {
     const double s = 5.0, bp = 1.0 + k, bm = -(1.2 + k);
     // Choose A so that Omega_+ = Omega_- = W_k at (xt, vt), with W_k different per pair.
     const double wk = 25.0 + 5.0 * k;
     pairs.push_back({wk * (bp - xt * s) + vt * s, bp, s, wk * (bm - xt * s) + vt * s, bm, s});
-    (void)om;
   }
   // The valley direction differs between pairs (different W_k), so the point is unique.
   XcVsysOptions o;
@@ -166,71 +163,9 @@ TEST_CASE("the Xc/Vsys search finds an isolated minimum to better than its grid"
   CHECK(g.status == TwStatus::flagged);
 }
 
-TEST_CASE("footprints on grids rotated to PA_disk 0-90: exact < 0.5%, irregular scatters more, recast less",
-          "[tw][analytic][footprint]") {
-  const mock::GalaxyModel model(tw_test::bar_params());
-  auto spread = [](const std::vector<double>& v) {
-    const auto [lo, hi] = std::minmax_element(v.begin(), v.end());
-    return (*hi - *lo) / omega_b;
-  };
-  std::vector<double> exact, irregular, recast;
-  for (double pa = 0.0; pa <= 90.0; pa += 15.0) {
-    const MapSet maps = tw_test::model_maps(model, 45.0, 45.0, pa);
-    TwOptions o;
-    o.footprint = SlitFootprint::exact;
-    exact.push_back(*measure_tw(maps, o).method("tw_average")->omega_p);
-    o.footprint = SlitFootprint::irregular;
-    irregular.push_back(*measure_tw(maps, o).method("tw_average")->omega_p);
-    o.footprint = SlitFootprint::aligned;
-    recast.push_back(*measure_tw(mock::recast_to_major_axis(maps), o).method("tw_average")->omega_p);
-  }
-  INFO("spread exact " << spread(exact) << " irregular " << spread(irregular) << " recast "
-                       << spread(recast));
-  CHECK(spread(exact) < 5e-3);
-  CHECK(spread(irregular) > 2.0 * spread(exact));
-  // The paper's Fig. 11 finding: recasting scatters less than irregular slits.
-  CHECK(spread(recast) < spread(irregular));
-}
-
-TEST_CASE("two patterns: each slit's Omega_p is the X Sigma-weighted mixture of the two speeds",
-          "[tw][analytic][two-pattern]") {
-  const mock::GalaxyModel model(tw_test::two_pattern_params());
-  const double om1 = model.pattern_speed(0), om2 = model.pattern_speed(1);
-  TwOptions o;
-  o.slits = SlitSelection::all;
-  o.xc_vsys.mode = twcore::XcVsysMode::fixed;  // the maps are centred; the identity is about the integrals
-  const TwResult total = measure_tw(tw_test::model_maps(model, 45.0, 45.0), o);
-  const TwResult pop1 = measure_tw(tw_test::model_maps(model, 45.0, 45.0, 90.0, 0.0, 0), o);
-  const TwResult pop2 = measure_tw(tw_test::model_maps(model, 45.0, 45.0, 90.0, 0.0, 1), o);
-  REQUIRE(total.slits.size() == pop1.slits.size());
-  int checked = 0, differ = 0;
-  for (std::size_t k = 0; k < total.slits.size(); ++k) {
-    const auto& s = total.slits[k];
-    if (!s.omega_p) continue;
-    const auto mix = omega_mixture(pop1.slits[k].sum_x_sigma, om1, pop2.slits[k].sum_x_sigma, om2);
-    REQUIRE(mix);
-    INFO("slit " << k << " omega " << *s.omega_p << " mixture " << *mix);
-    // Exact identity up to map quadrature; 1% is the issue's bound.
-    CHECK_THAT(*s.omega_p, WithinRel(*mix, 1e-2));
-    // The paper's Eq. 8 approximation weights by flux instead: far off here
-    // in the outer slits, where the bar population has flux but no X Sigma.
-    const double f1 = pop1.slits[k].sum_sigma, f2 = pop2.slits[k].sum_sigma;
-    if (std::fabs((om1 * f1 + om2 * f2) / (f1 + f2) - *mix) > 0.05 * *mix) ++differ;
-    ++checked;
-  }
-  CHECK(checked >= 20);
-  CHECK(differ > 0);
-  // The two-pattern fit separates the inner and outer slopes.
-  REQUIRE(total.two_pattern.omega_inner);
-  REQUIRE(total.two_pattern.omega_outer);
-  CHECK(*total.two_pattern.omega_outer < *total.two_pattern.omega_inner);
-  CHECK(std::fabs(*total.two_pattern.omega_outer - om2) < std::fabs(*total.two_pattern.omega_outer - om1));
-}
-
 TEST_CASE("Omega_weighted of paper Eq. 8 weights the two speeds by the slit's flux in and out of the region",
           "[tw][two-pattern]") {
-  const mock::GalaxyModel model(tw_test::bar_params());
-  const MapSet maps = tw_test::model_maps(model, 45.0, 45.0);
+  const MapSet maps = tw_test::bar_maps(45.0, 45.0);
   const auto slits = lay_slits(maps, TwOptions{});
   const EllipseRegion region{8.0, 0.47, 0.0};
   for (const auto& s : {slits.front(), slits.back()}) {
@@ -248,13 +183,12 @@ TEST_CASE("Omega_weighted of paper Eq. 8 weights the two speeds by the slit's fl
 
 TEST_CASE("PA error has the paper's sign: a larger bar - major-axis angle raises Omega_p",
           "[tw][analytic][pa]") {
-  const mock::GalaxyModel model(tw_test::bar_params());
   TwOptions o;
   for (const double phi : {45.0, 135.0}) {
     const double plus =
-        *measure_tw(tw_test::model_maps(model, phi, 45.0, 90.0, 3.0), o).method("tw_average")->omega_p;
+        *measure_tw(tw_test::bar_maps(phi, 45.0, 90.0, 3.0), o).method("tw_average")->omega_p;
     const double minus =
-        *measure_tw(tw_test::model_maps(model, phi, 45.0, 90.0, -3.0), o).method("tw_average")->omega_p;
+        *measure_tw(tw_test::bar_maps(phi, 45.0, 90.0, -3.0), o).method("tw_average")->omega_p;
     INFO("phi " << phi << ": dPA +3 -> " << plus << ", dPA -3 -> " << minus);
     // dPA > 0 turns the true disk counterclockwise: for phi_bar < 90 this
     // widens the angle between the bar and the assumed major axis (paper Sect. 4.5.1).

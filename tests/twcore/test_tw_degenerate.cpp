@@ -3,21 +3,14 @@
 #include <catch2/catch.hpp>
 #include <cmath>
 
-#include "tw_test_maps.hpp"
+#include "analytic_bar_maps.hpp"
 #include "twcore/error.hpp"
 #include "twcore/tw_method.hpp"
 
 using namespace twcore;
 
-namespace {
-const mock::GalaxyModel& model() {
-  static const mock::GalaxyModel m(tw_test::bar_params());
-  return m;
-}
-}  // namespace
-
 TEST_CASE("i = 0: Omega_p sin i is measured, Omega_p is undefined with a reason", "[tw][degenerate]") {
-  MapSet maps = tw_test::model_maps(model(), 45.0, 30.0);
+  MapSet maps = tw_test::bar_maps(45.0, 30.0);
   maps.geometry.incl_deg = 0.0;
   const TwResult r = measure_tw(maps, TwOptions{});
   for (const auto& s : r.slits) {
@@ -33,7 +26,7 @@ TEST_CASE("i = 0: Omega_p sin i is measured, Omega_p is undefined with a reason"
 }
 
 TEST_CASE("no inclination anywhere is an input error", "[tw][input]") {
-  MapSet maps = tw_test::model_maps(model(), 45.0, 45.0);
+  MapSet maps = tw_test::bar_maps(45.0, 45.0);
   maps.geometry.incl_deg.reset();
   CHECK_THROWS_WITH(measure_tw(maps, TwOptions{}), Catch::Contains("no inclination"));
   maps.geometry.incl_deg = 95.0;
@@ -41,7 +34,7 @@ TEST_CASE("no inclination anywhere is an input error", "[tw][input]") {
 }
 
 TEST_CASE("a slit masked at the minor axis is empty", "[tw][degenerate]") {
-  MapSet maps = tw_test::model_maps(model(), 45.0, 45.0);
+  MapSet maps = tw_test::bar_maps(45.0, 45.0);
   maps.mask.assign(maps.flux.size(), 1);
   maps.mask[maps.flux.index(50, 53)] = 0;  // inside the +1.2" slit, on the minor axis
   const TwResult r = measure_tw(maps, TwOptions{});
@@ -55,7 +48,7 @@ TEST_CASE("a slit masked at the minor axis is empty", "[tw][degenerate]") {
 }
 
 TEST_CASE("a bar on the major axis gives zero TW integrals: undefined, not NaN", "[tw][degenerate]") {
-  const MapSet maps = tw_test::model_maps(model(), 0.0, 45.0);
+  const MapSet maps = tw_test::bar_maps(0.0, 45.0);
   TwOptions o;
   o.slits = SlitSelection::all;
   o.xc_vsys.mode = twcore::XcVsysMode::fixed;
@@ -78,7 +71,11 @@ TEST_CASE("a bar on the major axis gives zero TW integrals: undefined, not NaN",
 }
 
 TEST_CASE("a denominator within the noise is undefined, weak slits are flagged", "[tw][degenerate][noise]") {
-  MapSet maps = tw_test::model_maps(model(), 45.0, 45.0);
+  // A faint co-rotating oval out to 8 kpc gives the slits beyond the bar a
+  // small but non-zero denominator (without it they are zero to round-off).
+  tw_test::AnalyticBar bar;
+  bar.oval_peak = 0.01;
+  MapSet maps = tw_test::bar_maps(45.0, 45.0, 90.0, 0.0, 101, 4, bar);
   maps.flux_err = Image(maps.nx(), maps.ny());
   maps.velocity_err = Image(maps.nx(), maps.ny(), 5.0);
   for (std::size_t k = 0; k < maps.flux.size(); ++k) maps.flux_err->data()[k] = 0.05 * maps.flux.data()[k];
@@ -91,7 +88,8 @@ TEST_CASE("a denominator within the noise is undefined, weak slits are flagged",
       ++noise_undefined;
     if (s.status == TwStatus::undefined || s.reason.find("not significantly") != std::string::npos) ++bad;
   }
-  // The outer slits (|<X>| ~ 0 beyond the bar: pairs 6-16 of 16) cannot carry a measurement.
+  // The slits beyond the bar (pairs 5-16 of 16: only the oval's weak X Sigma,
+  // then none) cannot carry a measurement.
   CHECK(noise_undefined > 0);
   CHECK(bad >= 20);
   // The inner slits are still good, with propagated errors.
@@ -105,7 +103,7 @@ TEST_CASE("a denominator within the noise is undefined, weak slits are flagged",
 }
 
 TEST_CASE("one slit: an average but no scatter", "[tw][degenerate]") {
-  const MapSet maps = tw_test::model_maps(model(), 45.0, 45.0);
+  const MapSet maps = tw_test::bar_maps(45.0, 45.0);
   TwOptions o;
   o.slits = SlitSelection::list;
   o.slit_offsets_arcsec = {2.4};

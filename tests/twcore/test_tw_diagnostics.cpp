@@ -3,7 +3,7 @@
 #include <catch2/catch.hpp>
 #include <cmath>
 
-#include "tw_test_maps.hpp"
+#include "analytic_bar_maps.hpp"
 #include "twcore/pa_diagnostic.hpp"
 #include "twcore/tw_method.hpp"
 
@@ -12,10 +12,6 @@ using Catch::Matchers::WithinRel;
 using namespace twcore;
 
 namespace {
-const mock::GalaxyModel& model() {
-  static const mock::GalaxyModel m(tw_test::bar_params());
-  return m;
-}
 
 // A Gaussian LOSVD of dispersion 30 km/s around each spaxel's V, weighted by flux.
 void add_cube(MapSet& maps) {
@@ -40,7 +36,7 @@ void add_cube(MapSet& maps) {
 }  // namespace
 
 TEST_CASE("convergence profiles end at the slit's measurement", "[tw][convergence]") {
-  const MapSet maps = tw_test::model_maps(model(), 45.0, 45.0);
+  const MapSet maps = tw_test::bar_maps(45.0, 45.0);
   const TwResult r = measure_tw(maps, TwOptions{});
   for (const auto& s : r.slits) {
     if (!s.used) continue;
@@ -51,7 +47,7 @@ TEST_CASE("convergence profiles end at the slit's measurement", "[tw][convergenc
     REQUIRE(s.converge_dist_kpc);
     REQUIRE(s.converge_dist_den_kpc);
     // Paper Sect. 4.1: the ratio converges no later than the integrals
-    // (here at once: continuity holds line by line in this model).
+    // (here at once: continuity holds line by line in these maps).
     CHECK(*s.converge_dist_kpc <= *s.converge_dist_den_kpc);
     CHECK(*s.converge_dist_den_kpc > 2.0);  // the integrals need the bar region
     for (std::size_t j = 1; j < s.profile.size(); ++j)
@@ -60,7 +56,7 @@ TEST_CASE("convergence profiles end at the slit's measurement", "[tw][convergenc
 }
 
 TEST_CASE("MK from the collapsed cube agrees with TW fitting; without a cube it says so", "[tw][mk]") {
-  MapSet maps = tw_test::model_maps(model(), 45.0, 45.0);
+  MapSet maps = tw_test::bar_maps(45.0, 45.0);
   TwOptions o;
   o.methods = {TwMethod::tw_fit, TwMethod::mk};
   const TwResult no_cube = measure_tw(maps, o);
@@ -87,7 +83,7 @@ TEST_CASE("MK from the collapsed cube agrees with TW fitting; without a cube it 
 
 TEST_CASE("the PA diagnostic's scatter about the mean prefers the true PA", "[tw][pa]") {
   // The true disk is turned by +3 deg from the assumed major axis.
-  const MapSet maps = tw_test::model_maps(model(), 45.0, 45.0, 90.0, 3.0);
+  const MapSet maps = tw_test::bar_maps(45.0, 45.0, 90.0, 3.0);
   TwOptions o;
   o.footprint = SlitFootprint::exact;
   const PaDiagnostic d = pa_diagnostic(maps, o);
@@ -108,7 +104,7 @@ TEST_CASE("the PA diagnostic's scatter about the mean prefers the true PA", "[tw
 }
 
 TEST_CASE("without a bar length, inner slits come from the profiles", "[tw][selection]") {
-  const MapSet maps = tw_test::model_maps(model(), 45.0, 45.0);
+  const MapSet maps = tw_test::bar_maps(45.0, 45.0);
   TwOptions o;
   o.bar_half_length_kpc = 0.0;
   const TwResult r = measure_tw(maps, o);
@@ -130,7 +126,7 @@ TEST_CASE("without a bar length, inner slits come from the profiles", "[tw][sele
 }
 
 TEST_CASE("bootstrap and Monte Carlo are seeded; PA errors become the error bar", "[tw][uncertainty]") {
-  MapSet maps = tw_test::model_maps(model(), 45.0, 45.0, 90.0, 0.0, -1, 61);
+  MapSet maps = tw_test::bar_maps(45.0, 45.0, 90.0, 0.0, 61);
   TwOptions o;
   o.uncertainty.n_bootstrap = 200;
   o.uncertainty.n_monte_carlo = 24;

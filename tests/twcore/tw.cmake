@@ -3,4 +3,4 @@ twmock_test(test_twcore_tw
           ${CMAKE_CURRENT_LIST_DIR}/test_tw_slits.cpp ${CMAKE_CURRENT_LIST_DIR}/test_tw_line_fit.cpp
           ${CMAKE_CURRENT_LIST_DIR}/test_tw_analytic.cpp ${CMAKE_CURRENT_LIST_DIR}/test_tw_degenerate.cpp
           ${CMAKE_CURRENT_LIST_DIR}/test_tw_diagnostics.cpp
-  LIBS twcore_tw mock_model mock_maps)
+  LIBS twcore_tw)

@@ -1,7 +1,8 @@
 #pragma once
-// Analytic map sets for the TW tests: the built-in galaxy model's razor-thin
-// maps (mock::GalaxyModel::analytic_maps), on which the TW identity holds by
-// construction (continuity is exact, the m = 2 part vanishes beyond the bar).
+// Analytic map sets for the TW tests on mock's model: the built-in galaxy
+// model's razor-thin maps (mock::GalaxyModel::analytic_maps), on which the TW
+// identity holds by construction (continuity is exact, the m = 2 part
+// vanishes beyond the bar). twcore's own tests use tests/twcore/analytic_bar_maps.hpp.
 #include "mock/galaxy_model.hpp"
 #include "twcore/maps.hpp"
 

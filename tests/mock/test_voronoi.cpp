@@ -241,50 +241,125 @@ TEST_CASE("Voronoi options are validated with the key and value", "[voronoi][inp
   REQUIRE_THROWS_AS(mock::voronoi_bin(6, 5, sn, {}, opt), twcore::InputError);
 }
 
-TEST_CASE("Binning maps conserves flux and momentum per bin", "[voronoi][property]") {
+TEST_CASE("Binning maps conserves flux and momentum per bin and makes every map constant over a bin",
+          "[voronoi][property]") {
   const int n = 41;
   twcore::MapSet maps;
   maps.flux = twcore::Image(n, n);
   maps.velocity = twcore::Image(n, n);
-  maps.dispersion = twcore::Image(n, n, 50.0);
+  maps.dispersion = twcore::Image(n, n);
+  maps.flux_err = twcore::Image(n, n);
+  maps.velocity_err = twcore::Image(n, n);
   maps.flux_unit = mock::flux_unit_nanomaggy;
+  // A 3-channel LOSVD whose spectra differ from spaxel to spaxel.
+  twcore::LosvdCube cube;
+  cube.nx = cube.ny = n;
+  cube.nchan = 3;
+  cube.data.assign(static_cast<std::size_t>(n) * n * 3, 0.0);
   const double c = 0.5 * (n - 1);
   for (int iy = 0; iy < n; ++iy) {
     for (int ix = 0; ix < n; ++ix) {
-      maps.flux(ix, iy) = 2.0 * std::exp(-std::hypot(ix - c, iy - c) / 6.0);
+      const double r = std::hypot(ix - c, iy - c);
+      maps.flux(ix, iy) = 2.0 * std::exp(-r / 6.0);
       maps.velocity(ix, iy) = 200.0 * std::tanh((ix - c) / 4.0);
+      maps.dispersion.value()(ix, iy) = 50.0 + 0.5 * r;
+      maps.flux_err.value()(ix, iy) = 0.01 + 0.02 * maps.flux(ix, iy);
+      maps.velocity_err.value()(ix, iy) = 3.0 + 0.1 * r;
+      for (int ic = 0; ic < 3; ++ic) cube(ix, iy, ic) = maps.flux(ix, iy) * (1.0 + ic * (ix - c) / n);
     }
   }
+  maps.losvd = cube;
+  // A few masked spaxels inside the disk: not binned, their values untouched.
+  maps.mask.assign(maps.flux.size(), 1);
+  for (const int ix : {18, 19, 25}) maps.mask[maps.flux.index(ix, 22)] = 0;
   mock::SignalNoise sn;
   for (const double f : maps.flux.values()) {
     sn.signal.push_back(1000.0 * f);
     sn.noise.push_back(std::sqrt(1000.0 * f));
   }
-  double f_before = 0.0, p_before = 0.0;
-  for (std::size_t i = 0; i < maps.flux.size(); ++i) {
-    f_before += maps.flux.values()[i];
-    p_before += maps.flux.values()[i] * maps.velocity.values()[i];
-  }
+  const twcore::MapSet before = maps;
   mock::VoronoiOptions opt;
   opt.target_sn = 40.0;
   const auto r = mock::voronoi_bin_maps(maps, sn, opt);
   REQUIRE(maps.n_bins == r.n_bins());
   REQUIRE(maps.bin_id == r.bin_id);
-  double f_after = 0.0, p_after = 0.0;
+
+  // The documented averages (mock/voronoi.hpp, apply_voronoi_bins), recounted
+  // bin by bin from the unbinned maps. All fluxes are > 0, so the velocity
+  // weight max(F, 0) is F.
+  struct Sums {
+    double n = 0, f = 0, fv = 0, fq = 0, e2 = 0, ve2 = 0;
+    double spec[3] = {0, 0, 0};
+  };
+  std::map<int, Sums> sums;
+  const auto& f0 = before.flux.values();
+  const auto& v0 = before.velocity.values();
   for (std::size_t i = 0; i < maps.flux.size(); ++i) {
-    f_after += maps.flux.values()[i];
-    p_after += maps.flux.values()[i] * maps.velocity.values()[i];
+    if (r.bin_id[i] < 0) continue;
+    Sums& b = sums[r.bin_id[i]];
+    const double d = before.dispersion->values()[i], ve = f0[i] * before.velocity_err->values()[i];
+    b.n += 1.0;
+    b.f += f0[i];
+    b.fv += f0[i] * v0[i];
+    b.fq += f0[i] * (d * d + v0[i] * v0[i]);
+    b.e2 += before.flux_err->values()[i] * before.flux_err->values()[i];
+    b.ve2 += ve * ve;
+    for (std::size_t ic = 0; ic < 3; ++ic) b.spec[ic] += before.losvd->data[ic * maps.flux.size() + i];
   }
-  // Exact in arithmetic; rounding of a few thousand additions only.
-  REQUIRE_THAT(f_after, Catch::Matchers::WithinRel(f_before, 1e-12));
-  REQUIRE_THAT(p_after, Catch::Matchers::WithinAbs(p_before, 1e-9 * f_before * 200.0));
-  // Within a bin, flux and velocity are constant; dispersion includes the
-  // spread of V across the bin, so it is >= the 50 km/s of every spaxel.
+  REQUIRE(static_cast<int>(sums.size()) == r.n_bins());
+  REQUIRE(r.n_bins() < static_cast<int>(maps.flux.size()) / 4);  // the bins are many spaxels wide
+  std::map<int, std::size_t> first;  // a spaxel of each bin: every other one must equal it
+  int masked = 0;
   for (std::size_t i = 0; i < maps.flux.size(); ++i) {
-    const int b = r.bin_id[i];
-    REQUIRE(maps.dispersion->values()[i] >= 50.0 - 1e-9);
-    (void)b;
+    const int id = r.bin_id[i];
+    if (id < 0) {
+      // Unbinned (the masked spaxels): every map keeps its value.
+      ++masked;
+      CHECK(maps.flux.values()[i] == f0[i]);
+      CHECK(maps.velocity.values()[i] == v0[i]);
+      CHECK(maps.dispersion->values()[i] == before.dispersion->values()[i]);
+      CHECK(maps.flux_err->values()[i] == before.flux_err->values()[i]);
+      CHECK(maps.velocity_err->values()[i] == before.velocity_err->values()[i]);
+      continue;
+    }
+    const auto [it, is_first] = first.emplace(id, i);
+    const std::size_t j = it->second;
+    // Constant within a bin: the binning writes one value to all its spaxels.
+    if (!is_first) {
+      REQUIRE(maps.flux.values()[i] == maps.flux.values()[j]);
+      REQUIRE(maps.velocity.values()[i] == maps.velocity.values()[j]);
+      REQUIRE(maps.dispersion->values()[i] == maps.dispersion->values()[j]);
+      REQUIRE(maps.flux_err->values()[i] == maps.flux_err->values()[j]);
+      REQUIRE(maps.velocity_err->values()[i] == maps.velocity_err->values()[j]);
+      for (std::size_t ic = 0; ic < 3; ++ic)
+        REQUIRE(maps.losvd->data[ic * maps.flux.size() + i] == maps.losvd->data[ic * maps.flux.size() + j]);
+      continue;
+    }
+    // The values are the documented averages; the recount adds the same
+    // doubles in the same spaxel order, so only the last division differs
+    // in rounding (1e-12 relative covers it with room). The dispersion is the
+    // root of sum F (d^2 + V^2) / sum F - V^2, which cancels up to
+    // (200 / 50)^2 = 16 in relative precision: 1e-9 is far above that.
+    const Sums& b = sums[id];
+    const double v = b.fv / b.f;
+    INFO("bin " << id << " of " << b.n << " spaxels");
+    CHECK_THAT(maps.flux.values()[i], Catch::Matchers::WithinRel(b.f / b.n, 1e-12));
+    CHECK_THAT(maps.velocity.values()[i], Catch::Matchers::WithinAbs(v, 1e-12 * 200.0));
+    CHECK_THAT(maps.dispersion->values()[i], Catch::Matchers::WithinRel(std::sqrt(b.fq / b.f - v * v), 1e-9));
+    CHECK_THAT(maps.flux_err->values()[i], Catch::Matchers::WithinRel(std::sqrt(b.e2) / b.n, 1e-12));
+    CHECK_THAT(maps.velocity_err->values()[i], Catch::Matchers::WithinRel(std::sqrt(b.ve2) / b.f, 1e-12));
+    for (std::size_t ic = 0; ic < 3; ++ic)
+      CHECK_THAT(maps.losvd->data[ic * maps.flux.size() + i],
+                 Catch::Matchers::WithinRel(b.spec[ic] / b.n, 1e-12));
+    // Per bin, sum F and sum F V are conserved (n spaxels of the mean).
+    CHECK_THAT(b.n * maps.flux.values()[i], Catch::Matchers::WithinRel(b.f, 1e-12));
+    CHECK_THAT(b.n * maps.flux.values()[i] * maps.velocity.values()[i],
+               Catch::Matchers::WithinAbs(b.fv, 1e-12 * 200.0 * b.f));
+    // The dispersion includes the spread of V across the bin: it is at
+    // least the smallest spaxel dispersion, 50 km/s.
+    CHECK(maps.dispersion->values()[i] >= 50.0 - 1e-9);
   }
+  CHECK(masked == 3);
 }
 
 TEST_CASE("Binning a noisy mock r-band image end to end", "[voronoi][photometry]") {

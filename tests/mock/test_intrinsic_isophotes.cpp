@@ -76,17 +76,19 @@ TEST_CASE("the face-on image conserves mass and puts it where the particles are"
   p.push_back(9.0f, 0.0f, 0.0f, 0.0f, 0.0f, 0.0f, 1.0f, 2);  // off the image
   for (const double smooth : {0.0, 1.5}) {
     const mock::FaceOnImage img = mock::face_on_image(p, 2.0, 64, smooth);
-    double mass = 0.0, mx = 0.0;
+    double mass = 0.0, mx = 0.0, my = 0.0;
     const double dx = img.pixel_kpc();
     for (int j = 0; j < img.n; ++j)
       for (int i = 0; i < img.n; ++i) {
         const double s = img.sigma[static_cast<std::size_t>(j) * img.n + i] * dx * dx;
         mass += s;
         mx += s * (-2.0 + (i + 0.5) * dx);
+        my += s * (-2.0 + (j + 0.5) * dx);
       }
     // Cloud in cell keeps the mass and the centre of mass of each particle
     // (both well inside the image, where the 4-sigma smoothing kernel is whole).
     CHECK_THAT(mass, WithinRel(5.0, 1e-12));
     CHECK_THAT(mx / mass, WithinAbs((2.0 * 0.3 + 3.0 * -1.1) / 5.0, 1e-6));
+    CHECK_THAT(my / mass, WithinAbs((2.0 * -0.2 + 3.0 * 0.7) / 5.0, 1e-6));
   }
 }

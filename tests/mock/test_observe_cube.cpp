@@ -128,7 +128,8 @@ TEST_CASE("Gaussian fits recover a Gaussian LOSVD", "[analytic][cube]") {
 }
 
 TEST_CASE("cube: particles beyond the channels are dropped and counted; threads agree", "[property][cube]") {
-  ParticleSet p = rotating_disk(40000, 4);
+  const ParticleSet disk = rotating_disk(40000, 4);
+  ParticleSet p = disk;
   p.push_back(0.0f, 0.0f, 0.0f, 0.0f, 0.0f, 700.0f, 5.0f, 2);
   p.push_back(0.0f, 0.0f, 0.0f, 0.0f, 0.0f, -601.0f, 5.0f, 2);
   const FineGrid grid = make_fine_grid(ObservationOptions{});
@@ -147,4 +148,9 @@ TEST_CASE("cube: particles beyond the channels are dropped and counted; threads 
   const twcore::LosvdCube two =
       observe_cube(p, ViewParams{0.0, 0.0, 90.0, 0.0}, grid, DepositScheme::cic, cube, psf, conv);
   CHECK(one.data == two.data);
+  // Dropped: the cube is the disk's alone, bit for bit (the fixed-point
+  // deposit does not depend on which other particles were summed).
+  const twcore::LosvdCube alone =
+      observe_cube(disk, ViewParams{0.0, 0.0, 90.0, 0.0}, grid, DepositScheme::cic, cube, psf, conv);
+  CHECK(one.data == alone.data);
 }

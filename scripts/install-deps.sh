@@ -5,7 +5,7 @@ set -euo pipefail
 
 packages=(
   build-essential cmake pkg-config git
-  libeigen3-dev libfftw3-dev libhdf5-dev libcfitsio-dev wcslib-dev
+  libfftw3-dev libhdf5-dev libcfitsio-dev wcslib-dev
   libyaml-cpp-dev libcli11-dev catch2 libfmt-dev
   libopenmpi-dev openmpi-bin
   python3-numpy python3-matplotlib python3-astropy python3-h5py

@@ -2,7 +2,7 @@
 # Knows nothing of particles; usable on real IFS data products.
 twmock_component(twcore base)
 twmock_component(twcore fits DEPS twcore_base PkgConfig::CFITSIO PkgConfig::WCSLIB)
-twmock_component(twcore tw DEPS twcore_base Eigen3::Eigen OpenMP::OpenMP_CXX)
+twmock_component(twcore tw DEPS twcore_base OpenMP::OpenMP_CXX)
 
 add_library(twcore INTERFACE)
 target_link_libraries(twcore INTERFACE twcore_base twcore_fits twcore_tw)

@@ -1,21 +1,18 @@
 #pragma once
-// LOSVD cube mode: per fine pixel the mass-weighted histogram of the
-// particles' line-of-sight velocities, each channel PSF-convolved and
-// rebinned like Sigma (the input of the Merrifield & Kuijken 1995 TW
-// variant), and per-spaxel moments / Gaussian fits of a cube.
+// LOSVD cube mode: the mass-weighted histogram of the particles'
+// line-of-sight velocities per fine pixel, each channel PSF-convolved and
+// rebinned to spaxels like Sigma (the input of the Merrifield & Kuijken 1995
+// TW variant), and per-spaxel moments / Gaussian fits of a cube.
 //
 // Channels: n = ceil(2 v_max / channel) of width `channel_kms`, centred on
 // V = 0 (v_min_kms = -n channel / 2). Particles outside [v_min, -v_min) are
-// DROPPED (and counted), not piled into the edge channels, which would bias
-// the wings of the LOSVD; collapsing the cube then gives the flux map
+// dropped and counted (CubeStats), not piled into the edge channels (which
+// would bias the wings of the LOSVD); collapsing the cube gives the flux map
 // exactly when none is dropped.
-// Memory: the particles are projected once (channel, cell and CIC offsets:
-// ~32 bytes per particle) and bucketed by channel; channels are then
-// deposited, convolved and rebinned two at a time (one packed complex FFT),
-// each thread holding two fine maps and one FFT buffer (~4 x 8 bytes per fine
-// pixel: 18 MB for the default 745^2 grid); the result is
-// n_channels x spaxels doubles (15 MB for 120 channels of 125^2 spaxels).
-// A fine cube (n_channels x fine pixels, 530 MB by default) is never stored.
+// Memory: the result is n_channels x spaxels doubles (15 MB for 120 channels
+// of 125^2 spaxels); the work space is ~32 bytes per particle plus ~32 bytes
+// per fine pixel per thread (18 MB for the default 745^2 grid). No fine cube
+// is stored.
 #include <cstdint>
 #include <vector>
 

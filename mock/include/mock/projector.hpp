@@ -5,13 +5,10 @@
 // (already centred) galaxy centre, V_los = v_z of the view frame.
 //
 // Deposits mass (Sigma, Msun per fine pixel), mass*V_los and mass*V_los^2
-// with NGP (the paper's) or CIC. Sums are exact and order-independent: every
-// particle's contribution is rounded once to a 64-bit fixed-point integer
-// (scale 2^k chosen from the largest |mass| and |velocity| so that no sum can
-// overflow; resolution ~2^-61 of the largest possible total) and integers are
-// added, so the maps are bit-identical for any number of OpenMP threads and
-// Sigma is conserved exactly (CIC: the fourth weight takes the remainder).
-// Threads use per-thread grids (only when threaded) reduced in thread order.
+// with NGP (the paper's) or CIC. The sums are order-independent: the maps
+// are bit-identical for any number of OpenMP threads, and Sigma conserves
+// mass exactly but for one rounding of each particle's share to the
+// fixed-point resolution, ~2^-61 of the largest possible total (projector.cpp).
 // Particles outside the fine grid (NGP: centre outside; CIC: any of the four
 // cells outside) are dropped and counted.
 #include <cstdint>

@@ -1,26 +1,15 @@
 #pragma once
-// FFT convolution of fine maps with a PSF kernel (paper Eqs. 6-7: Sigma and
-// V*Sigma are convolved, never V), with the FFTW plans, the kernel
-// transforms and the work buffers cached in an object the caller owns and
-// reuses across views, seeings and threads.
+// FFT convolution of fine maps with a PSF kernel (paper Eqs. 6-7: the caller
+// convolves Sigma and V*Sigma, never V). The FFTW plans, the kernel
+// transforms and the work buffers are cached in a PsfConvolver the caller
+// owns and reuses across views, seeings and threads.
 //
-// - Two real maps share one complex transform (packed as real and imaginary
-//   parts: the kernel is real, so the two stay exactly separate); a single
-//   map goes through r2c/c2r.
-// - Zero padding: the padded size is the smallest 2,3,5,7-smooth even size
-//   such that no pixel that is kept receives wrapped-around flux (see
-//   padded_size()), so convolve() is the exact linear convolution on the
-//   whole map, and convolve_rebin() is exact on its window.
-// - convolve_rebin() fuses the convolution with the block-sum rebinning to
-//   spaxels: the block sum is one more (box) kernel, and sampling every
-//   `ratio`-th pixel is a fold of the spectrum, so the inverse transform is
-//   done on the spaxel grid (ratio^2 times smaller).
-// - Normalisation: FFTW's transforms are unnormalised; each forward +
-//   backward pair is divided by the number of padded pixels once, here.
-// - Thread safety: every member may be called concurrently. FFTW planning
-//   is not thread-safe and is serialised under one process-wide mutex;
-//   execution uses the new-array interface on buffers of the planned
-//   alignment.
+// convolve() is the exact linear convolution at every pixel of the map
+// (flux that leaves the map is lost, none wraps around); convolve_rebin()
+// is exact on its window. Every member may be called concurrently from
+// several threads. Errors: twcore::ConfigError for bad ConvolverOptions,
+// InputError for maps of different shapes or a window outside them,
+// NumericalError when FFTW cannot plan or export/import wisdom.
 #include <memory>
 #include <span>
 #include <string>

@@ -1,5 +1,9 @@
-// LOSVD cube of one view: project once, bucket by channel, then deposit,
-// convolve and rebin the channels two at a time (cube.hpp).
+// LOSVD cube of one view (cube.hpp). How: the particles are projected once
+// (channel, cell and CIC offsets: ~32 bytes per particle) and bucketed by
+// channel; the channels are then deposited, convolved and rebinned two at a
+// time (one packed complex FFT, psf_convolver.cpp), each thread holding two
+// fine maps and one FFT buffer (~4 x 8 bytes per fine pixel). A fine cube
+// (n_channels x fine pixels, 530 MB for the defaults) is never formed.
 #include "mock/cube.hpp"
 
 #include <omp.h>

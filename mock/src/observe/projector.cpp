@@ -1,4 +1,11 @@
 // Projection + deposit of particles on the fine grid (projector.hpp).
+// Exact, order-independent sums: every particle's contribution is rounded
+// once to a 64-bit fixed-point integer (scale 2^k chosen from the largest
+// |mass| and |velocity| so that no sum can overflow; resolution ~2^-61 of the
+// largest possible total) and integers are added, so the maps are
+// bit-identical for any number of OpenMP threads and Sigma is conserved
+// exactly (CIC: the fourth weight takes the remainder). Threads use
+// per-thread grids (only when threaded) reduced in thread order.
 #include "mock/projector.hpp"
 
 #include <omp.h>

@@ -1,4 +1,20 @@
 // FFT convolution with cached FFTW plans and kernel transforms (psf_convolver.hpp).
+// How:
+// - Two real maps share one complex transform (packed as real and imaginary
+//   parts: the kernel is real, so the two stay exactly separate); a single
+//   map goes through r2c/c2r.
+// - Zero padding: the padded size is the smallest 2,3,5,7-smooth even size
+//   such that no pixel that is kept receives wrapped-around flux
+//   (padded_size()), which makes the circular convolution the linear one.
+// - convolve_rebin() fuses the convolution with the block-sum rebinning to
+//   spaxels: the block sum is one more (box) kernel, and sampling every
+//   `ratio`-th pixel is a fold of the spectrum, so the inverse transform is
+//   done on the spaxel grid (ratio^2 times smaller).
+// - Normalisation: FFTW's transforms are unnormalised; each forward +
+//   backward pair is divided by the number of padded pixels once, here.
+// - Thread safety: FFTW planning is not thread-safe and is serialised under
+//   one process-wide mutex; execution uses the new-array interface on
+//   buffers of the planned alignment.
 #include "mock/psf_convolver.hpp"
 
 #include <fftw3.h>

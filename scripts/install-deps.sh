@@ -8,7 +8,7 @@ packages=(
   libeigen3-dev libfftw3-dev libhdf5-dev libcfitsio-dev wcslib-dev
   libyaml-cpp-dev libcli11-dev catch2 libfmt-dev
   libopenmpi-dev openmpi-bin
-  python3-numpy python3-matplotlib python3-astropy python3-h5py
+  python3-numpy python3-matplotlib python3-astropy python3-h5py python3-pandas
   pybind11-dev python3-pybind11 python3-dev python3-pytest  # the Python package (python/, docs/PYTHON.md)
   tmux  # the terminal progress-line test
   clang libclang-rt-14-dev libomp-14-dev  # libFuzzer targets (scripts/fuzz.sh)

@@ -163,7 +163,18 @@ def test_frame_change_never_moves_observed_particles(galaxy):
 
 
 def test_to_pandas(view):
-    pandas = pytest.importorskip("pandas")  # Debian's python3-pandas is not a dependency
-    results, slits = twmock.measure(view, methods=METHODS).to_pandas()
-    assert isinstance(results, pandas.DataFrame) and list(results["method"])[:2] == METHODS
-    assert len(slits) > 0
+    import pandas  # Debian's python3-pandas (scripts/install-deps.sh)
+
+    m = twmock.measure(view, methods=METHODS)
+    results, slits = m.to_pandas()
+    assert isinstance(results, pandas.DataFrame) and isinstance(slits, pandas.DataFrame)
+    # The same columns, in the same order, and the same cells as the structured arrays.
+    for frame, table in ((results, m.results), (slits, m.slits)):
+        assert list(frame.columns) == list(table.dtype.names)
+        assert len(frame) == len(table) > 0
+        for name in table.dtype.names:
+            if table.dtype[name].kind == "f":
+                np.testing.assert_array_equal(frame[name].to_numpy(), table[name])  # NaN == NaN here
+            else:
+                assert [str(v) for v in frame[name]] == [str(v) for v in table[name]]
+    assert list(results["method"])[:2] == METHODS  # tw_fit also gives its tw_fit_odr row (docs/TW_METHOD.md)

@@ -132,6 +132,9 @@ def test_run_equals_twmock_run(twmock_bin, tmp_path):
         assert float(row["incl"]) == float(a["incl"])
         for col in ["task", "method", "omega_p", "omega_err", "status"]:
             assert cell(row[col].item()) == a[col], col
+    frame, slits = r.to_pandas()  # the run's tables as DataFrames: the same rows
+    assert list(frame["omega_p"]) == [float(a["omega_p"]) for a in results]
+    assert len(slits) == len(r.slits) > 0
 
 
 def test_read_snapshot_observe_equal_twmock_run_snapshot(twmock_bin, tmp_path, galaxy):

@@ -41,7 +41,7 @@ struct AnalyticBar {
   double oval_ellipticity = 0.3;
 };
 
-// Maps of `bar` seen at (phi_bar, i, PA_disk, dPA) (twcore::view_matrix),
+// Maps of `bar` seen at (phi_bar, i, PA_disk, dPA) (twcore::view_matrix; 0 <= i < 90),
 // n x n spaxels of 0.4" at 100 Mpc centred on the galaxy, each the average
 // of supersample^2 sub-pixels (V flux-weighted). Provenance carries the view
 // and Omega_b, as a mock would.

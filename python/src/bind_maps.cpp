@@ -11,14 +11,12 @@
 #include <cmath>
 #include <memory>
 
-#include "fov_verdict.hpp"  // pipelines: the instrument field of a task
 #include "maps.hpp"
 #include "mock/observe.hpp"
-#include "mock/photometry.hpp"
-#include "mock/recast.hpp"
 #include "mock/voronoi.hpp"
 #include "module.hpp"
 #include "pipelines/config_schema.hpp"
+#include "pipelines/observe_task.hpp"
 #include "snapshot.hpp"
 #include "twcore/error.hpp"
 #include "twcore/field_of_view.hpp"
@@ -150,10 +148,9 @@ py::object opt(const std::optional<double>& v) {
   return v ? py::object(py::float_(*v)) : py::object(py::none());
 }
 
-// The stages of the campaign executor's task (pipelines/src/campaign/
-// executor.cpp, run_task; tests/python/test_cli_equality.py pins the two
-// together): project + PSF + rebin (+ cube), then photometry and noise,
-// recasting, Voronoi binning.
+// The stages of the campaign executor's task: project + PSF + rebin (+ cube)
+// in one call, then pipelines::observe_task, as executor.cpp's run_task
+// (tests/python/test_cli_equality.py pins the two together).
 twcore::MapSet observe_view(const mock::ParticleSet& particles, const pipelines::RunConfig& c,
                             std::optional<double> omega_true,
                             std::optional<mock::VoronoiResult>* bins = nullptr,
@@ -162,22 +159,11 @@ twcore::MapSet observe_view(const mock::ParticleSet& particles, const pipelines:
   mock::Projector projector;
   twcore::MapSet maps = mock::observe(particles, c.view, c.observation, shared_convolver(), projector);
   maps.provenance.omega_true_kms_kpc = omega_true;
-  // The instrument's field of view as a mask (slits end at its edge).
-  if (pipelines::detail::has_field_of_view(c)) {
-    std::string why;
-    if (const auto fov = pipelines::detail::task_field_of_view(c, c.snapshot.re_kpc, why)) {
-      twcore::apply_field_of_view(maps, *fov);
-      if (field) *field = *fov;
-    }
-    if (no_field) *no_field = why;
-  }
-  mock::apply_photometry(maps, c.observation.noise);
-  if (c.observation.recast) maps = mock::recast_to_major_axis(maps);
-  if (c.observation.binning.target_sn > 0.0) {
-    mock::VoronoiResult b = mock::voronoi_bin_maps(maps, c.observation.binning, c.observation.noise);
-    if (bins) *bins = std::move(b);
-  }
-  return maps;
+  pipelines::ObservedTask observed = pipelines::observe_task(std::move(maps), c, c.snapshot.re_kpc);
+  if (bins) *bins = std::move(observed.bins);
+  if (no_field) *no_field = observed.no_field;
+  if (field) *field = observed.field;
+  return std::move(observed.maps);
 }
 
 }  // namespace

@@ -8,11 +8,11 @@
 
 #include <cmath>
 
-#include "fov_verdict.hpp"  // pipelines: the instrument field of a task
 #include "maps.hpp"
 #include "mock/fine_grid.hpp"
 #include "module.hpp"
 #include "pipelines/config_loader.hpp"
+#include "pipelines/observe_task.hpp"
 #include "pipelines/particle_resampling.hpp"
 #include "twcore/csv_table.hpp"
 #include "twcore/error.hpp"
@@ -60,10 +60,7 @@ void bind_measure(py::module_& m) {
           o.uncertainty.seed = pipelines::load_campaign_config(std::nullopt, given).base.tw.uncertainty.seed;
         }
         if (maps.observed && !o.phi_bar_deg) {
-          // As the executor measures its task: the view's bar angle, a bar
-          // being the same after a half turn (modulo 180).
-          const double phi = maps.observed->config.view.phi_bar_deg;
-          o.phi_bar_deg = phi - 180.0 * std::floor(phi / 180.0);
+          o.phi_bar_deg = pipelines::task_phi_bar_deg(maps.observed->config);  // as the executor's task
         }
         if (!width_given) o.slit_width_arcsec = twcore::default_slit_width_arcsec(ms.geometry.spaxel_arcsec);
         if (!footprint_given) {
@@ -94,27 +91,17 @@ void bind_measure(py::module_& m) {
                     &shared_convolver(),
                     ob.bins ? &*ob.bins : nullptr,
                     ob.field ? &*ob.field : nullptr};
-            const auto& u = o.uncertainty;
-            if (u.particle_groups > 0)
-              resamplings.push_back(
-                  {twcore::ErrorMethod::particle_jackknife, [&](const twcore::TwOptions& core) {
-                     return resampler.jackknife(ob.particles, task, u.particle_groups, core);
-                   }});
-            if (u.n_particle_bootstrap > 0)
-              resamplings.push_back(
-                  {twcore::ErrorMethod::particle_bootstrap, [&](const twcore::TwOptions& core) {
-                     return resampler.bootstrap(*ob.particles, task, u.n_particle_bootstrap, core);
-                   }});
+            resamplings = resampler.resamplings(ob.particles, task, o.uncertainty);
           }
           r = twcore::measure_tw(ms, o, resamplings);
           if (c.pa_scan.enabled)
             pa = twcore::pa_scan_table(twcore::pa_diagnostic(ms, o, c.pa_scan.range)).to_string();
         }
-        if (maps.observed && pipelines::detail::has_field_of_view(maps.observed->config)) {
+        if (maps.observed && pipelines::has_field_of_view(maps.observed->config)) {
           // The convergence verdict at the field's edge, as the executor
-          // applies it to its rows (fov_verdict.hpp, apply_fov_verdict).
+          // applies it to its rows (observe_task.hpp, apply_fov_verdict).
           const auto& oc = maps.observed->config;
-          const pipelines::detail::FovVerdict v = pipelines::detail::fov_verdict(r, oc, oc.snapshot.re_kpc);
+          const pipelines::FovVerdict v = pipelines::fov_verdict(r, oc, oc.snapshot.re_kpc);
           if (!v.converged) {
             for (auto& mr : r.methods) {
               if (mr.status == twcore::TwStatus::ok) mr.status = twcore::TwStatus::flagged;

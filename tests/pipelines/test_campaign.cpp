@@ -8,7 +8,7 @@
 
 #include "pipelines/campaign.hpp"
 #include "pipelines/config_loader.hpp"
-#include "pipelines/journal.hpp"
+#include "journal.hpp"
 #include "pipelines/tasks.hpp"
 #include "test_support.hpp"
 #include "twcore/error.hpp"

@@ -1,6 +1,7 @@
 // Config loading: sweeps, --set, and every rejection path with its message.
 #include <catch2/catch.hpp>
 #include <fstream>
+#include <limits>
 #include <sstream>
 
 #include "pipelines/config_loader.hpp"
@@ -27,6 +28,13 @@ std::string error_of(const twmock_test::ScratchDir& dir, const std::string& yaml
     return e.what();
   }
   return "(no error)";
+}
+
+// The CSV text of every point of an axis.
+std::vector<std::string> labels(const SweepAxis& a) {
+  std::vector<std::string> out;
+  for (std::size_t k = 0; k < a.values.size(); ++k) out.push_back(a.label(k));
+  return out;
 }
 
 }  // namespace
@@ -67,7 +75,7 @@ TEST_CASE("defaults, fixed values and sweeps", "[config]") {
   CHECK(m.base.tw.slit_offsets_arcsec == std::vector<double>{0.4, 1.2});
   const auto s = load_text(dir, "tw:\n  slits: [inner, all]\n");
   REQUIRE(s.axes.size() == 1);
-  CHECK(s.axes[0].labels == std::vector<std::string>{"inner", "all"});
+  CHECK(labels(s.axes[0]) == std::vector<std::string>{"inner", "all"});
 }
 
 TEST_CASE("axes are ordered so that views are grouped", "[config]") {
@@ -89,8 +97,8 @@ TEST_CASE("--set and --snapshot override the file", "[config]") {
   CHECK(c.base.observation.psf.fwhm_arcsec == 3.0);
   REQUIRE(c.axes.size() == 2);
   CHECK(c.axes[0].path == "snapshot.path");  // outermost
-  CHECK(c.axes[0].labels == std::vector<std::string>{"a.hdf5", "b.hdf5"});
-  CHECK(c.axes[1].labels == std::vector<std::string>{"15", "30", "45", "60", "75"});
+  CHECK(labels(c.axes[0]) == std::vector<std::string>{"a.hdf5", "b.hdf5"});
+  CHECK(labels(c.axes[1]) == std::vector<std::string>{"15", "30", "45", "60", "75"});
   CHECK(c.base.tw.methods == std::vector<twcore::TwMethod>{twcore::TwMethod::tw_average});
 }
 
@@ -152,4 +160,16 @@ TEST_CASE("docs/CONFIG.md documents every key", "[config][docs]") {
     INFO(f.path);
     CHECK_THAT(doc, Contains("`" + f.path + "`"));
   }
+}
+
+TEST_CASE("a swept number keeps its value; its label is the config text", "[config]") {
+  twmock_test::ScratchDir dir("config-typed-sweep");
+  // 0.30000000000000004 reads back bit for bit; its label has 12 digits.
+  const auto c = load_text(dir, "view:\n  incl: [0.30000000000000004, 60]\n");
+  REQUIRE(c.axes.size() == 1);
+  CHECK(labels(c.axes[0]) == std::vector<std::string>{"0.3", "60"});
+  RunConfig r = c.base;
+  c.apply_axis_value(r, 0, 0);
+  CHECK(r.view.incl_deg == 0.1 + 0.2);
+  CHECK(config_text(std::numeric_limits<double>::quiet_NaN()).empty());  // never "nan"
 }

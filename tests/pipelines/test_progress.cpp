@@ -5,7 +5,7 @@
 #include <string>
 #include <thread>
 
-#include "pipelines/progress.hpp"
+#include "progress.hpp"
 
 using Catch::Matchers::Contains;
 using Catch::Matchers::StartsWith;

@@ -28,7 +28,6 @@ pipelines::CampaignConfig corner(pipelines::CampaignConfig c, int which) {
   for (auto& a : c.axes) {
     const std::size_t k = which == 0 ? 0 : a.values.size() - 1;
     a.values = {a.values[k]};
-    a.labels = {a.labels[k]};
   }
   return c;
 }

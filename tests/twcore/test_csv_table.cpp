@@ -66,3 +66,23 @@ TEST_CASE("write is atomic and leaves no temporary file", "[csv]") {
   CHECK(n == 1);
   CHECK_THROWS_AS(t.write(dir / "no_such_dir" / "t.csv"), twcore::InputError);
 }
+
+TEST_CASE("rows() gives the cells unquoted, as the written file reads back", "[csv]") {
+  CsvTable t({"reason", "x"});
+  t.add_row({"a, b \"c\"", 0.1});
+  REQUIRE(t.rows().size() == 1);
+  CHECK(t.rows()[0] == std::vector<std::string>{"a, b \"c\"", "0.1"});
+  CHECK(t.to_string() == "reason,x\n\"a, b \"\"c\"\"\",0.1\n");
+}
+
+TEST_CASE("the config digits: 12 significant, -0 as 0; shortest round-trips", "[csv]") {
+  // 0.1 + 0.2 = 0.30000000000000004 exactly: its shortest text keeps the
+  // last digit, the config text (a sweep label) rounds it away.
+  CHECK(twcore::format_number(0.1 + 0.2) == "0.30000000000000004");
+  CHECK(twcore::format_number(0.1 + 0.2, twcore::Digits::config) == "0.3");
+  CHECK(twcore::format_number(-0.0, twcore::Digits::config) == "0");
+  CHECK(twcore::format_number(-0.0) == "-0");
+  CHECK(twcore::format_number(1.0e-7, twcore::Digits::config) == "1e-07");
+  CHECK_THROWS_AS(twcore::format_number(std::numeric_limits<double>::infinity(), twcore::Digits::config),
+                  twcore::NumericalError);
+}

@@ -12,8 +12,8 @@
 #include <string>
 #include <vector>
 
-#include "pipelines/journal.hpp"
 #include "pipelines/tasks.hpp"
+#include "twcore/tw_method.hpp"
 
 namespace pipelines {
 
@@ -33,12 +33,23 @@ struct MethodResult {
   std::string reason;
 };
 
+// One point of a slit's convergence profile (output.profiles): a row of
+// profiles.csv, formatted at output next to its columns
+// (convergence_profile_columns(), campaign_outputs.cpp).
+struct ProfileRow {
+  twcore::SlitSpec slit;
+  twcore::ProfilePoint point;
+};
+
 struct TaskResult {
   std::optional<int> n_bins;
   std::vector<MethodResult> methods;
-  std::vector<std::vector<std::string>> slit_rows;     // cells for TaskExecutor::slit_columns()
-  std::vector<std::vector<std::string>> profile_rows;  // cells for TaskExecutor::profile_columns()
-  std::vector<std::vector<std::string>> pa_rows;       // cells for pa_scan_columns() (tw.pa_scan)
+  // The cells of twcore's own tables (twcore::CsvTable::rows(), the rows
+  // `twmock measure` writes): for TaskExecutor::slit_columns() and
+  // pa_scan_columns() (tw.pa_scan).
+  std::vector<std::vector<std::string>> slit_rows;
+  std::vector<ProfileRow> profile_rows;
+  std::vector<std::vector<std::string>> pa_rows;
   // The simulation's own truth, when the executor measured it (keys set to
   // intrinsic, docs/INTRINSIC.md); otherwise the rows use the task's.
   std::optional<double> omega_true;
@@ -110,6 +121,8 @@ struct RunSummary {
 // the standard columns, then the standard columns.
 std::vector<std::string> result_columns(const CampaignPlan& plan);
 std::vector<std::string> task_parameter_columns(const CampaignPlan& plan);
+// The columns of profiles.csv after the task parameters (ProfileRow).
+const std::vector<std::string>& convergence_profile_columns();
 // The columns of pa_scan.csv after the task parameters: one row per trial dPA
 // of the PA diagnostic (docs/OUTPUTS.md).
 const std::vector<std::string>& pa_scan_columns();

@@ -8,8 +8,6 @@
 // each value rounded to 12 significant digits so that 0.4 * 3 prints as 1.2).
 // List-typed keys (tw.methods, snapshot.types, xc ranges) sweep over a list
 // of lists. A campaign is the Cartesian product of all sweep axes.
-#include <yaml-cpp/yaml.h>
-
 #include <filesystem>
 #include <optional>
 #include <string>
@@ -27,8 +25,9 @@ struct ConfigOverrides {
 
 struct SweepAxis {
   std::string path;                 // key path, e.g. "view.incl"
-  std::vector<YAML::Node> values;   // one YAML value per point, already checked
-  std::vector<std::string> labels;  // canonical text of each value (CSV cells, hashes)
+  std::vector<ConfigValue> values;  // one typed value per point (as the key reads back), already checked
+  // Canonical text of point k (CSV cells, hashes): formatted here, at output.
+  std::string label(std::size_t k) const { return values.at(k).to_text(); }
 };
 
 struct CampaignConfig {

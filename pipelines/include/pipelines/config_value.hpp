@@ -23,15 +23,19 @@ struct ConfigValue {
   static ConfigValue make_string(std::string s);
   static ConfigValue make_list(std::vector<ConfigValue> items);
 
-  // Canonical text: numbers with 12 significant digits ("%.12g"), booleans
+  // Canonical text: numbers with 12 significant digits (config_text), booleans
   // true/false, null empty, lists "[a, b]". Used for CSV cells and task hashes.
   std::string to_text() const;
   std::string to_json() const;
+
+  // Equal values of the same kind (numbers exactly, not by their text).
+  bool operator==(const ConfigValue&) const = default;
 };
 
-// Numbers in twmock's text outputs: 12 significant digits, enough for every
-// measured quantity and short enough to stay readable ("%.12g").
-std::string format_number(double value);
+// A config number's canonical text (12 significant digits): the one
+// formatter, twcore::format_number, in its config style; a non-finite value
+// (an unbounded side of a range, an unset number) is empty, never "nan".
+std::string config_text(double value);
 // Quotes a string for JSON.
 std::string json_quote(const std::string& s);
 

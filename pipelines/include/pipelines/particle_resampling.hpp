@@ -75,6 +75,14 @@ class ParticleResampler {
   std::vector<twcore::TwResult> bootstrap(const mock::ParticleSet& particles, const TaskObservation& task,
                                           int draws, const twcore::TwOptions& core);
 
+  // The resamplings tw.uncertainty asks for (particle_groups,
+  // n_particle_bootstrap), as twcore::measure_tw takes them: the executor's
+  // task and the Python module's measure alike. The seconds they take are
+  // added to *seconds if given. `task` and this resampler must outlive them.
+  std::vector<twcore::Resampling> resamplings(const std::shared_ptr<const mock::ParticleSet>& particles,
+                                              const TaskObservation& task, const twcore::UncertaintyOptions& u,
+                                              double* seconds = nullptr);
+
   // A replica's maps from its spaxel sums (public for tests).
   static twcore::MapSet replica_maps(const TaskObservation& task, const mock::SpaxelSums& sums,
                                      long long n_particles);

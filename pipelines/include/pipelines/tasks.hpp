@@ -35,9 +35,7 @@ struct CampaignPlan {
   std::uint64_t config_hash = 0;  // of the resolved config, for --resume
 
   // Text of axis `a` at task `t` (a CSV cell).
-  const std::string& axis_label(const Task& t, std::size_t a) const {
-    return config.axes[a].labels[t.point[a]];
-  }
+  std::string axis_label(const Task& t, std::size_t a) const { return config.axes[a].label(t.point[a]); }
 };
 
 // Expands and validates every task (the libraries' validate() with the key
@@ -68,8 +66,5 @@ std::uint64_t task_seed(std::uint64_t base_seed, const std::vector<std::string>&
 // one view at S/N 0, 200, 400 or with and without recasting observe one noise
 // realisation and their differences are paired.
 bool shapes_noise(const std::string& path);
-
-// Keys that decide a task's fine-grid projection, as one string.
-std::string projection_key(const RunConfig& config);
 
 }  // namespace pipelines

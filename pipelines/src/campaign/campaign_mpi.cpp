@@ -15,8 +15,8 @@
 #include <string>
 #include <thread>
 
-#include "pipelines/mpi_session.hpp"
-#include "pipelines/progress.hpp"
+#include "mpi_session.hpp"
+#include "progress.hpp"
 #include "run_directory.hpp"
 #include "runner_detail.hpp"
 #include "twcore/error.hpp"

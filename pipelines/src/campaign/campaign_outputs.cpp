@@ -49,7 +49,7 @@ std::vector<std::string> parameter_cells(const CampaignPlan& plan, const Task& t
   const double seeing = c.observation.psf.type == mock::PsfType::none ? 0.0 : c.observation.psf.fwhm_arcsec;
   for (const double v : {c.view.phi_bar_deg, c.view.incl_deg, c.view.pa_disk_deg, c.view.dpa_deg, seeing,
                          c.tw.slit_width_arcsec, c.observation.binning.target_sn})
-    cells.push_back(format_number(v));
+    cells.push_back(config_text(v));
   return cells;
 }
 
@@ -94,6 +94,20 @@ std::vector<std::string> task_parameter_columns(const CampaignPlan& plan) {
 }
 
 const std::vector<std::string>& pa_scan_columns() { return twcore::pa_scan_columns(); }
+
+const std::vector<std::string>& convergence_profile_columns() {
+  static const std::vector<std::string> cols = {"pair",      "side",      "offset_arcsec", "profile_half_length_kpc",
+                                                "num",       "den",       "profile_omega_p"};
+  return cols;
+}
+
+namespace {
+// A ProfileRow's cells, in the order of convergence_profile_columns().
+std::vector<std::string> profile_cells(const ProfileRow& p) {
+  return {std::to_string(p.slit.pair), std::to_string(p.slit.side), cell(p.slit.offset_arcsec),
+          cell(p.point.half_length_kpc), cell(p.point.num), cell(p.point.den), cell(p.point.omega_p)};
+}
+}  // namespace
 
 static bool writes_pa_scan(const CampaignPlan& plan) {
   for (const auto& t : plan.tasks)
@@ -170,9 +184,10 @@ GroupRows run_group_rows(const CampaignPlan& plan, TaskExecutor& executor, std::
       row.insert(row.end(), s.begin(), s.end());
       rows.slits.push_back(std::move(row));
     }
-    for (const auto& p : r.profile_rows) {
+    for (const ProfileRow& p : r.profile_rows) {
       std::vector<std::string> row = params;
-      row.insert(row.end(), p.begin(), p.end());
+      const std::vector<std::string> cells = profile_cells(p);
+      row.insert(row.end(), cells.begin(), cells.end());
       rows.profiles.push_back(std::move(row));
     }
     for (const auto& p : r.pa_rows) {
@@ -299,7 +314,7 @@ std::vector<std::string> write_outputs(const CampaignPlan& plan, const std::vect
   j += "  \"config_file\": " + json_quote(plan.config.source) + ",\n";
   j += "  \"start_time\": " + json_quote(context.start_time) + ",\n";
   j += "  \"end_time\": " + json_quote(utc_now_iso8601()) + ",\n";
-  j += "  \"wall_seconds\": " + format_number(summary.wall_seconds) + ",\n";
+  j += "  \"wall_seconds\": " + config_text(summary.wall_seconds) + ",\n";
   j += "  \"task_count\": " + std::to_string(plan.tasks.size()) + ",\n";
   j += "  \"group_count\": " + std::to_string(plan.groups.size()) + ",\n";
   j += "  \"tasks_resumed\": " + std::to_string(summary.n_recovered) + ",\n";
@@ -309,7 +324,7 @@ std::vector<std::string> write_outputs(const CampaignPlan& plan, const std::vect
   j += "  \"stage_seconds\": {";
   bool first = true;
   for (const auto& [stage, s] : summary.stage_seconds) {
-    j += std::string(first ? "" : ",") + "\n    " + json_quote(stage) + ": " + format_number(s);
+    j += std::string(first ? "" : ",") + "\n    " + json_quote(stage) + ": " + config_text(s);
     first = false;
   }
   j += "\n  },\n  \"sweep_axes\": [";

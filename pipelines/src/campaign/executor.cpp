@@ -12,19 +12,17 @@
 #include <mutex>
 #include <set>
 
-#include "fov_verdict.hpp"
 #include "intrinsic_truth.hpp"
 #include "mock/cube.hpp"
 #include "mock/galaxy_model.hpp"
 #include "mock/observe.hpp"
-#include "mock/photometry.hpp"
-#include "mock/recast.hpp"
 #include "mock/response_model.hpp"
 #include "mock/snapshot_io.hpp"
 #include "mock/snapshot_tools.hpp"
 #include "mock/voronoi.hpp"
 #include "pipelines/config_schema.hpp"
 #include "pipelines/config_value.hpp"
+#include "pipelines/observe_task.hpp"
 #include "pipelines/particle_order.hpp"
 #include "pipelines/particle_resampling.hpp"
 #include "twcore/csv_table.hpp"
@@ -148,43 +146,18 @@ double seconds_since(Clock::time_point t0) {
   return std::chrono::duration<double>(Clock::now() - t0).count();
 }
 
-std::string num(const std::optional<double>& v) {
-  return v && std::isfinite(*v) ? twcore::format_number(*v) : std::string();
-}
-std::string num(double v) { return std::isfinite(v) ? twcore::format_number(v) : std::string(); }
-
-// RFC 4180 text -> rows of cells (quoted cells may hold commas and newlines).
-std::vector<std::vector<std::string>> parse_csv(const std::string& text) {
-  std::vector<std::vector<std::string>> rows;
-  std::vector<std::string> row(1);
-  bool quoted = false;
-  for (std::size_t k = 0; k < text.size(); ++k) {
-    const char ch = text[k];
-    if (quoted) {
-      if (ch == '"' && k + 1 < text.size() && text[k + 1] == '"') {
-        row.back() += '"';
-        ++k;
-      } else if (ch == '"') {
-        quoted = false;
-      } else {
-        row.back() += ch;
-      }
-    } else if (ch == '"') {
-      quoted = true;
-    } else if (ch == ',') {
-      row.emplace_back();
-    } else if (ch == '\n') {
-      rows.push_back(std::move(row));
-      row.assign(1, std::string());
-    } else if (ch != '\r') {
-      row.back() += ch;
-    }
-  }
-  if (row.size() > 1 || !row[0].empty()) rows.push_back(std::move(row));
-  return rows;
-}
 
 const char* method_name(twcore::TwMethod m) { return twcore::to_string(m); }
+
+// What a map FFT plan depends on: the fine grid, the deposit and the seeing.
+struct PlanKey {
+  double distance_mpc, spaxel_arcsec;
+  int ratio, n_spaxels, margin_spaxels;
+  mock::DepositScheme deposit;
+  mock::PsfType psf;
+  double fwhm_arcsec, beta;
+  auto operator<=>(const PlanKey&) const = default;
+};
 
 class PipelineExecutor : public TaskExecutor {
  public:
@@ -234,7 +207,7 @@ class PipelineExecutor : public TaskExecutor {
   std::string prepare(const CampaignPlan& plan, const std::string& stored) override {
     if (!settings_.measure_fft) return {};  // FFTW_ESTIMATE plans are the same in every process
     if (!stored.empty()) mock::PsfConvolver::import_wisdom(stored);
-    std::set<std::string> seen;
+    std::set<PlanKey> seen;
     const mock::ParticleSet none;
     for (const TaskGroup& g : plan.groups) {
       std::vector<mock::PsfOptions> psfs;
@@ -245,16 +218,10 @@ class PipelineExecutor : public TaskExecutor {
       // particle_resampling.cpp): those shapes are planned too, or a resumed
       // run plans them under another load and differs in the last bits.
       auto plan_grid = [&](const mock::FineGrid& grid) {
-        std::string grid_key;
-        for (const double v : {grid.distance_mpc, grid.spaxel_arcsec, static_cast<double>(grid.ratio),
-                               static_cast<double>(grid.n_spaxels), static_cast<double>(grid.margin_spaxels),
-                               static_cast<double>(obs0.deposit)})
-          grid_key.append(num(v)).push_back(' ');
         bool projected = false;
         for (const mock::PsfOptions& psf : psfs) {
-          std::string key = grid_key;
-          for (const double v : {static_cast<double>(psf.type), psf.fwhm_arcsec, psf.beta})
-            key.append(num(v)).push_back(' ');
+          const PlanKey key{grid.distance_mpc, grid.spaxel_arcsec, grid.ratio, grid.n_spaxels,
+                            grid.margin_spaxels, obs0.deposit, psf.type, psf.fwhm_arcsec, psf.beta};
           if (!seen.insert(key).second) continue;
           if (!projected) {
             projector_.project(none, plan.tasks[g.first].config.view, grid, obs0.deposit, false, fine_);
@@ -281,9 +248,7 @@ class PipelineExecutor : public TaskExecutor {
   std::vector<std::string> slit_columns() const override {
     return twcore::slits_table(twcore::TwResult{}).columns();
   }
-  std::vector<std::string> profile_columns() const override {
-    return {"pair", "side", "offset_arcsec", "profile_half_length_kpc", "num", "den", "profile_omega_p"};
-  }
+  std::vector<std::string> profile_columns() const override { return convergence_profile_columns(); }
 
   std::vector<TaskResult> run_group(const CampaignPlan& plan, const TaskGroup& group,
                                     StageTimes& times) override {
@@ -316,41 +281,28 @@ class PipelineExecutor : public TaskExecutor {
     TaskResult result;
     auto t0 = Clock::now();
     const mock::SpaxelSums sums = mock::convolve_and_rebin(fine_, c.observation.psf, *convolver_);
-    twcore::MapSet maps =
+    twcore::MapSet assembled =
         mock::assemble_maps(sums, grid, c.view, c.observation.psf, static_cast<long long>(particles.size()));
     times["psf"] += seconds_since(t0);
     if (c.observation.cube.enabled) {
       t0 = Clock::now();
-      maps.losvd = mock::observe_cube(particles, c.view, grid, c.observation.deposit, c.observation.cube,
-                                      c.observation.psf, *cube_convolver_);
+      assembled.losvd = mock::observe_cube(particles, c.view, grid, c.observation.deposit, c.observation.cube,
+                                           c.observation.psf, *cube_convolver_);
       times["cube"] += seconds_since(t0);
     }
-    maps.provenance.omega_true_kms_kpc = task.omega_true;
-    // The instrument's field of view as a mask (slits end at its edge).
+    assembled.provenance.omega_true_kms_kpc = task.omega_true;
     std::optional<double> re_kpc = c.snapshot.re_kpc;
-    std::string no_field;
-    std::optional<twcore::FieldOfView> field;
-    if (detail::has_field_of_view(c)) {
-      if (c.snapshot.re_intrinsic) {
-        t0 = Clock::now();
-        re_kpc = cache_->truth(c, settings_)->re_kpc;
-        times["intrinsic"] += seconds_since(t0);
-      }
-      field = detail::task_field_of_view(c, re_kpc, no_field);
-      if (field) twcore::apply_field_of_view(maps, *field);
-    }
-
-    t0 = Clock::now();
-    mock::apply_photometry(maps, c.observation.noise);
-    if (c.observation.recast) maps = mock::recast_to_major_axis(maps);
-    times["observe"] += seconds_since(t0);
-    std::optional<mock::VoronoiResult> bins;
-    if (c.observation.binning.target_sn > 0.0) {
+    if (has_field_of_view(c) && c.snapshot.re_intrinsic) {  // the field's size_re needs Re
       t0 = Clock::now();
-      bins = mock::voronoi_bin_maps(maps, c.observation.binning, c.observation.noise);
-      result.n_bins = bins->n_bins();
-      times["binning"] += seconds_since(t0);
+      re_kpc = cache_->truth(c, settings_)->re_kpc;
+      times["intrinsic"] += seconds_since(t0);
     }
+    const ObservedTask observed = observe_task(std::move(assembled), c, re_kpc, &times);
+    const twcore::MapSet& maps = observed.maps;
+    const std::optional<mock::VoronoiResult>& bins = observed.bins;
+    const std::optional<twcore::FieldOfView>& field = observed.field;
+    const std::string& no_field = observed.no_field;
+    if (bins) result.n_bins = bins->n_bins();
     if (c.output.maps) {
       t0 = Clock::now();
       std::filesystem::create_directories(settings_.out_dir / "maps");
@@ -364,9 +316,7 @@ class PipelineExecutor : public TaskExecutor {
     }
 
     twcore::TwOptions tw = c.tw;
-    // Known for a mock: sets the projected bar extent. A bar is the same bar
-    // after a half turn, so view.phi_bar (any angle) is passed modulo 180.
-    tw.phi_bar_deg = c.view.phi_bar_deg - 180.0 * std::floor(c.view.phi_bar_deg / 180.0);
+    tw.phi_bar_deg = task_phi_bar_deg(c);  // known for a mock
     if (c.uses_intrinsic()) {
       t0 = Clock::now();  // once per source, the first time; a lookup after
       detail::apply_intrinsic_truth(*cache_->truth(c, settings_), c, tw, result);
@@ -381,26 +331,11 @@ class PipelineExecutor : public TaskExecutor {
       // re-observed on this view's grid, in the resampler's own buffers.
       const TaskObservation obs{&c.view, &grid, &c.observation, convolver_.get(), bins ? &*bins : nullptr,
                                 field ? &*field : nullptr};
-      const auto& u = tw.uncertainty;
-      std::vector<twcore::Resampling> resamplings;
-      auto timed = [&](auto&& replicas) {
-        const auto t1 = Clock::now();
-        std::vector<twcore::TwResult> r = replicas();
-        resampling_s += seconds_since(t1);
-        return r;
-      };
-      if (u.particle_groups > 0)
-        resamplings.push_back({twcore::ErrorMethod::particle_jackknife, [&](const twcore::TwOptions& core) {
-                                 return timed([&] { return resampler_.jackknife(particle_set, obs, u.particle_groups, core); });
-                               }});
-      if (u.n_particle_bootstrap > 0)
-        resamplings.push_back({twcore::ErrorMethod::particle_bootstrap, [&](const twcore::TwOptions& core) {
-                                 return timed([&] { return resampler_.bootstrap(particles, obs, u.n_particle_bootstrap, core); });
-                               }});
+      const std::vector<twcore::Resampling> resamplings =
+          resampler_.resamplings(particle_set, obs, tw.uncertainty, &resampling_s);
       const twcore::TwResult r = twcore::measure_tw(maps, tw, resamplings);
       fill(result, r, c);
-      if (detail::has_field_of_view(c))
-        detail::apply_fov_verdict(detail::fov_verdict(r, c, re_kpc), result.methods);
+      if (has_field_of_view(c)) apply_fov_verdict(fov_verdict(r, c, re_kpc), result.methods);
     } catch (const twcore::NumericalError& e) {
       // An undefined measurement is a row with a reason, not a failed campaign.
       for (const auto m : c.tw.methods) {
@@ -427,10 +362,7 @@ class PipelineExecutor : public TaskExecutor {
                                                        const twcore::PaScanOptions& range) {
     try {
       // The rows `twmock measure --pa-scan` writes (twcore::pa_scan_table).
-      std::vector<std::vector<std::string>> rows =
-          parse_csv(twcore::pa_scan_table(twcore::pa_diagnostic(maps, tw, range)).to_string());
-      if (!rows.empty()) rows.erase(rows.begin());  // the header
-      return rows;
+      return twcore::pa_scan_table(twcore::pa_diagnostic(maps, tw, range)).rows();
     } catch (const twcore::NumericalError& e) {
       // As for the TW rows: an undefined scan is a row with a reason.
       std::vector<std::string> row(pa_scan_columns().size());
@@ -468,17 +400,10 @@ class PipelineExecutor : public TaskExecutor {
       result.methods.push_back(mr);
     }
     // slits.csv rows exactly as `twmock measure` writes them.
-    std::vector<std::vector<std::string>> slit_rows = parse_csv(twcore::slits_table(r).to_string());
-    if (!slit_rows.empty()) slit_rows.erase(slit_rows.begin());  // the header
-    result.slit_rows = std::move(slit_rows);
-    for (const auto& s : r.slits) {
-      if (c.output.profiles) {
-        for (const auto& p : s.profile)
-          result.profile_rows.push_back({std::to_string(s.spec.pair), std::to_string(s.spec.side),
-                                         num(s.spec.offset_arcsec), num(p.half_length_kpc), num(p.num),
-                                         num(p.den), num(p.omega_p)});
-      }
-    }
+    result.slit_rows = twcore::slits_table(r).rows();
+    if (c.output.profiles)
+      for (const auto& s : r.slits)
+        for (const auto& p : s.profile) result.profile_rows.push_back({s.spec, p});
   }
 
   std::shared_ptr<ParticleCache> cache_;

@@ -1,6 +1,6 @@
 // The instrument field of view of a task and the convergence test at its edge
-// (fov_verdict.hpp).
-#include "fov_verdict.hpp"
+// (observe_task.hpp).
+#include "pipelines/observe_task.hpp"
 
 #include <cmath>
 #include <numbers>
@@ -8,10 +8,10 @@
 #include "pipelines/config_value.hpp"
 #include "twcore/error.hpp"
 
-namespace pipelines::detail {
+namespace pipelines {
 namespace {
 
-std::string percent(double f) { return format_number(std::round(1000.0 * f) / 10.0) + "%"; }
+std::string percent(double f) { return config_text(std::round(1000.0 * f) / 10.0) + "%"; }
 
 // Omega_p of a profile at half-length l, linearly between its points.
 std::optional<double> profile_at(const std::vector<twcore::ProfilePoint>& prof, double l) {
@@ -39,7 +39,7 @@ void check_field_of_view(const RunConfig& c) {
   const std::string shape = twcore::to_string(f.shape);
   if (c.fov.size_re) {
     if (!c.snapshot.re_kpc && !c.snapshot.re_intrinsic)
-      throw twcore::ConfigError("observation.fov.size_re = " + format_number(*c.fov.size_re) +
+      throw twcore::ConfigError("observation.fov.size_re = " + config_text(*c.fov.size_re) +
                                 ": needs Re: set snapshot.re_kpc (a number, or intrinsic)");
     if (f.shape == twcore::FovShape::rectangle && !(f.width_arcsec > 0.0 && f.height_arcsec > 0.0))
       throw twcore::ConfigError(
@@ -88,9 +88,9 @@ FovVerdict fov_verdict(const twcore::TwResult& r, const RunConfig& c, std::optio
     ++n;
   }
   const std::string edge =
-      "slits to " + format_number(std::round(100.0 * v.edge_kpc) / 100.0) + " kpc" +
+      "slits to " + config_text(std::round(100.0 * v.edge_kpc) / 100.0) + " kpc" +
       (re_kpc && *re_kpc > 0.0
-           ? " = " + format_number(std::round(100.0 * v.edge_kpc / *re_kpc) / 100.0) + " Re"
+           ? " = " + config_text(std::round(100.0 * v.edge_kpc / *re_kpc) / 100.0) + " Re"
            : std::string());
   if (n == 0 || end == 0.0) {
     v.reason = std::string("field of view: no Omega_p profile to test at the field's edge") +
@@ -114,4 +114,4 @@ void apply_fov_verdict(const FovVerdict& v, std::vector<MethodResult>& methods) 
   }
 }
 
-}  // namespace pipelines::detail
+}  // namespace pipelines

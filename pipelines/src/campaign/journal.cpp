@@ -1,4 +1,4 @@
-#include "pipelines/journal.hpp"
+#include "journal.hpp"
 
 #include <fcntl.h>
 #include <sys/stat.h>
@@ -221,7 +221,7 @@ std::string serialize_group(const GroupRows& rows) {
   for (const auto& r : rows.slits) line("S", r);
   for (const auto& r : rows.profiles) line("P", r);
   for (const auto& r : rows.pa_scan) line("A", r);
-  for (const auto& [stage, seconds] : rows.stage_seconds) line("T", {stage, format_number(seconds)});
+  for (const auto& [stage, seconds] : rows.stage_seconds) line("T", {stage, config_text(seconds)});
   // The checksum covers the entry's text, so a row removed or edited is seen.
   const std::uint64_t sum = fnv1a64(s);
   s.append("end ").append(std::to_string(rows.group)).append(" ").append(hex64(sum)).push_back('\n');

@@ -1,4 +1,4 @@
-#include "pipelines/mpi_session.hpp"
+#include "mpi_session.hpp"
 
 #include <cstdlib>
 

@@ -1,5 +1,6 @@
 #include "pipelines/particle_resampling.hpp"
 
+#include <chrono>
 #include <random>
 
 #include "mock/photometry.hpp"
@@ -143,6 +144,27 @@ std::vector<twcore::TwResult> ParticleResampler::bootstrap(const mock::ParticleS
         core));
   }
   return replicas;
+}
+
+std::vector<twcore::Resampling> ParticleResampler::resamplings(
+    const std::shared_ptr<const mock::ParticleSet>& particles, const TaskObservation& task,
+    const twcore::UncertaintyOptions& u, double* seconds) {
+  auto timed = [seconds](auto&& replicas) {
+    const auto t0 = std::chrono::steady_clock::now();
+    std::vector<twcore::TwResult> r = replicas();
+    if (seconds) *seconds += std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+    return r;
+  };
+  std::vector<twcore::Resampling> out;
+  if (u.particle_groups > 0)
+    out.push_back({twcore::ErrorMethod::particle_jackknife, [=, this](const twcore::TwOptions& core) {
+                     return timed([&] { return jackknife(particles, task, u.particle_groups, core); });
+                   }});
+  if (u.n_particle_bootstrap > 0)
+    out.push_back({twcore::ErrorMethod::particle_bootstrap, [=, this](const twcore::TwOptions& core) {
+                     return timed([&] { return bootstrap(*particles, task, u.n_particle_bootstrap, core); });
+                   }});
+  return out;
 }
 
 }  // namespace pipelines

@@ -1,4 +1,4 @@
-#include "pipelines/progress.hpp"
+#include "progress.hpp"
 
 #include <unistd.h>
 

@@ -12,7 +12,7 @@
 #include <fstream>
 #include <sstream>
 
-#include "pipelines/journal.hpp"
+#include "journal.hpp"
 #include "runner_detail.hpp"
 #include "twcore/csv_table.hpp"
 #include "twcore/error.hpp"

@@ -6,6 +6,7 @@
 #include <string>
 #include <vector>
 
+#include "journal.hpp"
 #include "pipelines/campaign.hpp"
 
 namespace pipelines::detail {

@@ -7,9 +7,9 @@
 #include <fstream>
 #include <numbers>
 
-#include "fov_verdict.hpp"
 #include "mock/fine_grid.hpp"
 #include "pipelines/config_schema.hpp"
+#include "pipelines/observe_task.hpp"
 #include "twcore/error.hpp"
 #include "twcore/slits.hpp"
 
@@ -44,16 +44,24 @@ bool shapes_noise(const std::string& path) {
          f->stage == Stage::psf || path.rfind("observation.noise.", 0) == 0;
 }
 
-std::string projection_key(const RunConfig& config) {
-  std::string key;
+namespace {
+
+// The values of the keys that decide a task's fine-grid projection (the
+// source, view and projection stages, in schema order): consecutive tasks
+// with equal keys share one projection. Compared as values, not as text.
+struct ProjectionKey {
+  std::vector<ConfigValue> values;
+  bool operator==(const ProjectionKey&) const = default;
+};
+
+ProjectionKey projection_key(const RunConfig& config) {
+  ProjectionKey key;
   for (const auto& f : config_schema()) {
     if (f.stage == Stage::source || f.stage == Stage::view || f.stage == Stage::projection)
-      key += f.path + "=" + f.emit(config).to_text() + ";";
+      key.values.push_back(f.emit(config));
   }
   return key;
 }
-
-namespace {
 
 // Memory the output rows of one task take until the outputs are written
 // (they are all held: docs/OUTPUTS.md). Rows counted from the options that
@@ -121,7 +129,7 @@ CampaignPlan plan_campaign(const CampaignConfig& config) {
   const std::size_t n_axes = config.axes.size();
   plan.tasks.reserve(n);
   std::vector<std::size_t> point(n_axes, 0);
-  std::string previous_key;
+  ProjectionKey previous_key;
   for (std::size_t id = 0; id < n; ++id) {
     Task t;
     t.id = id;
@@ -131,7 +139,7 @@ CampaignPlan plan_campaign(const CampaignConfig& config) {
     std::string label;
     for (std::size_t a = 0; a < n_axes; ++a) {
       config.apply_axis_value(t.config, a, point[a]);
-      params.push_back(config.axes[a].path + "=" + config.axes[a].labels[point[a]]);
+      params.push_back(config.axes[a].path + "=" + config.axes[a].label(point[a]));
       if (shapes_noise(config.axes[a].path)) noise_params.push_back(params.back());
       label += (label.empty() ? "" : ", ") + params.back();
     }
@@ -173,17 +181,17 @@ CampaignPlan plan_campaign(const CampaignConfig& config) {
           !t.config.observation.cube.enabled)
         throw twcore::ConfigError(
             "tw.methods includes mk, which needs the LOSVD cube: set observation.cube.enabled");
-      detail::check_field_of_view(t.config);
+      check_field_of_view(t.config);
       if (t.config.output.ra_deg.has_value() != t.config.output.dec_deg.has_value())
         throw twcore::ConfigError("output.ra_deg and output.dec_deg: give both (the sky centre), or neither");
     } catch (const twcore::Error& e) {
       throw twcore::ConfigError(config.source + (label.empty() ? "" : " (task " + label + ")") + ": " +
                                 e.what());
     }
-    const std::string key = projection_key(t.config);
+    ProjectionKey key = projection_key(t.config);
     if (id == 0 || key != previous_key) plan.groups.push_back({id, id});
     plan.groups.back().last = id + 1;
-    previous_key = key;
+    previous_key = std::move(key);
     plan.tasks.push_back(std::move(t));
     // Odometer: the last axis turns fastest.
     for (std::size_t a = n_axes; a-- > 0;) {

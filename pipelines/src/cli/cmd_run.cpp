@@ -15,7 +15,7 @@
 #include "pipelines/campaign.hpp"
 #include "pipelines/config_loader.hpp"
 #include "pipelines/executor.hpp"
-#include "pipelines/mpi_session.hpp"
+#include "campaign/mpi_session.hpp"
 #include "pipelines/tasks.hpp"
 #include "twcore/error.hpp"
 #include "twmock_version.hpp"

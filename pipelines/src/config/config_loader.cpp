@@ -15,6 +15,7 @@
 
 #include "pipelines/config_schema.hpp"
 #include "pipelines/instrument_presets.hpp"
+#include "twcore/csv_table.hpp"
 #include "twcore/error.hpp"
 
 namespace pipelines {
@@ -52,6 +53,29 @@ std::size_t checked_task_count(const std::string& source,
 }
 
 // The line of a node for messages ("" when unknown).
+// A typed value as the schema's parsers read it (Field::apply takes YAML):
+// a number as its shortest exact text, so that it reads back bit for bit.
+YAML::Node to_node(const ConfigValue& v) {
+  switch (v.kind) {
+    case ConfigValue::Kind::null:
+      return YAML::Node(YAML::NodeType::Null);
+    case ConfigValue::Kind::boolean:
+      return YAML::Node(v.boolean ? "true" : "false");
+    case ConfigValue::Kind::integer:
+      return YAML::Node(std::to_string(v.integer));
+    case ConfigValue::Kind::number:
+      return YAML::Node(twcore::format_number(v.number));
+    case ConfigValue::Kind::string:
+      return YAML::Node(v.text);
+    case ConfigValue::Kind::list: {
+      YAML::Node list(YAML::NodeType::Sequence);
+      for (const auto& item : v.items) list.push_back(to_node(item));
+      return list;
+    }
+  }
+  return {};
+}
+
 std::string line_of(const YAML::Node& n) {
   const YAML::Mark m = n.Mark();
   return m.line >= 0 ? std::to_string(m.line + 1) : std::string();
@@ -149,8 +173,7 @@ class Loader {
     RunConfig scratch = out.base;
     for (const auto& v : values) {
       f.apply(scratch, v, where(f.path, v));
-      axis.values.push_back(YAML::Clone(v));
-      axis.labels.push_back(f.emit(scratch).to_text());
+      axis.values.push_back(f.emit(scratch));
     }
     // A key given twice (file, then --set) keeps the last.
     out.axes.erase(std::remove_if(out.axes.begin(), out.axes.end(),
@@ -159,6 +182,7 @@ class Loader {
     out.axes.push_back(std::move(axis));
   }
 
+  // The points of {from, to, step}, as the numbers they read back as.
   std::vector<YAML::Node> range_values(const Field& f, const YAML::Node& node) {
     const std::string w = where(f.path, node);
     const std::vector<std::string> keys = {"from", "to", "step"};
@@ -180,7 +204,7 @@ class Loader {
       v[k] = d;
     }
     std::vector<YAML::Node> out;
-    for (const double d : expand_range(v[0], v[1], v[2], w)) out.emplace_back(format_number(d));
+    for (const double d : expand_range(v[0], v[1], v[2], w)) out.push_back(to_node(ConfigValue::make_number(d)));
     return out;
   }
 
@@ -291,7 +315,7 @@ void emit_value(YAML::Emitter& e, const ConfigValue& v) {
       e << v.integer;
       break;
     case ConfigValue::Kind::number:
-      e << format_number(v.number);
+      e << v.to_text();
       break;
     case ConfigValue::Kind::string:
       e << YAML::DoubleQuoted << v.text;
@@ -334,19 +358,18 @@ std::vector<double> expand_range(double from, double to, double step, const std:
   if (step == 0.0) throw ConfigError(where + ": step = 0: a {from, to, step} sweep needs a non-zero step");
   const double span = (to - from) / step;
   if (span < -1.0e-9)
-    throw ConfigError(where + ": inverted range from " + format_number(from) + " to " + format_number(to) +
-                      " with step " + format_number(step) + ": from must be " + (step > 0.0 ? "<=" : ">=") +
-                      " to");
+    throw ConfigError(where + ": inverted range from " + config_text(from) + " to " + config_text(to) +
+                      " with step " + config_text(step) + ": from must be " + (step > 0.0 ? "<=" : ">=") + " to");
   const double count = std::floor(span + 1.0e-9) + 1.0;
   if (count > max_axis_points)
-    throw ConfigError(where + ": sweep of " + format_number(count) + " points (more than " +
-                      format_number(max_axis_points) + "); check the step");
+    throw ConfigError(where + ": sweep of " + config_text(count) + " points (more than " +
+                      config_text(max_axis_points) + "); check the step");
   std::vector<double> out;
   const auto n = static_cast<std::size_t>(std::max(count, 1.0));
   for (std::size_t k = 0; k < n; ++k) {
     // value_k = from + k*step (no accumulated drift), rounded to 12 digits.
     const double v = from + static_cast<double>(k) * step;
-    out.push_back(std::strtod(format_number(v).c_str(), nullptr));
+    out.push_back(std::strtod(config_text(v).c_str(), nullptr));
   }
   return out;
 }
@@ -360,7 +383,7 @@ std::size_t CampaignConfig::task_count() const {
 void CampaignConfig::apply_axis_value(RunConfig& config, std::size_t a, std::size_t index) const {
   const SweepAxis& axis = axes.at(a);
   const Field* f = find_field(axis.path);
-  f->apply(config, axis.values.at(index), source + ": " + axis.path);
+  f->apply(config, to_node(axis.values.at(index)), source + ": " + axis.path);
 }
 
 std::string CampaignConfig::resolved_yaml() const {

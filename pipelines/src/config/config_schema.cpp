@@ -45,9 +45,9 @@ struct Bounds {
   }
   std::string text() const {
     const std::string nz = std::string(nonzero ? ", not 0" : "") + (not_one ? ", not 1" : "");
-    if (hi == inf) return std::string(lo_open ? "> " : ">= ") + format_number(lo) + nz;
-    if (lo == -inf) return std::string(hi_open ? "< " : "<= ") + format_number(hi) + nz;
-    return std::string("in ") + (lo_open ? "(" : "[") + format_number(lo) + ", " + format_number(hi) +
+    if (hi == inf) return std::string(lo_open ? "> " : ">= ") + config_text(lo) + nz;
+    if (lo == -inf) return std::string(hi_open ? "< " : "<= ") + config_text(hi) + nz;
+    return std::string("in ") + (lo_open ? "(" : "[") + config_text(lo) + ", " + config_text(hi) +
            (hi_open ? ")" : "]") + nz;
   }
 };
@@ -282,7 +282,7 @@ Field range_pair(const std::string& path, Access acc, const std::string& unit, c
     const double lo = parse_number(n[0], w + "[0]");
     const double hi = parse_number(n[1], w + "[1]");
     if (lo > hi)
-      throw ConfigError(w + " = [" + format_number(lo) + ", " + format_number(hi) + "]: min must be <= max");
+      throw ConfigError(w + " = [" + config_text(lo) + ", " + config_text(hi) + "]: min must be <= max");
     acc(c) = {lo, hi};
   };
   f.emit = [acc](const RunConfig& c) {

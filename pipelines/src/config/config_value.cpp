@@ -3,6 +3,8 @@
 #include <cmath>
 #include <cstdio>
 
+#include "twcore/csv_table.hpp"
+
 namespace pipelines {
 
 ConfigValue ConfigValue::make_bool(bool b) {
@@ -36,13 +38,8 @@ ConfigValue ConfigValue::make_list(std::vector<ConfigValue> list) {
   return v;
 }
 
-std::string format_number(double value) {
-  if (!std::isfinite(value)) return "";  // never "nan" in an output
-  char buf[40];
-  std::snprintf(buf, sizeof buf, "%.12g", value);
-  std::string s(buf);
-  if (s == "-0") s = "0";
-  return s;
+std::string config_text(double value) {
+  return std::isfinite(value) ? twcore::format_number(value, twcore::Digits::config) : std::string();
 }
 
 std::string json_quote(const std::string& s) {
@@ -86,7 +83,7 @@ std::string ConfigValue::to_text() const {
     case Kind::integer:
       return std::to_string(integer);
     case Kind::number:
-      return format_number(number);
+      return config_text(number);
     case Kind::string:
       return text;
     case Kind::list: {
@@ -107,7 +104,7 @@ std::string ConfigValue::to_json() const {
     case Kind::integer:
       return std::to_string(integer);
     case Kind::number:
-      return std::isfinite(number) ? format_number(number) : "null";
+      return std::isfinite(number) ? config_text(number) : "null";
     case Kind::string:
       return json_quote(text);
     case Kind::list: {

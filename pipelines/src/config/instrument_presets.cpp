@@ -168,15 +168,15 @@ std::vector<std::string> instrument_preset_names() {
 std::vector<std::pair<std::string, std::string>> preset_keys(const InstrumentPreset& p) {
   // A rectangle's height is kept; other shapes have none.
   const double height = p.shape == FovShape::rectangle ? p.height_arcsec : 0.0;
-  return {{keys[0], format_number(p.spaxel_arcsec)},
-          {keys[1], format_number(p.psf_fwhm_arcsec)},
-          {keys[2], format_number(preset_velocity_noise_kms(p.sigma_kms))},
+  return {{keys[0], config_text(p.spaxel_arcsec)},
+          {keys[1], config_text(p.psf_fwhm_arcsec)},
+          {keys[2], config_text(preset_velocity_noise_kms(p.sigma_kms))},
           {keys[3], twcore::to_string(p.shape)},
-          {keys[4], format_number(p.width_arcsec)},
-          {keys[5], format_number(height)},
+          {keys[4], config_text(p.width_arcsec)},
+          {keys[5], config_text(height)},
           {keys[6], "0"},
-          {keys[7], format_number(preset_slit_width_arcsec(p.spaxel_arcsec))},
-          {keys[8], p.size_re ? format_number(*p.size_re) : std::string("null")}};
+          {keys[7], config_text(preset_slit_width_arcsec(p.spaxel_arcsec))},
+          {keys[8], p.size_re ? config_text(*p.size_re) : std::string("null")}};
 }
 
 bool preset_sets_key(const std::string& path) {

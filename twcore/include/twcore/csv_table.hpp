@@ -28,16 +28,25 @@ class CsvValue {
     if (number) value_ = *number;
   }
 
-  // The field as written: throws NumericalError for a non-finite number.
+  // The cell's text, unquoted: throws NumericalError for a non-finite number.
   std::string text() const;
 
  private:
   std::variant<std::monostate, std::string, double, long long> value_;
 };
 
-// Shortest round-trip text of a finite double (std::to_chars); throws
-// NumericalError naming `what` if the value is NaN or infinite.
-std::string format_number(double value, const std::string& what = "value");
+// How many digits a number's text keeps. shortest: the shortest text that
+// reads back as the same double (std::to_chars), for measured values.
+// config: 12 significant digits ("%.12g", -0 written as 0), the canonical
+// text of config values (sweep labels, task hashes, resolved_config.yaml,
+// the parameter columns of results.csv), so that 0.4 * 3 prints as 1.2.
+enum class Digits { shortest, config };
+
+// The one number formatter of twmock's text outputs. Throws NumericalError
+// naming `what` if the value is NaN or infinite (leave the cell empty and
+// give a reason instead).
+std::string format_number(double value, const std::string& what = "value", Digits digits = Digits::shortest);
+inline std::string format_number(double value, Digits digits) { return format_number(value, "value", digits); }
 
 class CsvTable {
  public:
@@ -45,6 +54,8 @@ class CsvTable {
 
   const std::vector<std::string>& columns() const { return columns_; }
   std::size_t n_rows() const { return rows_.size(); }
+  // The cells of each row as text, unquoted (quoting happens in to_string).
+  const std::vector<std::vector<std::string>>& rows() const { return rows_; }
 
   // Appends a row; throws Error if it has not one value per column.
   void add_row(std::vector<CsvValue> row);

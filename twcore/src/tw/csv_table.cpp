@@ -31,13 +31,18 @@ std::string quoted_if_needed(const std::string& text) {
 
 }  // namespace
 
-std::string format_number(double value, const std::string& what) {
+std::string format_number(double value, const std::string& what, Digits digits) {
   if (!std::isfinite(value)) {
     throw NumericalError(what +
                          ": non-finite number cannot be written to a table (leave it empty "
                          "and give a reason)");
   }
   char buffer[64];
+  if (digits == Digits::config) {
+    std::snprintf(buffer, sizeof buffer, "%.12g", value);
+    const std::string text(buffer);
+    return text == "-0" ? "0" : text;
+  }
   const auto result = std::to_chars(buffer, buffer + sizeof(buffer), value);
   if (result.ec != std::errc()) throw NumericalError(what + ": number formatting failed");
   return std::string(buffer, result.ptr);
@@ -45,7 +50,7 @@ std::string format_number(double value, const std::string& what) {
 
 std::string CsvValue::text() const {
   if (std::holds_alternative<std::monostate>(value_)) return {};
-  if (const auto* s = std::get_if<std::string>(&value_)) return quoted_if_needed(*s);
+  if (const auto* s = std::get_if<std::string>(&value_)) return *s;
   if (const auto* d = std::get_if<double>(&value_)) return format_number(*d);
   return std::to_string(std::get<long long>(value_));
 }
@@ -67,15 +72,15 @@ void CsvTable::add_row(std::vector<CsvValue> row) {
 
 std::string CsvTable::to_string() const {
   std::string out;
-  auto append_line = [&out](const std::vector<std::string>& fields, bool quote) {
+  auto append_line = [&out](const std::vector<std::string>& fields) {
     for (std::size_t k = 0; k < fields.size(); ++k) {
       if (k > 0) out += ',';
-      out += quote ? quoted_if_needed(fields[k]) : fields[k];
+      out += quoted_if_needed(fields[k]);
     }
     out += '\n';
   };
-  append_line(columns_, true);
-  for (const auto& row : rows_) append_line(row, false);
+  append_line(columns_);
+  for (const auto& row : rows_) append_line(row);
   return out;
 }
 

@@ -1,17 +1,42 @@
 #pragma once
-// A task's instrument field of view (observation.fov, docs/INSTRUMENTS.md):
-// its footprint on the sky, and the verdict of the convergence test at its
-// edge (paper Sect. 4.1 and 4.9: does Omega_p converge inside the field?).
+// One task's observation once its maps are assembled (DESIGN.md, "The data
+// flow"): the instrument's field of view as a mask, photometry and noise,
+// recasting to the major axis, Voronoi binning; and the verdict of the
+// convergence test at the field's edge (observation.fov, docs/INSTRUMENTS.md;
+// paper Sect. 4.1 and 4.9: does Omega_p converge inside the field?). The
+// campaign executor (executor.cpp, run_task) and the Python module's observe
+// and measure call these, so that both give the same maps and rows.
 #include <optional>
 #include <string>
 #include <vector>
 
+#include "mock/voronoi.hpp"
 #include "pipelines/campaign.hpp"
 #include "pipelines/run_config.hpp"
 #include "twcore/field_of_view.hpp"
+#include "twcore/maps.hpp"
 #include "twcore/tw_method.hpp"
 
-namespace pipelines::detail {
+namespace pipelines {
+
+struct ObservedTask {
+  twcore::MapSet maps;
+  std::optional<mock::VoronoiResult> bins;   // observation.binning.target_sn > 0
+  std::optional<twcore::FieldOfView> field;  // the instrument's field, when it has one
+  std::string no_field;                      // why a field the task asks for could not be made
+};
+
+// The stages after PSF + rebin, in this order: the field of view (size_re
+// resolved with re_kpc), photometry and noise (observation.noise), recasting
+// (observation.recast), Voronoi binning.
+// Adds the seconds of each stage to *times ("observe", "binning") if given.
+ObservedTask observe_task(twcore::MapSet maps, const RunConfig& config, std::optional<double> re_kpc,
+                          StageTimes* times = nullptr);
+
+// The bar angle a mock's TW measurement is given (tw.phi_bar_deg, which sets
+// the projected bar extent): view.phi_bar modulo 180, a bar being the same
+// bar after a half turn.
+double task_phi_bar_deg(const RunConfig& config);
 
 // Whether the task has an instrument field (a shape or a preset).
 bool has_field_of_view(const RunConfig& config);
@@ -41,4 +66,4 @@ FovVerdict fov_verdict(const twcore::TwResult& result, const RunConfig& config, 
 // Flags every ok method row of an unconverged verdict and adds its reason.
 void apply_fov_verdict(const FovVerdict& verdict, std::vector<MethodResult>& methods);
 
-}  // namespace pipelines::detail
+}  // namespace pipelines

@@ -9,8 +9,8 @@
 #include <thread>
 
 #include "mock/threads.hpp"
-#include "pipelines/mpi_session.hpp"
-#include "pipelines/progress.hpp"
+#include "mpi_session.hpp"
+#include "progress.hpp"
 #include "run_directory.hpp"
 #include "runner_detail.hpp"
 #include "twcore/error.hpp"

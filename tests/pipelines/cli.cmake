@@ -10,3 +10,6 @@ twmock_test(test_pipelines_intrinsic
   SOURCES ${CMAKE_CURRENT_LIST_DIR}/test_intrinsic_cli.cpp
   LIBS mock_model mock_snapshot hdf5::hdf5)
 add_dependencies(test_pipelines_intrinsic twmock)
+twmock_test(test_pipelines_make_galaxy_series
+  SOURCES ${CMAKE_CURRENT_LIST_DIR}/test_make_galaxy_series.cpp)
+add_dependencies(test_pipelines_make_galaxy_series twmock)

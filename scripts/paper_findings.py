@@ -382,7 +382,7 @@ def orientation(o):
     for r in res:
         phi, incl = float(r["phi_bar"]), float(r["incl"])
         e = f(r, "rel_error")
-        oms = [tp.num(s, "slit_omega_p") for s in tp.used_slits(slits.get(int(r["task"]), []))]
+        oms = [tp.num(s, "omega_p") for s in tp.used_slits(slits.get(int(r["task"]), []))]
         unc = float(np.std(oms)) / f(r, "omega_true") if len(oms) >= 2 else None
         if in_box(phi, incl):
             if e is None or unc is None:
@@ -439,7 +439,7 @@ def slit_width(o):
     for task, ss in slits.items():
         s0 = ss[0]
         if float(s0["phi_bar"]) == 45 and float(s0["incl"]) == 45:
-            oms = [tp.num(s, "slit_omega_p") for s in tp.used_slits(ss) if s["inner"] == "1"]
+            oms = [tp.num(s, "omega_p") for s in tp.used_slits(ss) if s["inner"] == "1"]
             if len(oms) > 1:
                 scat[float(s0["slit_width"])] = float(np.std(oms))
     if scat:

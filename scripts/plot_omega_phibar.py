@@ -31,7 +31,7 @@ def main():
             phi = float(r["phi_bar"])
             for s in tp.used_slits(slits.get(int(r["task"]), [])):
                 off = float(s["offset_arcsec"])
-                tp.slit_marker(ax, phi + (0.8 if off > 0 else -0.8), tp.num(s, "slit_omega_p"),
+                tp.slit_marker(ax, phi + (0.8 if off > 0 else -0.8), tp.num(s, "omega_p"),
                                cols[round(abs(off), 6)], off, ms=2.5, alpha=0.8)
             om = tp.num(r, "omega_p")
             if om is not None:

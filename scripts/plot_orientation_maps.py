@@ -31,7 +31,7 @@ def grids(run, method):
         e, truth = tp.num(r, "rel_error"), tp.num(r, "omega_true")
         if e is not None:
             err[i, j] = abs(e)
-        oms = [tp.num(s, "slit_omega_p") for s in tp.used_slits(slits.get(int(r["task"]), []))]
+        oms = [tp.num(s, "omega_p") for s in tp.used_slits(slits.get(int(r["task"]), []))]
         if len(oms) >= 2 and truth:
             unc[i, j] = float(np.std(oms)) / truth  # rms about the mean (paper Sect. 4.6)
     return np.array(phis), np.array(incls), err, unc

@@ -40,7 +40,7 @@ def main():
     shown = offs[: len(inner) + args.outer]
     cols = tp.offset_colours(shown)
     sin_i = math.sin(math.radians(incl))
-    pts = [(float(s["offset_arcsec"]), tp.num(s, "slit_omega_p"), tp.num(s, "x_mean"), tp.num(s, "v_mean"))
+    pts = [(float(s["offset_arcsec"]), tp.num(s, "omega_p"), tp.num(s, "x_mean"), tp.num(s, "v_mean"))
            for s in slits if round(abs(float(s["offset_arcsec"])), 6) in cols]
     fig, (ax_a, ax_f) = plt.subplots(1, 2, figsize=(10.0, 4.4))
     for ax in (ax_a,):

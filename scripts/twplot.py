@@ -26,16 +26,6 @@ from matplotlib.colors import LinearSegmentedColormap  # noqa: E402
 OFFSET_CMAP = LinearSegmentedColormap.from_list(
     "tw_offsets", ["#d400d4", "#e41a1c", "#ff8c00", "#2ca02c", "#1f77b4", "#08306b"])
 
-# Column names of slits.csv as written today, and as docs/OUTPUTS.md names
-# them; the first that a file has is used.
-ALIASES = {
-    "x_mean": ("x_mean", "x_mean_kpc"),
-    "v_mean": ("v_mean", "v_mean_kms"),
-    "slit_omega_p": ("omega_p", "slit_omega_p"),
-    "slit_status": ("status", "slit_status"),
-    "slit_converge": ("converge_dist_kpc", "slit_converge_dist_kpc"),
-}
-
 
 def die(msg):
     sys.exit(f"{os.path.basename(sys.argv[0])}: {msg}")
@@ -76,10 +66,9 @@ def config(run):
 
 
 def get(row, key):
-    """A column by its name or an alias (ALIASES)."""
-    for name in ALIASES.get(key, (key,)):
-        if name in row:
-            return row[name]
+    """A column by its name (docs/OUTPUTS.md)."""
+    if key in row:
+        return row[key]
     die(f"no column '{key}' (columns: {', '.join(row)})")
 
 
@@ -124,7 +113,7 @@ def by_task(rows):
 
 def used_slits(slit_rows):
     """Slits the TW methods used (selected, with a defined Omega_p)."""
-    return [s for s in slit_rows if s["selected"] == "1" and num(s, "slit_omega_p") is not None]
+    return [s for s in slit_rows if s["selected"] == "1" and num(s, "omega_p") is not None]
 
 
 def offset_colours(offsets):
@@ -198,7 +187,7 @@ def omega_vs_parameter(run, xkey, xlabel, output, phi=45.0, incl=45.0, title="")
     dx = 0.012 * (max(values(res, xkey)) - min(values(res, xkey)) or 1.0)
     for s in used_slits(slits):
         off = float(s["offset_arcsec"])
-        slit_marker(ax, num(s, xkey) + (dx if off > 0 else -dx), num(s, "slit_omega_p"),
+        slit_marker(ax, num(s, xkey) + (dx if off > 0 else -dx), num(s, "omega_p"),
                     cols[round(abs(off), 6)], off, ms=3.5, alpha=0.8)
     for method, mk in (("tw_average", "o"), ("tw_fit", "*")):
         pts = sorted((num(r, xkey), num(r, "omega_p")) for r in where(res, method=method)

@@ -6,3 +6,9 @@ if(TWMOCK_SYSTEM_PYTHON)
   set_tests_properties(test_reproduce_scripts PROPERTIES
     ENVIRONMENT "PYTHONPATH=${CMAKE_SOURCE_DIR}/scripts;MPLBACKEND=Agg")
 endif()
+if(TWMOCK_SYSTEM_PYTHON)
+  # docs/OUTPUTS.md names every column twmock run writes (one small campaign, ~3 s).
+  add_test(NAME test_outputs_doc
+           COMMAND ${TWMOCK_SYSTEM_PYTHON} ${CMAKE_CURRENT_LIST_DIR}/test_outputs_doc.py)
+  set_tests_properties(test_outputs_doc PROPERTIES ENVIRONMENT "TWMOCK=$<TARGET_FILE:twmock>")
+endif()

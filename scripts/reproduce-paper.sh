@@ -139,14 +139,30 @@ fig() {
 R=$out/runs
 fig fig01_views.png views plot_views.py "$R/views"
 if [ -z "$snapshot" ]; then
-  # The galaxy of the convergence test (the paper's: its bar's m = 2 as far
-  # as the model carries it) with its spiral, for both ridges of the spectrogram.
-  "$tw" make-galaxy "$root/configs/paper/convergence.yaml" --out "$out/galaxy_spiral.hdf5" \
-    --set spiral.enabled=true --quiet > "$out/logs/galaxy.log" 2>&1
-  printf 'galaxy_spiral\trun\t%d\t0\t%s\t\n' $? "$(load)" >> "$status"
+  # Fig. 2 as `twmock intrinsic` measures it: the convergence test's galaxy
+  # (the paper's: its bar's m = 2 as far as the model carries it) with its
+  # spiral, written at 25 times 0.035 Gyr apart (0.84 Gyr: resolution 3.5
+  # km/s/kpc, Nyquist 44), and the spectrogram of that series. Without the
+  # radial streaming term (bar_streaming 0): the density, all a spectrogram
+  # sees, is the same, and the flow lines are then solved exactly rather than
+  # in Runge-Kutta steps (minutes instead of hours; docs/MODEL.md). 1e6
+  # particles, for the spiral's A2 ~ 0.05 (docs/INTRINSIC.md); 2e5 in quick
+  # mode, where the spiral makes no ridge.
+  t0=$(date +%s%N)
+  series_n=$([ $quick -eq 1 ] && echo 2e5 || echo 1e6)
+  series_times=$(awk 'BEGIN { for (k = 0; k < 25; k++) printf "%s%g", (k ? "," : ""), 0.035 * k }')
+  rm -rf "$out/galaxy_series" "$R/intrinsic_spiral" && mkdir -p "$out/galaxy_series"
+  { "$tw" make-galaxy "$root/configs/paper/convergence.yaml" --out "$out/galaxy_series/s.hdf5" \
+      --set spiral.enabled=true --set bar_streaming=0 --set n_particles="$series_n" --times "$series_times" &&
+    "$tw" intrinsic "$out"/galaxy_series/s_0*.hdf5 --out "$R/intrinsic_spiral"; } > "$out/logs/intrinsic_spiral.log" 2>&1
+  rc=$?
+  rm -rf "$out/galaxy_series"  # 25 snapshots, ~0.9 GB at 1e6 particles
+  printf 'intrinsic_spiral\trun\t%d\t%s\t%s\t%s\n' $rc "$(elapsed "$t0")" "$(load)" \
+    "$( [ $rc -eq 0 ] || tail -n 1 "$out/logs/intrinsic_spiral.log" | tr '\t' ' ')" >> "$status"
+  echo "reproduce-paper: run intrinsic_spiral: $( [ $rc -eq 0 ] && echo ok || echo "FAILED (logs/intrinsic_spiral.log)") [$(elapsed "$t0") s]"
   model() { "$py" -c "import json; m = json.load(open('$R/convergence_spiral/manifest.json'))['config']['model']; print($1)" 2> /dev/null; }
-  fig fig02_spectrogram.png galaxy_spiral,convergence_spiral plot_spectrogram.py "$out/galaxy_spiral.hdf5" \
-    --pattern "2:$(model "m['omega_bar_kms_kpc']")" --pattern "4:$(model "m['spiral']['omega_kms_kpc']")" \
+  fig fig02_spectrogram.png intrinsic_spiral,convergence_spiral plot_spectrogram.py "$R/intrinsic_spiral" \
+    --pattern "$(model "m['omega_bar_kms_kpc']")" --pattern "$(model "m['spiral']['omega_kms_kpc']")" \
     --bar-half-length "$(model "m['bar_half_length_kpc']")"
 fi
 fig fig03_mock_maps.png mock_maps plot_mock_maps.py "$R/mock_maps"

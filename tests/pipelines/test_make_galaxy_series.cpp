@@ -79,6 +79,15 @@ TEST_CASE("make-galaxy --times: bad times are one line, exit 1, nothing written"
     CHECK_THAT(err, Contains("--times") && Contains("strictly increasing"));
   }
   for (const auto& e : fs::directory_iterator(dir.path())) CHECK(e.path().extension() != ".hdf5");
+  // A snapshot that cannot be written (its name is taken by a directory):
+  // exit 1 naming it, and the ones written before it are removed.
+  fs::create_directory(dir / "g_002.hdf5");
+  CHECK(twmock("make-galaxy --set n_particles=1000 --times 0,0.01,0.02 --out " + (dir / "g.hdf5").string(),
+               dir, &err) == 1);
+  CHECK_THAT(err, Contains("g_002.hdf5"));
+  CHECK_FALSE(fs::exists(dir / "g_000.hdf5"));
+  CHECK_FALSE(fs::exists(dir / "g_001.hdf5"));
+  CHECK(fs::is_directory(dir / "g_002.hdf5"));
 }
 
 TEST_CASE("the response galaxy's pattern speed from twmock intrinsic is the potential's Omega_b",

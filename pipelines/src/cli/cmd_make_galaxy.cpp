@@ -42,6 +42,9 @@ std::filesystem::path series_path(const std::filesystem::path& out, std::size_t 
 }
 
 void check_times(const std::vector<double>& times) {
+  if (times.size() > 1000)  // three digits keep the names in time order
+    throw twcore::ConfigError("make-galaxy: --times gives " + std::to_string(times.size()) +
+                              " times; at most 1000 snapshots");
   for (std::size_t k = 0; k < times.size(); ++k) {
     const bool ok = std::isfinite(times[k]) && times[k] >= 0.0 && (k == 0 || times[k] > times[k - 1]);
     if (!ok)
@@ -55,13 +58,16 @@ void check_times(const std::vector<double>& times) {
 // realisation carried along its mean flow ("The model at a time t"), or the
 // response galaxy's orbits integrated on past the end of its settle time.
 // Header Time in the written files' unit, kpc / (km/s), as `twmock intrinsic` reads it.
-std::size_t write_series(const mock::GalaxyModelParams& model, const MakeGalaxyArgs& args) {
+// `written` counts the files in place, for the caller to remove on failure.
+std::size_t write_series(const mock::GalaxyModelParams& model, const MakeGalaxyArgs& args,
+                         std::size_t& written) {
   mock::SnapshotWriteOptions opt;
   if (model.kind == mock::ModelKind::response) {
     const auto sets = mock::ResponseModel(model).sample_at(args.times);
     for (std::size_t k = 0; k < sets.size(); ++k) {
       opt.time = args.times[k] * twcore::units::per_gyr_per_kms_per_kpc;
       mock::write_snapshot_hdf5(sets[k], series_path(args.out, k), opt);
+      ++written;
     }
     return sets.front().size();
   }
@@ -71,6 +77,7 @@ std::size_t write_series(const mock::GalaxyModelParams& model, const MakeGalaxyA
     opt.time = args.times[k] * twcore::units::per_gyr_per_kms_per_kpc;
     mock::write_snapshot_hdf5(mock::model_at_time(galaxy, start, args.times[k]), series_path(args.out, k),
                               opt);
+    ++written;
   }
   return start.size();
 }
@@ -92,7 +99,14 @@ void make_galaxy(const MakeGalaxyArgs& args) {
   if (!args.times.empty()) {
     check_times(args.times);
     const auto t0 = std::chrono::steady_clock::now();
-    const std::size_t n = write_series(config.base.model, args);
+    std::size_t n = 0, written = 0;
+    try {
+      n = write_series(config.base.model, args, written);
+    } catch (...) {  // no partial series: remove the snapshots already written
+      std::error_code ec;
+      for (std::size_t k = 0; k < written; ++k) std::filesystem::remove(series_path(args.out, k), ec);
+      throw;
+    }
     if (!args.quiet)
       std::printf(
           "twmock make-galaxy: %zu snapshots of %zu particles (Omega_b = %.4g km/s/kpc, t = %.4g to %.4g "

@@ -105,11 +105,11 @@ TEST_CASE("the response galaxy's pattern speed from twmock intrinsic is the pote
   const double omega_b = 36.3;
 
   // (1) The bar angle against time. Measured over seeds 1-8 (this test's
-  // command with --set seed=S): 36.298-36.405, mean 36.341 (+0.11%, the
-  // same for every seed: the outer orbits are not fully phase-mixed,
-  // docs/MODEL.md), rms 0.032 (0.09%) about it; quoted errors 0.022-0.034.
-  // 0.5% is the offset plus more than 4 rms of the particle noise, and
-  // still catches a wrong time unit (2.2%) or a wrong frame.
+  // command with --set seed=S): 36.298-36.405, mean 36.341 +- 0.011
+  // (+0.11%, an offset not isolated; the disk is not fully phase-mixed,
+  // docs/MODEL.md), rms 0.032 (0.09%) over the seeds; quoted errors
+  // 0.022-0.034. 0.5% is the offset plus more than 4 rms of the particle
+  // noise, and still catches a wrong time unit (2.2%) or a wrong frame.
   CHECK_THAT(json_number(json, "omega_p_series"), WithinRel(omega_b, 0.005));
   // (3) The spectrogram's bar ridge (seeds 1-8: 36.21-36.30 over 0.8-5.2
   // kpc, rms 0.03; its quoted error 0.8 is the resolution floor): within 1%,

@@ -7,8 +7,8 @@ set(pkg_dir ${CMAKE_BINARY_DIR}/python/twmock)
 file(GLOB module_sources CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/src/*.cpp)
 pybind11_add_module(_twmock ${module_sources})
 target_link_libraries(_twmock PRIVATE pipelines_campaign)
-# The snapshot.* -> read options mapping of the campaign (one home for it).
-target_include_directories(_twmock PRIVATE ${CMAKE_SOURCE_DIR}/pipelines/src/campaign ${TWMOCK_GENERATED_DIR})
+# Public headers only (pipelines/include); the generated version header.
+target_include_directories(_twmock PRIVATE ${TWMOCK_GENERATED_DIR})
 add_dependencies(_twmock twmock_version_header)
 set_target_properties(_twmock PROPERTIES LIBRARY_OUTPUT_DIRECTORY ${pkg_dir})
 

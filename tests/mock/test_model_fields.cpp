@@ -231,7 +231,7 @@ TEST_CASE("invalid parameters are rejected with the key, the value and the rule"
   };
   expect_error([](auto& p) { p.bar_amplitude = 1.0; }, "model.bar_amplitude = 1: must be in [0, 1)");
   expect_error([](auto& p) { p.bar_amplitude = std::nan(""); }, "model.bar_amplitude = nan");
-  expect_error([](auto& p) { p.n_particles = 0; }, "model.n_particles = 0: must be in [1, 1e10]");
+  expect_error([](auto& p) { p.n_particles = 0; }, "model.n_particles = 0: must be in [1, 10000000000]");
   expect_error([](auto& p) { p.disk_mass_msun = -1.0; }, "model.disk_mass_msun = -1: must be > 0");
   expect_error([](auto& p) { p.scale_length_kpc = 0.0; }, "model.scale_length_kpc = 0");
   expect_error([](auto& p) { p.scale_height_kpc = -0.1; }, "model.scale_height_kpc = -0.1");

@@ -4,7 +4,12 @@
 // (Sect. 3.1). Member names are the YAML keys.
 #include <string>
 
+#include "twcore/enum_names.hpp"
+#include "twcore/option_check.hpp"
+
 namespace mock {
+
+using twcore::to_string;
 
 // Optional second population: a two-armed logarithmic spiral outside the bar
 // with its own pattern speed.
@@ -18,6 +23,10 @@ struct SpiralParams {
   double r_inner_kpc = 5.0;     // the arms start outside the bar
   double r_outer_kpc = 12.0;    // and fade beyond here
   double streaming = 0.0;       // radial streaming along the arms, as bar_streaming
+  static constexpr twcore::Bounds mass_fraction_bounds{0.0, 1.0, true, true};
+  // < 1 so that the surface density stays positive.
+  static constexpr twcore::Bounds amplitude_bounds{0.0, 1.0, false, true};
+  static constexpr twcore::Bounds pitch_deg_bounds{-90.0, 90.0, true, true, true};
   void validate(const std::string& path) const;  // path: "model.spiral"
 };
 
@@ -31,6 +40,7 @@ struct OuterM2Params {
   double amplitude = 0.0;    // peak of the added A(R); 0 = off
   double r_inner_kpc = 4.0;  // from inside the bar end (4.6 kpc), so A(R) has no gap there,
   double r_outer_kpc = 8.0;  // to the paper's ~8 kpc
+  static constexpr twcore::Bounds amplitude_bounds{0.0, 1.0, false, true};
   void validate(const std::string& path) const;  // path: "model.outer_m2"
 };
 
@@ -39,6 +49,9 @@ struct OuterM2Params {
 // galaxy (test particles on orbits in a rotating bar potential,
 // mock/response_model.hpp; docs/MODEL.md).
 enum class ModelKind { kinematic, response };
+inline constexpr twcore::EnumName<ModelKind> model_kind_names[] = {{"kinematic", ModelKind::kinematic},
+                                                                   {"response", ModelKind::response}};
+constexpr std::span<const twcore::EnumName<ModelKind>> enum_names(ModelKind) { return model_kind_names; }
 
 // The response galaxy's bar potential and integration (model.response.*).
 // The axisymmetric potential is the cored logarithmic one whose circular
@@ -51,6 +64,13 @@ struct ResponseParams {
   double grow_gyr = 1.0;     // the bar grows smoothly from 0 over this time (Dehnen 2000)
   double settle_gyr = 1.0;   // then the particles phase-mix in the steady bar
   int steps_per_orbit = 64;  // leapfrog steps per circular period at the particle's radius
+  // Beyond ~1 the bar potential's well is deeper than the disk's: no longer
+  // a perturbation, and orbits leave the disk.
+  static constexpr twcore::Bounds bar_strength_bounds{0.0, 1.0};
+  static constexpr twcore::Bounds time_gyr_bounds{0.0, 100.0};  // grow_gyr, settle_gyr
+  // 16 steps per orbit keep leapfrog stable on the innermost orbits; 1e4 is
+  // far beyond any need (a bound on the run time).
+  static constexpr twcore::Bounds steps_per_orbit_bounds{16.0, 1.0e4};
   void validate(const std::string& path) const;  // path: "model.response"
 };
 
@@ -79,6 +99,10 @@ struct GalaxyModelParams {
   SpiralParams spiral;
   OuterM2Params outer_m2;
   ResponseParams response;
+  // 1e10 particles are 280 GB of positions and velocities: a typo, not a model.
+  static constexpr twcore::Bounds n_particles_bounds{1.0, 1.0e10};
+  // < 1 so that the surface density stays positive.
+  static constexpr twcore::Bounds bar_amplitude_bounds{0.0, 1.0, false, true};
   void validate(const std::string& path) const;  // path: "model"
 };
 

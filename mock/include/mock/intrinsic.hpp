@@ -13,17 +13,28 @@
 #include "mock/particles.hpp"
 #include "mock/pattern_speed.hpp"
 #include "mock/snapshot_tools.hpp"
+#include "twcore/enum_names.hpp"
 
 namespace mock {
+
+using twcore::to_string;
 
 enum class PatternSpeedMethod {
   automatic,  // the series (1) with two snapshots or more, else the single snapshot (2)
   series,     // (1): InputError with fewer than two snapshots
   single,     // (2): InputError without velocities
 };
-// "auto", "series", "single"; ConfigError otherwise.
+// "auto" is written; "automatic" is accepted too.
+inline constexpr twcore::EnumName<PatternSpeedMethod> pattern_speed_method_names[] = {
+    {"auto", PatternSpeedMethod::automatic},
+    {"series", PatternSpeedMethod::series},
+    {"single", PatternSpeedMethod::single},
+    {"automatic", PatternSpeedMethod::automatic}};
+constexpr std::span<const twcore::EnumName<PatternSpeedMethod>> enum_names(PatternSpeedMethod) {
+  return pattern_speed_method_names;
+}
+// The method named `name`; ConfigError otherwise.
 PatternSpeedMethod parse_pattern_speed_method(const std::string& name);
-std::string to_string(PatternSpeedMethod method);
 
 // The bar half-length the analysis adopts (for R = R_CR / a_bar and for
 // campaigns): one of the criteria of BarLengths, or "paper" for the

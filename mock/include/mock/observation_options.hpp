@@ -5,15 +5,35 @@
 // values out of range with the key path and the value.
 #include <string>
 
+#include "twcore/enum_names.hpp"
+#include "twcore/option_check.hpp"
+
 namespace mock {
 
+using twcore::EnumName;
+using twcore::to_string;
+
 enum class DepositScheme { ngp, cic };
+inline constexpr EnumName<DepositScheme> deposit_scheme_names[] = {{"ngp", DepositScheme::ngp},
+                                                                   {"cic", DepositScheme::cic}};
+constexpr std::span<const EnumName<DepositScheme>> enum_names(DepositScheme) { return deposit_scheme_names; }
 enum class PsfType { none, gaussian, moffat, manga };
+inline constexpr EnumName<PsfType> psf_type_names[] = {{"none", PsfType::none},
+                                                       {"gaussian", PsfType::gaussian},
+                                                       {"moffat", PsfType::moffat},
+                                                       {"manga", PsfType::manga}};
+constexpr std::span<const EnumName<PsfType>> enum_names(PsfType) { return psf_type_names; }
 
 struct PsfOptions {
   PsfType type = PsfType::gaussian;
   double fwhm_arcsec = 2.0;                      // 0 = no convolution
   double beta = 4.765;                           // Moffat index (Trujillo et al. 2001 typical seeing)
+  // The paper sweeps 0-5 arcsec; beyond 30 arcsec the PSF margin alone
+  // would exceed any IFS field of view.
+  static constexpr twcore::Bounds fwhm_arcsec_bounds{0.0, 30.0};
+  // beta < 2: the Moffat wings hold more than 1% of the flux beyond the
+  // 10 FWHM at which the kernel is truncated (psf.hpp).
+  static constexpr twcore::Bounds beta_bounds{2.0, 1000.0};
   void validate(const std::string& path) const;  // path: "observation.psf"
 };
 
@@ -35,10 +55,16 @@ struct NoiseOptions {
 // kept per spaxel), or only the velocity (fluxes kept per spaxel, as in IFS
 // data whose kinematics come from binned spectra).
 enum class BinAverage { both, flux, velocity };
+inline constexpr EnumName<BinAverage> bin_average_names[] = {
+    {"both", BinAverage::both}, {"flux", BinAverage::flux}, {"velocity", BinAverage::velocity}};
+constexpr std::span<const EnumName<BinAverage>> enum_names(BinAverage) { return bin_average_names; }
 // The counts whose Poisson noise is the bin's S/N: detected electrons, or
 // ADU (electrons / gain_e_per_adu), the scale of the paper's bin counts
 // (docs/BINNING.md, "S/N scale").
 enum class PoissonCounts { electrons, adu };
+inline constexpr EnumName<PoissonCounts> poisson_counts_names[] = {{"electrons", PoissonCounts::electrons},
+                                                                   {"adu", PoissonCounts::adu}};
+constexpr std::span<const EnumName<PoissonCounts>> enum_names(PoissonCounts) { return poisson_counts_names; }
 
 struct BinningOptions {
   double target_sn = 0.0;          // 0 = no Voronoi binning

@@ -11,22 +11,10 @@ namespace mock {
 using detail::cat;
 
 PatternSpeedMethod parse_pattern_speed_method(const std::string& name) {
-  if (name == "auto" || name == "automatic") return PatternSpeedMethod::automatic;
-  if (name == "series") return PatternSpeedMethod::series;
-  if (name == "single") return PatternSpeedMethod::single;
-  throw twcore::ConfigError(cat("pattern speed method '", name, "': expected one of auto, series, single"));
-}
-
-std::string to_string(PatternSpeedMethod m) {
-  switch (m) {
-    case PatternSpeedMethod::automatic:
-      return "auto";
-    case PatternSpeedMethod::series:
-      return "series";
-    case PatternSpeedMethod::single:
-      return "single";
-  }
-  return "?";
+  PatternSpeedMethod m{};
+  if (twcore::lookup_enum(name, m)) return m;
+  throw twcore::ConfigError(cat("pattern speed method '", name, "': expected one of ",
+                                twcore::join_names(twcore::canonical_names<PatternSpeedMethod>(), ", ", ", ")));
 }
 
 void IntrinsicOptions::validate() const {

@@ -11,12 +11,11 @@
 namespace mock {
 namespace {
 
+using twcore::check_bounds;
 using twcore::check_option;
 using twcore::finite_non_negative;
 using twcore::finite_positive;
 using twcore::format_option_value;
-
-bool unit_interval_open_top(double v) { return std::isfinite(v) && v >= 0.0 && v < 1.0; }
 
 }  // namespace
 
@@ -24,12 +23,9 @@ void SpiralParams::validate(const std::string& path) const {
   // Checked even when disabled, so a typo does not lie in wait for the day
   // the spiral is switched on.
   check_option(std::isfinite(omega_kms_kpc), path, "omega_kms_kpc", omega_kms_kpc, "must be finite");
-  check_option(std::isfinite(mass_fraction) && mass_fraction > 0.0 && mass_fraction < 1.0, path,
-               "mass_fraction", mass_fraction, "must be in (0, 1)");
-  check_option(unit_interval_open_top(amplitude), path, "amplitude", amplitude,
-               "must be in [0, 1) so that the surface density stays positive");
-  check_option(std::isfinite(pitch_deg) && std::fabs(pitch_deg) > 0.0 && std::fabs(pitch_deg) < 90.0, path,
-               "pitch_deg", pitch_deg, "must be in (-90, 0) or (0, 90) degrees");
+  check_bounds(mass_fraction_bounds, path, "mass_fraction", mass_fraction);
+  check_bounds(amplitude_bounds, path, "amplitude", amplitude, "so that the surface density stays positive");
+  check_bounds(pitch_deg_bounds, path, "pitch_deg", pitch_deg, "degrees");
   check_option(finite_positive(r0_kpc), path, "r0_kpc", r0_kpc, "must be > 0");
   check_option(finite_non_negative(r_inner_kpc), path, "r_inner_kpc", r_inner_kpc, "must be >= 0");
   check_option(std::isfinite(r_outer_kpc) && r_outer_kpc > r_inner_kpc, path, "r_outer_kpc", r_outer_kpc,
@@ -38,34 +34,24 @@ void SpiralParams::validate(const std::string& path) const {
 }
 
 void OuterM2Params::validate(const std::string& path) const {
-  check_option(unit_interval_open_top(amplitude), path, "amplitude", amplitude, "must be in [0, 1)");
+  check_bounds(amplitude_bounds, path, "amplitude", amplitude);
   check_option(finite_non_negative(r_inner_kpc), path, "r_inner_kpc", r_inner_kpc, "must be >= 0");
   check_option(std::isfinite(r_outer_kpc) && r_outer_kpc > r_inner_kpc, path, "r_outer_kpc", r_outer_kpc,
                ("must be > r_inner_kpc = " + format_option_value(r_inner_kpc)));
 }
 
 void ResponseParams::validate(const std::string& path) const {
-  // Beyond ~1 the bar potential's well is deeper than the disk's: no longer
-  // a perturbation, and orbits leave the disk.
-  check_option(std::isfinite(bar_strength) && bar_strength >= 0.0 && bar_strength <= 1.0, path,
-               "bar_strength", bar_strength, "must be in [0, 1]");
+  check_bounds(bar_strength_bounds, path, "bar_strength", bar_strength);
   check_option(finite_positive(bar_radius_kpc), path, "bar_radius_kpc", bar_radius_kpc, "must be > 0");
-  check_option(std::isfinite(grow_gyr) && grow_gyr >= 0.0 && grow_gyr <= 100.0, path, "grow_gyr", grow_gyr,
-               "must be in [0, 100] Gyr");
-  check_option(std::isfinite(settle_gyr) && settle_gyr >= 0.0 && settle_gyr <= 100.0, path, "settle_gyr",
-               settle_gyr, "must be in [0, 100] Gyr");
-  // 16 steps per orbit keep leapfrog stable on the innermost orbits; 1e4 is
-  // far beyond any need (a bound on the run time).
-  check_option(steps_per_orbit >= 16 && steps_per_orbit <= 10000, path, "steps_per_orbit", steps_per_orbit,
-               "must be in [16, 10000]");
+  check_bounds(time_gyr_bounds, path, "grow_gyr", grow_gyr, "Gyr");
+  check_bounds(time_gyr_bounds, path, "settle_gyr", settle_gyr, "Gyr");
+  check_bounds(steps_per_orbit_bounds, path, "steps_per_orbit", steps_per_orbit);
 }
 
 void GalaxyModelParams::validate(const std::string& path) const {
-  const int k = static_cast<int>(kind);
-  check_option(k == 0 || k == 1, path, "kind", k, "must be kinematic or response");
-  // 1e10 particles are 280 GB of positions and velocities: a typo, not a model.
-  check_option(n_particles >= 1 && n_particles <= 10000000000LL, path, "n_particles", n_particles,
-               "must be in [1, 1e10]");
+  check_option(twcore::in_table(kind), path, "kind", static_cast<int>(kind),
+               "must be " + twcore::join_names(twcore::canonical_names<ModelKind>()));
+  check_bounds(n_particles_bounds, path, "n_particles", n_particles);
   check_option(finite_positive(disk_mass_msun), path, "disk_mass_msun", disk_mass_msun, "must be > 0");
   check_option(finite_positive(scale_length_kpc), path, "scale_length_kpc", scale_length_kpc, "must be > 0");
   check_option(finite_non_negative(scale_height_kpc), path, "scale_height_kpc", scale_height_kpc,
@@ -73,8 +59,8 @@ void GalaxyModelParams::validate(const std::string& path) const {
   check_option(finite_positive(r_max_kpc), path, "r_max_kpc", r_max_kpc, "must be > 0");
   check_option(finite_positive(bar_half_length_kpc), path, "bar_half_length_kpc", bar_half_length_kpc,
                "must be > 0");
-  check_option(unit_interval_open_top(bar_amplitude), path, "bar_amplitude", bar_amplitude,
-               "must be in [0, 1) so that the surface density stays positive");
+  check_bounds(bar_amplitude_bounds, path, "bar_amplitude", bar_amplitude,
+               "so that the surface density stays positive");
   check_option(std::isfinite(omega_bar_kms_kpc), path, "omega_bar_kms_kpc", omega_bar_kms_kpc,
                "must be finite");
   check_option(finite_positive(v_flat_kms), path, "v_flat_kms", v_flat_kms, "must be > 0");

@@ -11,29 +11,22 @@
 namespace mock {
 namespace {
 
+using twcore::check_bounds;
 using twcore::check_option;
 using twcore::finite_non_negative;
 using twcore::finite_positive;
 using twcore::format_option_value;
 
-// Largest seeing accepted: the paper sweeps 0-5 arcsec; beyond 30 arcsec the
-// PSF margin alone would exceed any IFS field of view.
-constexpr double max_fwhm_arcsec = 30.0;
 // Largest number of velocity channels of a cube (memory: channels x spaxels).
 constexpr int max_channels = 4096;
 
 }  // namespace
 
 void PsfOptions::validate(const std::string& path) const {
-  check_option(std::isfinite(fwhm_arcsec) && fwhm_arcsec >= 0.0 && fwhm_arcsec <= max_fwhm_arcsec, path,
-               "fwhm_arcsec", fwhm_arcsec, "must be in [0, 30] arcsec (0 = no PSF)");
-  // beta < 2: the Moffat wings hold more than 1% of the flux beyond the
-  // 10 FWHM at which the kernel is truncated (psf.hpp).
-  check_option(std::isfinite(beta) && beta >= 2.0 && beta <= 1000.0, path, "beta", beta,
-               "must be in [2, 1000] (Moffat index)");
-  const int t = static_cast<int>(type);
-  check_option(t >= 0 && t <= static_cast<int>(PsfType::manga), path, "type", t,
-               "must be none, gaussian, moffat or manga");
+  check_bounds(fwhm_arcsec_bounds, path, "fwhm_arcsec", fwhm_arcsec, "arcsec (0 = no PSF)");
+  check_bounds(beta_bounds, path, "beta", beta, "(Moffat index)");
+  check_option(twcore::in_table(type), path, "type", static_cast<int>(type),
+               "must be " + twcore::join_names(twcore::canonical_names<PsfType>()));
 }
 
 void NoiseOptions::validate(const std::string& path) const {
@@ -52,11 +45,10 @@ void NoiseOptions::validate(const std::string& path) const {
 void BinningOptions::validate(const std::string& path) const {
   check_option(finite_non_negative(target_sn), path, "target_sn", target_sn,
                "must be >= 0 (0 = no Voronoi binning)");
-  const int a = static_cast<int>(average);
-  check_option(a >= 0 && a <= static_cast<int>(BinAverage::velocity), path, "average", a,
-               "must be both, flux or velocity");
-  const int c = static_cast<int>(counts);
-  check_option(c == 0 || c == 1, path, "counts", c, "must be electrons or adu");
+  check_option(twcore::in_table(average), path, "average", static_cast<int>(average),
+               "must be " + twcore::join_names(twcore::canonical_names<BinAverage>()));
+  check_option(twcore::in_table(counts), path, "counts", static_cast<int>(counts),
+               "must be " + twcore::join_names(twcore::canonical_names<PoissonCounts>()));
 }
 
 int CubeOptions::n_channels() const {
@@ -79,8 +71,8 @@ void ObservationOptions::validate(const std::string& path) const {
   check_option(finite_positive(fov_kpc), path, "fov_kpc", fov_kpc, "must be > 0 (kpc)");
   check_option(finite_positive(fine_pixel_pc), path, "fine_pixel_pc", fine_pixel_pc, "must be > 0 (pc)");
   check_option(finite_positive(spaxel_arcsec), path, "spaxel_arcsec", spaxel_arcsec, "must be > 0 (arcsec)");
-  const int d = static_cast<int>(deposit);
-  check_option(d == 0 || d == 1, path, "deposit", d, "must be ngp or cic");
+  check_option(twcore::in_table(deposit), path, "deposit", static_cast<int>(deposit),
+               "must be " + twcore::join_names(twcore::canonical_names<DepositScheme>()));
   psf.validate(path + ".psf");
   noise.validate(path + ".noise");
   binning.validate(path + ".binning");

@@ -53,18 +53,6 @@ std::vector<std::string> parameter_cells(const CampaignPlan& plan, const Task& t
   return cells;
 }
 
-std::string footprint_name(twcore::SlitFootprint f) {
-  switch (f) {
-    case twcore::SlitFootprint::aligned:
-      return "aligned";
-    case twcore::SlitFootprint::irregular:
-      return "irregular";
-    case twcore::SlitFootprint::exact:
-      return "exact";
-  }
-  return "";
-}
-
 // Where the truth of the rows comes from (manifest.json "truth"; the values
 // are in results.csv, the intrinsic analyses in intrinsic/<source>/).
 std::string truth_json(const RunConfig& c) {
@@ -145,7 +133,7 @@ GroupRows run_group_rows(const CampaignPlan& plan, TaskExecutor& executor, std::
       if (m.converge_dist_kpc && re && *re > 0.0) converge_re = *m.converge_dist_kpc / *re;
       row.push_back(r.n_bins ? std::to_string(*r.n_bins) : "");
       row.push_back(t.config.observation.recast ? "true" : "false");
-      row.push_back(footprint_name(t.config.tw.footprint));
+      row.push_back(twcore::to_string(t.config.tw.footprint));
       row.push_back(m.method);
       row.push_back(std::to_string(m.n_slits));
       row.push_back(std::to_string(m.n_pairs));

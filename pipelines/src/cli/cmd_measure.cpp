@@ -8,6 +8,7 @@
 #include <fmt/core.h>
 #include <yaml-cpp/yaml.h>
 
+#include <algorithm>
 #include <cstdio>
 #include <filesystem>
 #include <map>
@@ -166,16 +167,7 @@ TwSetup tw_setup(const MeasureArgs& a) {
   };
   if (!f.methods.empty()) {
     o.methods.clear();
-    for (const auto& m : f.methods) {
-      if (m == "tw_average")
-        o.methods.push_back(twcore::TwMethod::tw_average);
-      else if (m == "tw_fit")
-        o.methods.push_back(twcore::TwMethod::tw_fit);
-      else if (m == "mk")
-        o.methods.push_back(twcore::TwMethod::mk);
-      else
-        throw twcore::ConfigError("--methods " + m + ": expected tw_average, tw_fit or mk");
-    }
+    for (const auto& m : f.methods) o.methods.push_back(twcore::parse_enum<twcore::TwMethod>(m, "--methods"));
     mark("methods");
   }
   if (f.slit_width) {
@@ -188,11 +180,8 @@ TwSetup tw_setup(const MeasureArgs& a) {
     o.slit_offsets_arcsec = f.offsets_arcsec;
     mark("slit_offsets_arcsec");
   } else if (f.slits) {
-    if (*f.slits == "all")
-      o.slits = twcore::SlitSelection::all;
-    else if (*f.slits == "inner")
-      o.slits = twcore::SlitSelection::inner;
-    else
+    // By name: inner or all (a list is given as --offsets).
+    if (!twcore::lookup_enum(*f.slits, o.slits) || o.slits == twcore::SlitSelection::list)
       throw twcore::ConfigError("--slits " + *f.slits + ": expected inner or all");
     mark("slits");
   }
@@ -202,25 +191,13 @@ TwSetup tw_setup(const MeasureArgs& a) {
   if (f.footprint) {
     mark("footprint");
     s.footprint_auto = *f.footprint == "auto";
-    if (*f.footprint == "aligned")
-      o.footprint = twcore::SlitFootprint::aligned;
-    else if (*f.footprint == "irregular")
-      o.footprint = twcore::SlitFootprint::irregular;
-    else if (*f.footprint == "exact")
-      o.footprint = twcore::SlitFootprint::exact;
-    else if (*f.footprint != "auto")
-      throw twcore::ConfigError("--footprint " + *f.footprint +
-                                ": expected auto, aligned, irregular or exact");
+    if (!s.footprint_auto && !twcore::lookup_enum(*f.footprint, o.footprint))
+      throw twcore::ConfigError("--footprint " + *f.footprint + ": expected auto, " +
+                                twcore::join_names(twcore::canonical_names<twcore::SlitFootprint>()));
   }
   if (f.bar_ellipticity) set(o.bar_ellipticity, *f.bar_ellipticity, "bar_ellipticity");
   if (f.xc_vsys) {
-    bool known = false;
-    for (const auto m : {twcore::XcVsysMode::light, twcore::XcVsysMode::paper_box, twcore::XcVsysMode::fixed})
-      if (*f.xc_vsys == twcore::to_string(m)) {
-        set(o.xc_vsys.mode, m, "xc_vsys.mode");
-        known = true;
-      }
-    if (!known) throw twcore::ConfigError("--xc-vsys " + *f.xc_vsys + ": expected light, paper_box or fixed");
+    set(o.xc_vsys.mode, twcore::parse_enum<twcore::XcVsysMode>(*f.xc_vsys, "--xc-vsys"), "xc_vsys.mode");
   }
   if (f.no_xc_vsys_fit) {
     if (f.xc_vsys && *f.xc_vsys != "fixed")
@@ -232,18 +209,15 @@ TwSetup tw_setup(const MeasureArgs& a) {
   }
   if (f.omega_err) {
     // The estimates twcore computes itself; the particle ones need a simulation (twmock run).
-    bool known = false;
-    for (const auto e : {twcore::ErrorMethod::automatic, twcore::ErrorMethod::scatter,
-                         twcore::ErrorMethod::pair_jackknife, twcore::ErrorMethod::slit_bootstrap,
-                         twcore::ErrorMethod::monte_carlo})
-      if (*f.omega_err == twcore::to_string(e)) {
-        set(o.uncertainty.omega_err, e, "uncertainty.omega_err");
-        known = true;
-      }
-    if (!known)
-      throw twcore::ConfigError("--omega-err " + *f.omega_err +
-                                ": expected auto, scatter, pair_jackknife, slit_bootstrap or monte_carlo (the "
-                                "particle resamplings need the simulation: twmock run)");
+    using twcore::ErrorMethod;
+    constexpr ErrorMethod measured[] = {ErrorMethod::automatic, ErrorMethod::scatter, ErrorMethod::pair_jackknife,
+                                        ErrorMethod::slit_bootstrap, ErrorMethod::monte_carlo};
+    ErrorMethod e{};
+    if (!twcore::lookup_enum(*f.omega_err, e) || std::find(std::begin(measured), std::end(measured), e) == std::end(measured))
+      throw twcore::ConfigError("--omega-err " + *f.omega_err + ": expected " +
+                                twcore::join_names(twcore::canonical_names<ErrorMethod>(measured)) +
+                                " (the particle resamplings need the simulation: twmock run)");
+    set(o.uncertainty.omega_err, e, "uncertainty.omega_err");
   }
   if (f.min_pairs) set(o.uncertainty.min_pairs, *f.min_pairs, "uncertainty.min_pairs");
   if (f.n_bootstrap) set(o.uncertainty.n_bootstrap, *f.n_bootstrap, "uncertainty.n_bootstrap");

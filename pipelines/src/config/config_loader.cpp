@@ -99,6 +99,13 @@ class Loader {
 
   void add_origin(const std::string& path, const std::string& origin) { origins_[path] = origin; }
 
+  // Where a key was given ("file.yaml:12: view.incl", "--set view.incl"),
+  // or "file.yaml: path" for a key left at its default.
+  std::string located(const std::string& path) const {
+    const auto it = located_.find(path);
+    return it != located_.end() ? it->second : source_ + ": " + path;
+  }
+
   void walk_section(const YAML::Node& node, const std::string& path, CampaignConfig& out) {
     if (node.IsNull()) return;
     if (!node.IsMap())
@@ -125,6 +132,7 @@ class Loader {
  private:
   void walk_field(const Field& f, const YAML::Node& node, CampaignConfig& out) {
     const std::string w = where(f.path, node);
+    located_[f.path] = w;
     std::vector<YAML::Node> values;
     if (node.IsMap()) {
       if (!f.range_sweep) throw ConfigError(w + ": expected " + f.type + ", got a mapping");
@@ -186,7 +194,28 @@ class Loader {
 
   std::string source_;
   std::map<std::string, std::string> origins_;
+  std::map<std::string, std::string> located_;
 };
+
+// The libraries' validate() at load time, on the first task (every swept
+// key at its first value; the planner checks every task, naming it): a
+// cross-key rule the config breaks is reported at the line of the key that
+// validate() names ("<path> = <value>: ..."). Single-key bounds were already
+// checked value by value, from the same Bounds, when the keys were read.
+void validate_first_task(const CampaignConfig& c, const Loader& loader) {
+  RunConfig first = c.base;
+  for (std::size_t a = 0; a < c.axes.size(); ++a) c.apply_axis_value(first, a, 0);
+  try {
+    if (first.uses_model()) first.model.validate("model");
+    first.observation.validate("observation");
+    first.tw.validate("tw");
+    if (first.pa_scan.enabled) first.pa_scan.range.validate("tw.pa_scan");
+  } catch (const ConfigError& e) {
+    const std::string message = e.what();
+    const std::string path = message.substr(0, message.find_first_of(" :,"));
+    throw ConfigError(loader.located(path) + message.substr(path.size()));
+  }
+}
 
 // doc[parts...] = value, creating mappings on the way.
 void set_path(YAML::Node map, const std::vector<std::string>& parts, std::size_t k, const YAML::Node& value,
@@ -428,6 +457,7 @@ CampaignConfig load_campaign_config(const std::optional<std::filesystem::path>& 
   collect_keys(doc, "", out.base.explicit_keys);
   loader.walk_section(doc, "", out);
   out.task_count();  // refuses a product of sweeps beyond max_tasks here, before any task is built
+  validate_first_task(out, loader);
 
   // Outermost first: snapshot and model, then the view, projection, PSF and
   // analysis keys, so that consecutive tasks share their projection.

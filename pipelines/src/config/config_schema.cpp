@@ -17,6 +17,7 @@
 #include "mock/intrinsic.hpp"
 #include "pipelines/instrument_presets.hpp"
 #include "twcore/error.hpp"
+#include "twcore/option_check.hpp"
 
 namespace pipelines {
 namespace {
@@ -31,29 +32,12 @@ std::string describe(const YAML::Node& n) {
   return "a mapping";
 }
 
-struct Bounds {
-  double lo = -inf;
-  double hi = inf;
-  bool lo_open = false;
-  bool hi_open = false;
-  bool nonzero = false;  // 0 excluded (model.spiral.pitch_deg)
-  bool not_one = false;  // 1 excluded (tw.uncertainty.particle_groups: 0 = off, else >= 2)
-
-  bool contains(double v) const {
-    return (lo_open ? v > lo : v >= lo) && (hi_open ? v < hi : v <= hi) && !(nonzero && v == 0.0) &&
-           !(not_one && v == 1.0);
-  }
-  std::string text() const {
-    const std::string nz = std::string(nonzero ? ", not 0" : "") + (not_one ? ", not 1" : "");
-    if (hi == inf) return std::string(lo_open ? "> " : ">= ") + format_number(lo) + nz;
-    if (lo == -inf) return std::string(hi_open ? "< " : "<= ") + format_number(hi) + nz;
-    return std::string("in ") + (lo_open ? "(" : "[") + format_number(lo) + ", " + format_number(hi) +
-           (hi_open ? ")" : "]") + nz;
-  }
-};
+// The bounds of a key that an option struct holds are that struct's own
+// (twcore/option_check.hpp), read here: one number in one place.
+using twcore::Bounds;
 const Bounds any{};
-const Bounds positive{0.0, inf, true, false};
-const Bounds non_negative{0.0, inf, false, false};
+const Bounds positive = twcore::positive_bounds;
+const Bounds non_negative = twcore::non_negative_bounds;
 
 // A number beyond a double ("1e400"), which yaml-cpp reports as no number.
 bool out_of_double_range(const YAML::Node& n) {
@@ -146,35 +130,28 @@ bool list_sweep(const YAML::Node& n) {
   return true;
 }
 
-const Choices<mock::DepositScheme> deposit_choices = {{"ngp", mock::DepositScheme::ngp},
-                                                      {"cic", mock::DepositScheme::cic}};
-const Choices<mock::PsfType> psf_choices = {{"none", mock::PsfType::none},
-                                            {"gaussian", mock::PsfType::gaussian},
-                                            {"moffat", mock::PsfType::moffat},
-                                            {"manga", mock::PsfType::manga}};
-const Choices<twcore::TwMethod> method_choices = {{"tw_average", twcore::TwMethod::tw_average},
-                                                  {"tw_fit", twcore::TwMethod::tw_fit},
-                                                  {"mk", twcore::TwMethod::mk}};
-const Choices<twcore::SlitFootprint> footprint_choices = {{"aligned", twcore::SlitFootprint::aligned},
-                                                          {"irregular", twcore::SlitFootprint::irregular},
-                                                          {"exact", twcore::SlitFootprint::exact}};
-const Choices<twcore::XcVsysMode> xc_vsys_choices = {{"light", twcore::XcVsysMode::light},
-                                                     {"paper_box", twcore::XcVsysMode::paper_box},
-                                                     {"fixed", twcore::XcVsysMode::fixed}};
-const Choices<twcore::ErrorMethod> error_choices = {{"auto", twcore::ErrorMethod::automatic},
-                                                    {"scatter", twcore::ErrorMethod::scatter},
-                                                    {"pair_jackknife", twcore::ErrorMethod::pair_jackknife},
-                                                    {"slit_bootstrap", twcore::ErrorMethod::slit_bootstrap},
-                                                    {"monte_carlo", twcore::ErrorMethod::monte_carlo},
-                                                    {"particle_jackknife", twcore::ErrorMethod::particle_jackknife},
-                                                    {"particle_bootstrap", twcore::ErrorMethod::particle_bootstrap}};
-const Choices<mock::BinAverage> bin_average_choices = {{"both", mock::BinAverage::both},
-                                                       {"flux", mock::BinAverage::flux},
-                                                       {"velocity", mock::BinAverage::velocity}};
-const Choices<mock::PoissonCounts> poisson_counts_choices = {{"electrons", mock::PoissonCounts::electrons},
-                                                             {"adu", mock::PoissonCounts::adu}};
-const Choices<mock::ModelKind> model_kind_choices = {{"kinematic", mock::ModelKind::kinematic},
-                                                     {"response", mock::ModelKind::response}};
+// The names of an enum key: its table (twcore/enum_names.hpp) without the
+// aliases, or the values `only` of it.
+template <twcore::NamedEnum E>
+Choices<E> table_choices(std::span<const E> only = {}) {
+  Choices<E> out;
+  for (const std::string& name : twcore::canonical_names<E>(only)) {
+    E value{};
+    twcore::lookup_enum(name, value);
+    out.emplace_back(name, value);
+  }
+  return out;
+}
+
+const Choices<mock::DepositScheme> deposit_choices = table_choices<mock::DepositScheme>();
+const Choices<mock::PsfType> psf_choices = table_choices<mock::PsfType>();
+const Choices<twcore::TwMethod> method_choices = table_choices<twcore::TwMethod>();
+const Choices<twcore::SlitFootprint> footprint_choices = table_choices<twcore::SlitFootprint>();
+const Choices<twcore::XcVsysMode> xc_vsys_choices = table_choices<twcore::XcVsysMode>();
+const Choices<twcore::ErrorMethod> error_choices = table_choices<twcore::ErrorMethod>(twcore::omega_err_choices);
+const Choices<mock::BinAverage> bin_average_choices = table_choices<mock::BinAverage>();
+const Choices<mock::PoissonCounts> poisson_counts_choices = table_choices<mock::PoissonCounts>();
+const Choices<mock::ModelKind> model_kind_choices = table_choices<mock::ModelKind>();
 const Choices<std::string> format_choices = {
     {"auto", "auto"}, {"hdf5", "hdf5"}, {"gadget", "gadget"}, {"ascii", "ascii"}};
 
@@ -391,7 +368,7 @@ Field bar_length_field(Stage ana) {
       if (criterion[0] != ':' || std::find(names.begin(), names.end(), criterion.substr(1)) == names.end())
         throw ConfigError(w + " = " + n.Scalar() +
                           ": expected a number or intrinsic[:criterion] with one of " +
-                          "phase, a2_fraction, contrast, ellipse_max, ellipse_min, paper" +
+                          twcore::join_names(names, ", ", ", ") +
                           did_you_mean(criterion.substr(1), names));
       c.bar_length_intrinsic = criterion.substr(1);
       return;
@@ -431,10 +408,7 @@ void add_instrument_fields(SchemaBuilder& s, Stage proj, Stage ana) {
     };
     s.add(f);
   }
-  const Choices<twcore::FovShape> shapes = {{"none", twcore::FovShape::none},
-                                            {"hexagon", twcore::FovShape::hexagon},
-                                            {"circle", twcore::FovShape::circle},
-                                            {"rectangle", twcore::FovShape::rectangle}};
+  const Choices<twcore::FovShape> shapes = table_choices<twcore::FovShape>();
   s.choice(
       "observation.fov.shape", [](auto& c) -> auto& { return c.fov.field.shape; }, shapes,
       "field-of-view mask centred on the galaxy; slits end at its edge; none = the whole grid", ana);
@@ -517,7 +491,7 @@ std::vector<Field> build_schema() {
       "kinematic (continuity-exact fields) or response (test-particle orbits in a rotating bar potential)",
       src);
   s.integer<long long>(
-      "model.n_particles", [](auto& c) -> auto& { return c.model.n_particles; }, Bounds{1.0, 1.0e10},
+      "model.n_particles", [](auto& c) -> auto& { return c.model.n_particles; }, mock::GalaxyModelParams::n_particles_bounds,
       "number of particles", src);
   s.integer<unsigned long long>(
       "model.seed", [](auto& c) -> auto& { return c.model.seed; }, Bounds{0.0, 9.0e18},
@@ -539,7 +513,7 @@ std::vector<Field> build_schema() {
       "kpc", "bar half-length", src);
   s.number(
       "model.bar_amplitude", [](auto& c) -> auto& { return c.model.bar_amplitude; },
-      Bounds{0.0, 1.0, false, true}, "", "peak A(R) of Sigma0 (1 + A cos 2 theta)", src);
+      mock::GalaxyModelParams::bar_amplitude_bounds, "", "peak A(R) of Sigma0 (1 + A cos 2 theta)", src);
   s.number(
       "model.omega_bar_kms_kpc", [](auto& c) -> auto& { return c.model.omega_bar_kms_kpc; }, any, "km/s/kpc",
       "bar pattern speed Omega_b", src);
@@ -563,13 +537,13 @@ std::vector<Field> build_schema() {
       "km/s/kpc", "spiral pattern speed", src);
   s.number(
       "model.spiral.mass_fraction", [](auto& c) -> auto& { return c.model.spiral.mass_fraction; },
-      Bounds{0.0, 1.0, true, true}, "", "fraction of the disk mass in the spiral population", src);
+      mock::SpiralParams::mass_fraction_bounds, "", "fraction of the disk mass in the spiral population", src);
   s.number(
       "model.spiral.amplitude", [](auto& c) -> auto& { return c.model.spiral.amplitude; },
-      Bounds{0.0, 1.0, false, true}, "", "peak relative density contrast of the arms", src);
+      mock::SpiralParams::amplitude_bounds, "", "peak relative density contrast of the arms", src);
   s.number(
       "model.spiral.pitch_deg", [](auto& c) -> auto& { return c.model.spiral.pitch_deg; },
-      Bounds{-90.0, 90.0, true, true, true}, "deg", "pitch angle; > 0 trailing, < 0 leading", src);
+      mock::SpiralParams::pitch_deg_bounds, "deg", "pitch angle; > 0 trailing, < 0 leading", src);
   s.number(
       "model.spiral.r0_kpc", [](auto& c) -> auto& { return c.model.spiral.r0_kpc; }, positive, "kpc",
       "reference radius of the arm phase", src);
@@ -584,7 +558,7 @@ std::vector<Field> build_schema() {
       "radial streaming eps along the arms, as model.bar_streaming", src);
   s.number(
       "model.outer_m2.amplitude", [](auto& c) -> auto& { return c.model.outer_m2.amplitude; },
-      Bounds{0.0, 1.0, false, true}, "", "peak A(R) of a co-rotating m = 2 beyond the bar; 0 = off", src);
+      mock::OuterM2Params::amplitude_bounds, "", "peak A(R) of a co-rotating m = 2 beyond the bar; 0 = off", src);
   s.number(
       "model.outer_m2.r_inner_kpc", [](auto& c) -> auto& { return c.model.outer_m2.r_inner_kpc; },
       non_negative, "kpc", "inner end of the outer m = 2", src);
@@ -593,19 +567,19 @@ std::vector<Field> build_schema() {
       "kpc", "outer end of the outer m = 2", src);
   s.number(
       "model.response.bar_strength", [](auto& c) -> auto& { return c.model.response.bar_strength; },
-      Bounds{0.0, 1.0}, "", "bar potential amplitude A, in units of v_flat^2 (model.kind response)", src);
+      mock::ResponseParams::bar_strength_bounds, "", "bar potential amplitude A, in units of v_flat^2 (model.kind response)", src);
   s.number(
       "model.response.bar_radius_kpc", [](auto& c) -> auto& { return c.model.response.bar_radius_kpc; },
       positive, "kpc", "scale r_b of the bar potential (its m = 2 peaks at R = r_b)", src);
   s.number(
       "model.response.grow_gyr", [](auto& c) -> auto& { return c.model.response.grow_gyr; },
-      Bounds{0.0, 100.0}, "Gyr", "time over which the bar grows from zero", src);
+      mock::ResponseParams::time_gyr_bounds, "Gyr", "time over which the bar grows from zero", src);
   s.number(
       "model.response.settle_gyr", [](auto& c) -> auto& { return c.model.response.settle_gyr; },
-      Bounds{0.0, 100.0}, "Gyr", "integration in the steady bar after it has grown", src);
+      mock::ResponseParams::time_gyr_bounds, "Gyr", "integration in the steady bar after it has grown", src);
   s.integer<int>(
       "model.response.steps_per_orbit", [](auto& c) -> auto& { return c.model.response.steps_per_orbit; },
-      Bounds{16.0, 10000.0}, "leapfrog steps per circular period", src);
+      mock::ResponseParams::steps_per_orbit_bounds, "leapfrog steps per circular period", src);
 
   // view:
   s.number(
@@ -642,9 +616,10 @@ std::vector<Field> build_schema() {
       "PSF shape", psf);
   s.number(
       "observation.psf.fwhm_arcsec", [](auto& c) -> auto& { return c.observation.psf.fwhm_arcsec; },
-      Bounds{0.0, 30.0}, "arcsec", "seeing FWHM; 0 = no convolution", psf);
+      mock::PsfOptions::fwhm_arcsec_bounds, "arcsec", "seeing FWHM; 0 = no convolution", psf);
   s.number(
-      "observation.psf.beta", [](auto& c) -> auto& { return c.observation.psf.beta; }, Bounds{2.0, 1000.0},
+      "observation.psf.beta", [](auto& c) -> auto& { return c.observation.psf.beta; },
+      mock::PsfOptions::beta_bounds,
       "", "Moffat index", psf);
   s.boolean(
       "observation.noise.enabled", [](auto& c) -> auto& { return c.observation.noise.enabled; },
@@ -707,7 +682,7 @@ std::vector<Field> build_schema() {
 
   // tw: (twcore::TwOptions)
   {
-    Field f = SchemaBuilder::base("tw.methods", "list of tw_average | tw_fit | mk", "",
+    Field f = SchemaBuilder::base("tw.methods", "list of " + choice_list(method_choices), "",
                                   "TW variants measured on every mock (one results row each)", ana);
     f.is_sweep_sequence = list_sweep;
     f.apply = [](RunConfig& c, const YAML::Node& n, const std::string& w) {
@@ -759,13 +734,14 @@ std::vector<Field> build_schema() {
         std::vector<double> offsets;
         for (std::size_t k = 0; k < n.size(); ++k)
           offsets.push_back(
-              checked_number(n[k], w + "[" + std::to_string(k) + "]", Bounds{-inf, inf, false, false, true}));
+              checked_number(n[k], w + "[" + std::to_string(k) + "]", twcore::TwOptions::slit_offset_bounds));
         c.tw.slits = twcore::SlitSelection::list;
         c.tw.slit_offsets_arcsec = offsets;
         return;
       }
-      const Choices<twcore::SlitSelection> sel = {{"inner", twcore::SlitSelection::inner},
-                                                  {"all", twcore::SlitSelection::all}};
+      // By name: inner or all (a list is given as its offsets).
+      constexpr twcore::SlitSelection by_name[] = {twcore::SlitSelection::inner, twcore::SlitSelection::all};
+      const Choices<twcore::SlitSelection> sel = table_choices<twcore::SlitSelection>(by_name);
       c.tw.slits = parse_choice(n, w, sel);
       c.tw.slit_offsets_arcsec.clear();
     };
@@ -775,12 +751,13 @@ std::vector<Field> build_schema() {
         for (const double o : c.tw.slit_offsets_arcsec) v.push_back(ConfigValue::make_number(o));
         return ConfigValue::make_list(v);
       }
-      return ConfigValue::make_string(c.tw.slits == twcore::SlitSelection::inner ? "inner" : "all");
+      return ConfigValue::make_string(twcore::to_string(c.tw.slits));
     };
     s.add(f);
   }
   s.integer<int>(
-      "tw.n_slit_pairs", [](auto& c) -> auto& { return c.tw.n_slit_pairs; }, Bounds{0.0, 1.0e4},
+      "tw.n_slit_pairs", [](auto& c) -> auto& { return c.tw.n_slit_pairs; },
+      twcore::TwOptions::n_slit_pairs_bounds,
       "slit pairs; 0 = as many as fit in the field of view", ana);
   s.add(bar_length_field(ana));
   {
@@ -792,7 +769,7 @@ std::vector<Field> build_schema() {
     f.range_sweep = true;
     f.apply = [](RunConfig& c, const YAML::Node& n, const std::string& w) {
       c.bar_ellipticity_intrinsic = is_intrinsic(n);
-      if (!c.bar_ellipticity_intrinsic) c.tw.bar_ellipticity = checked_number(n, w, Bounds{0.0, 1.0});
+      if (!c.bar_ellipticity_intrinsic) c.tw.bar_ellipticity = checked_number(n, w, twcore::TwOptions::bar_ellipticity_bounds);
     };
     f.emit = [](const RunConfig& c) {
       return c.bar_ellipticity_intrinsic ? ConfigValue::make_string("intrinsic")
@@ -826,32 +803,31 @@ std::vector<Field> build_schema() {
       "km/s", "paper_box: search range of Vsys; light: plausible range (outside: flagged)"));
   s.number(
       "tw.convergence.tolerance", [](auto& c) -> auto& { return c.tw.convergence.tolerance; },
-      Bounds{0.0, 1.0, true, true}, "", "relative band about the value at the longest slit", ana);
+      twcore::ConvergenceOptions::tolerance_bounds, "", "relative band about the value at the longest slit", ana);
   s.integer<int>(
       "tw.convergence.n_lengths", [](auto& c) -> auto& { return c.tw.convergence.n_lengths; },
-      // A slit spans at most a few hundred spaxels, so more samples repeat
-      // the same half-lengths; 1e5 once made 6 GB of profile rows per task.
-      Bounds{2.0, 1.0e4}, "half-lengths sampled for the convergence profile", ana);
+      twcore::ConvergenceOptions::n_lengths_bounds, "half-lengths sampled for the convergence profile", ana);
   s.choice(
       "tw.uncertainty.omega_err", [](auto& c) -> auto& { return c.tw.uncertainty.omega_err; }, error_choices,
       "which estimate becomes omega_err (auto: the default per input type, docs/TW_METHOD.md)", ana);
   s.integer<int>(
       "tw.uncertainty.min_pairs", [](auto& c) -> auto& { return c.tw.uncertainty.min_pairs; },
-      Bounds{1.0, 1.0e4}, "fewer independent opposite slit pairs: flagged", ana);
+      twcore::UncertaintyOptions::min_pairs_bounds, "fewer independent opposite slit pairs: flagged", ana);
   s.integer<int>(
       "tw.uncertainty.particle_groups", [](auto& c) -> auto& { return c.tw.uncertainty.particle_groups; },
-      Bounds{0.0, 255.0, false, false, false, true}, "particle jackknife groups re-observed per task; 0 = off",
+      twcore::UncertaintyOptions::particle_groups_bounds, "particle jackknife groups re-observed per task; 0 = off",
       ana);
   s.integer<int>(
       "tw.uncertainty.n_particle_bootstrap",
-      [](auto& c) -> auto& { return c.tw.uncertainty.n_particle_bootstrap; }, Bounds{0.0, 1.0e5},
+      [](auto& c) -> auto& { return c.tw.uncertainty.n_particle_bootstrap; },
+      twcore::UncertaintyOptions::n_particle_bootstrap_bounds,
       "particle re-draws (with replacement) re-observed per task; 0 = off", ana);
   s.integer<int>(
       "tw.uncertainty.n_bootstrap", [](auto& c) -> auto& { return c.tw.uncertainty.n_bootstrap; },
-      Bounds{0.0, 1.0e6}, "bootstrap resamples of the slits; 0 = off", ana);
+      twcore::UncertaintyOptions::n_bootstrap_bounds, "bootstrap resamples of the slits; 0 = off", ana);
   s.integer<int>(
       "tw.uncertainty.n_monte_carlo", [](auto& c) -> auto& { return c.tw.uncertainty.n_monte_carlo; },
-      Bounds{0.0, 1.0e6}, "map-noise / geometry realisations (with error maps or sigma_*); 0 = off", ana);
+      twcore::UncertaintyOptions::n_monte_carlo_bounds, "map-noise / geometry realisations (with error maps or sigma_*); 0 = off", ana);
   s.number(
       "tw.uncertainty.sigma_pa_deg", [](auto& c) -> auto& { return c.tw.uncertainty.sigma_pa_deg; },
       non_negative, "deg", "PA uncertainty", ana);

@@ -6,11 +6,17 @@
 // slit at its first masked spaxel (slits.hpp).
 #include <cstddef>
 
+#include "twcore/enum_names.hpp"
 #include "twcore/maps.hpp"
 
 namespace twcore {
 
 enum class FovShape { none, hexagon, circle, rectangle };
+inline constexpr EnumName<FovShape> fov_shape_names[] = {{"none", FovShape::none},
+                                                         {"hexagon", FovShape::hexagon},
+                                                         {"circle", FovShape::circle},
+                                                         {"rectangle", FovShape::rectangle}};
+constexpr std::span<const EnumName<FovShape>> enum_names(FovShape) { return fov_shape_names; }
 
 struct FieldOfView {
   FovShape shape = FovShape::none;
@@ -34,6 +40,5 @@ struct FieldOfView {
 // shape none changes nothing.
 std::size_t apply_field_of_view(MapSet& maps, const FieldOfView& fov);
 
-const char* to_string(FovShape shape);
 
 }  // namespace twcore

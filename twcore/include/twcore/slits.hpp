@@ -136,6 +136,5 @@ double slit_weighted_sum(const Slit& slit, std::span<const double> values);
 // on the assumed major axis of maps.geometry.
 std::vector<Slit> lay_slits(const MapSet& maps, const TwOptions& options);
 
-const char* to_string(SlitFootprint footprint);
 
 }  // namespace twcore

@@ -25,6 +25,7 @@
 #include <string>
 #include <vector>
 
+#include "twcore/enum_names.hpp"
 #include "twcore/fits_io.hpp"
 #include "twcore/maps.hpp"
 #include "twcore/sky_wcs.hpp"
@@ -33,7 +34,12 @@ namespace twcore {
 
 enum class MapLayout { twmock, manga_dap, gist, phangs, user };
 
-const char* to_string(MapLayout layout);  // "twmock", "manga-dap", "gist", "phangs", "user"
+// Aliases: ngist (gist), dap and manga (manga-dap).
+inline constexpr EnumName<MapLayout> map_layout_names[] = {
+    {"twmock", MapLayout::twmock}, {"manga-dap", MapLayout::manga_dap}, {"gist", MapLayout::gist},
+    {"phangs", MapLayout::phangs}, {"user", MapLayout::user},           {"ngist", MapLayout::gist},
+    {"dap", MapLayout::manga_dap}, {"manga", MapLayout::manga_dap}};
+constexpr std::span<const EnumName<MapLayout>> enum_names(MapLayout) { return map_layout_names; }
 // Parses a layout name; throws ConfigError naming `what` (e.g. "--layout") otherwise.
 MapLayout parse_layout(const std::string& name, const std::string& what);
 

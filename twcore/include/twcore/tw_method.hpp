@@ -161,8 +161,5 @@ TwResult measure_tw(const MapSet& maps, const TwOptions& options,
 // Carlo realisation or one PA trial costs.
 TwResult measure_tw_core(const MapSet& maps, const TwOptions& options);
 
-const char* to_string(TwMethod method);
-const char* to_string(TwVariant variant);
-const char* to_string(ErrorMethod method);
 
 }  // namespace twcore

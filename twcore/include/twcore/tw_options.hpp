@@ -5,11 +5,22 @@
 #include <string>
 #include <vector>
 
+#include "twcore/enum_names.hpp"
+#include "twcore/option_check.hpp"
+
 namespace twcore {
 
 enum class TwMethod { tw_average, tw_fit, mk };
+inline constexpr EnumName<TwMethod> tw_method_names[] = {
+    {"tw_average", TwMethod::tw_average}, {"tw_fit", TwMethod::tw_fit}, {"mk", TwMethod::mk}};
+constexpr std::span<const EnumName<TwMethod>> enum_names(TwMethod) { return tw_method_names; }
 // The rows of a result: tw_fit also gives the orthogonal-distance fit.
 enum class TwVariant { tw_average, tw_fit, tw_fit_odr, mk };
+inline constexpr EnumName<TwVariant> tw_variant_names[] = {{"tw_average", TwVariant::tw_average},
+                                                           {"tw_fit", TwVariant::tw_fit},
+                                                           {"tw_fit_odr", TwVariant::tw_fit_odr},
+                                                           {"mk", TwVariant::mk}};
+constexpr std::span<const EnumName<TwVariant>> enum_names(TwVariant) { return tw_variant_names; }
 // How an omega_err was obtained (results.csv omega_err_method;
 // docs/TW_METHOD.md, "Uncertainties"). automatic: the default per input type.
 enum class ErrorMethod {
@@ -23,11 +34,42 @@ enum class ErrorMethod {
   particle_bootstrap,  // particles re-drawn with replacement and re-observed (pipelines)
   propagated           // per slit: linear propagation of the error maps
 };
+// "auto" is written; "automatic" is accepted too (twmock measure --omega-err).
+inline constexpr EnumName<ErrorMethod> error_method_names[] = {
+    {"none", ErrorMethod::none},
+    {"auto", ErrorMethod::automatic},
+    {"automatic", ErrorMethod::automatic},
+    {"scatter", ErrorMethod::scatter},
+    {"pair_jackknife", ErrorMethod::pair_jackknife},
+    {"slit_bootstrap", ErrorMethod::slit_bootstrap},
+    {"monte_carlo", ErrorMethod::monte_carlo},
+    {"particle_jackknife", ErrorMethod::particle_jackknife},
+    {"particle_bootstrap", ErrorMethod::particle_bootstrap},
+    {"propagated", ErrorMethod::propagated}};
+constexpr std::span<const EnumName<ErrorMethod>> enum_names(ErrorMethod) { return error_method_names; }
+// The estimates a user may ask for as omega_err (tw.uncertainty.omega_err):
+// none and propagated are outcomes, not choices.
+inline constexpr ErrorMethod omega_err_choices[] = {
+    ErrorMethod::automatic,      ErrorMethod::scatter,     ErrorMethod::pair_jackknife,
+    ErrorMethod::slit_bootstrap, ErrorMethod::monte_carlo, ErrorMethod::particle_jackknife,
+    ErrorMethod::particle_bootstrap};
+
 enum class SlitFootprint { aligned, irregular, exact };
+inline constexpr EnumName<SlitFootprint> slit_footprint_names[] = {{"aligned", SlitFootprint::aligned},
+                                                                   {"irregular", SlitFootprint::irregular},
+                                                                   {"exact", SlitFootprint::exact}};
+constexpr std::span<const EnumName<SlitFootprint>> enum_names(SlitFootprint) { return slit_footprint_names; }
+// list: explicit offsets (slit_offsets_arcsec), given as numbers, not by name.
 enum class SlitSelection { inner, all, list };
+inline constexpr EnumName<SlitSelection> slit_selection_names[] = {
+    {"inner", SlitSelection::inner}, {"all", SlitSelection::all}, {"list", SlitSelection::list}};
+constexpr std::span<const EnumName<SlitSelection>> enum_names(SlitSelection) { return slit_selection_names; }
 // How Xc and Vsys are obtained (xc_vsys.hpp): Xc from the light and Vsys by
 // least squares at it (default), the paper's box minimisation, or fixed.
 enum class XcVsysMode { light, paper_box, fixed };
+inline constexpr EnumName<XcVsysMode> xc_vsys_mode_names[] = {
+    {"light", XcVsysMode::light}, {"paper_box", XcVsysMode::paper_box}, {"fixed", XcVsysMode::fixed}};
+constexpr std::span<const EnumName<XcVsysMode>> enum_names(XcVsysMode) { return xc_vsys_mode_names; }
 
 struct XcVsysOptions {
   XcVsysMode mode = XcVsysMode::light;
@@ -42,6 +84,10 @@ struct XcVsysOptions {
 struct ConvergenceOptions {
   double tolerance = 0.10;  // relative band about the value at the longest slit
   int n_lengths = 50;       // half-lengths sampled from one spaxel to half_length_kpc
+  static constexpr Bounds tolerance_bounds{0.0, 1.0, true, true};
+  // A slit spans at most a few hundred spaxels, so more samples repeat the
+  // same half-lengths; 1e5 once made 6 GB of profile rows per task.
+  static constexpr Bounds n_lengths_bounds{2.0, 1.0e4};
 };
 
 struct UncertaintyOptions {
@@ -62,6 +108,15 @@ struct UncertaintyOptions {
   double sigma_centre_arcsec = 0.0;  // user's centre uncertainty
   double sigma_incl_deg = 0.0;       // user's inclination uncertainty
   unsigned long long seed = 2024;
+  static constexpr Bounds min_pairs_bounds{1.0, 1.0e4};
+  // 1e6 resamples of the slits or of the map noise: far beyond any useful
+  // error bar, and a bound on the run time; a particle re-draw re-observes
+  // the whole source, so 1e5 of them already take days.
+  static constexpr Bounds n_bootstrap_bounds{0.0, 1.0e6};
+  static constexpr Bounds n_monte_carlo_bounds{0.0, 1.0e6};
+  static constexpr Bounds n_particle_bootstrap_bounds{0.0, 1.0e5};
+  // 0 = off; one group cannot be left out.
+  static constexpr Bounds particle_groups_bounds{0.0, 255.0, false, false, false, true};
 };
 
 struct TwOptions {
@@ -78,6 +133,12 @@ struct TwOptions {
   XcVsysOptions xc_vsys;
   ConvergenceOptions convergence;
   UncertaintyOptions uncertainty;
+  // An offset is non-zero (a slit on the major axis has no TW signal), and
+  // |offset| <= 1e6 arcsec (278 deg) bounds every pixel index made from it
+  // (1e308 once overflowed a double -> int conversion in the slit layout).
+  static constexpr Bounds slit_offset_bounds{-1.0e6, 1.0e6, false, false, true};
+  static constexpr Bounds n_slit_pairs_bounds{0.0, 1.0e4};
+  static constexpr Bounds bar_ellipticity_bounds{0.0, 1.0};
   void validate(const std::string& path) const;  // path: "tw"
 };
 

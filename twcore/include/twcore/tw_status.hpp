@@ -3,21 +3,15 @@
 // (with a reason and no number); one computed but doubtful is "flagged".
 #include <string>
 
+#include "twcore/enum_names.hpp"
+
 namespace twcore {
 
 enum class TwStatus { ok, flagged, undefined };
 
-inline const char* to_string(TwStatus status) {
-  switch (status) {
-    case TwStatus::ok:
-      return "ok";
-    case TwStatus::flagged:
-      return "flagged";
-    case TwStatus::undefined:
-      return "undefined";
-  }
-  return "undefined";
-}
+inline constexpr EnumName<TwStatus> tw_status_names[] = {
+    {"ok", TwStatus::ok}, {"flagged", TwStatus::flagged}, {"undefined", TwStatus::undefined}};
+constexpr std::span<const EnumName<TwStatus>> enum_names(TwStatus) { return tw_status_names; }
 
 // Raises `status` to at least `worse` and appends `why` to `reason` ("; "-separated).
 inline void degrade(TwStatus& status, std::string& reason, TwStatus worse, const std::string& why) {

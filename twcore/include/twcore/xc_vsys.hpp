@@ -72,6 +72,5 @@ std::optional<double> light_centre_kpc(std::span<const Slit* const> slits, const
 XcVsysFit fit_xc_vsys(std::span<const PairTerms> pairs, const XcVsysOptions& options,
                       std::optional<double> xc_light_kpc);
 
-const char* to_string(XcVsysMode mode);
 
 }  // namespace twcore

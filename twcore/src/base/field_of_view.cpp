@@ -72,18 +72,4 @@ std::size_t apply_field_of_view(MapSet& maps, const FieldOfView& fov) {
   return kept;
 }
 
-const char* to_string(FovShape shape) {
-  switch (shape) {
-    case FovShape::none:
-      return "none";
-    case FovShape::hexagon:
-      return "hexagon";
-    case FovShape::circle:
-      return "circle";
-    case FovShape::rectangle:
-      return "rectangle";
-  }
-  return "?";
-}
-
 }  // namespace twcore

@@ -15,31 +15,11 @@
 
 namespace twcore {
 
-const char* to_string(MapLayout layout) {
-  switch (layout) {
-    case MapLayout::twmock:
-      return "twmock";
-    case MapLayout::manga_dap:
-      return "manga-dap";
-    case MapLayout::gist:
-      return "gist";
-    case MapLayout::phangs:
-      return "phangs";
-    case MapLayout::user:
-      return "user";
-  }
-  return "user";
-}
-
 MapLayout parse_layout(const std::string& name, const std::string& what) {
-  for (const MapLayout l :
-       {MapLayout::twmock, MapLayout::manga_dap, MapLayout::gist, MapLayout::phangs, MapLayout::user}) {
-    if (name == to_string(l)) return l;
-  }
-  if (name == "ngist" || name == "dap" || name == "manga") {
-    return name == "ngist" ? MapLayout::gist : MapLayout::manga_dap;
-  }
-  throw ConfigError(what + " " + name + ": expected auto, twmock, manga-dap, gist, phangs or user");
+  MapLayout layout{};
+  if (lookup_enum(name, layout)) return layout;
+  // auto: the caller leaves the layout unset (told from the content).
+  throw ConfigError(what + " " + name + ": expected auto, " + join_names(canonical_names<MapLayout>()));
 }
 
 namespace detail {

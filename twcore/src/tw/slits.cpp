@@ -103,18 +103,6 @@ double parse_slit_width_arcsec(const std::string& text, const SkyGeometry& g, co
   return arcsec;
 }
 
-const char* to_string(SlitFootprint footprint) {
-  switch (footprint) {
-    case SlitFootprint::aligned:
-      return "aligned";
-    case SlitFootprint::irregular:
-      return "irregular";
-    case SlitFootprint::exact:
-      return "exact";
-  }
-  return "exact";
-}
-
 void check_slit_footprint(const SkyGeometry& g, const TwOptions& options) {
   if (options.footprint != SlitFootprint::aligned) return;
   if (!major_axis_on_x(g.pa_disk_deg)) {

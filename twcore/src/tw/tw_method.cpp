@@ -15,32 +15,6 @@
 
 namespace twcore {
 
-const char* to_string(TwMethod method) {
-  switch (method) {
-    case TwMethod::tw_average:
-      return "tw_average";
-    case TwMethod::tw_fit:
-      return "tw_fit";
-    case TwMethod::mk:
-      return "mk";
-  }
-  return "tw_average";
-}
-
-const char* to_string(TwVariant variant) {
-  switch (variant) {
-    case TwVariant::tw_average:
-      return "tw_average";
-    case TwVariant::tw_fit:
-      return "tw_fit";
-    case TwVariant::tw_fit_odr:
-      return "tw_fit_odr";
-    case TwVariant::mk:
-      return "mk";
-  }
-  return "tw_average";
-}
-
 const MethodResult* TwResult::method(const std::string& name) const {
   for (const auto& m : methods)
     if (m.name == name) return &m;

@@ -21,30 +21,6 @@
 
 namespace twcore {
 
-const char* to_string(ErrorMethod method) {
-  switch (method) {
-    case ErrorMethod::none:
-      return "none";
-    case ErrorMethod::automatic:
-      return "automatic";
-    case ErrorMethod::scatter:
-      return "scatter";
-    case ErrorMethod::pair_jackknife:
-      return "pair_jackknife";
-    case ErrorMethod::slit_bootstrap:
-      return "slit_bootstrap";
-    case ErrorMethod::monte_carlo:
-      return "monte_carlo";
-    case ErrorMethod::particle_jackknife:
-      return "particle_jackknife";
-    case ErrorMethod::particle_bootstrap:
-      return "particle_bootstrap";
-    case ErrorMethod::propagated:
-      return "propagated";
-  }
-  return "none";
-}
-
 namespace detail {
 
 namespace {

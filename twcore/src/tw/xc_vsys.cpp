@@ -160,18 +160,6 @@ std::optional<double> light_centre_kpc(std::span<const Slit* const> slits, const
   return xc;
 }
 
-const char* to_string(XcVsysMode mode) {
-  switch (mode) {
-    case XcVsysMode::light:
-      return "light";
-    case XcVsysMode::paper_box:
-      return "paper_box";
-    case XcVsysMode::fixed:
-      return "fixed";
-  }
-  return "light";
-}
-
 namespace {
 
 XcVsysFit paper_box(std::span<const PairTerms> pairs, const XcVsysOptions& options, XcVsysFit fit) {

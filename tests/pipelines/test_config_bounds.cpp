@@ -80,7 +80,8 @@ TEST_CASE("bounds that disagreed: refused at load time with the key and line, an
   tw = {};
   tw.slits = twcore::SlitSelection::list;
   tw.slit_offsets_arcsec = {0.4, 2.0e6};
-  CHECK_THAT(validate_error(tw, "tw"), Contains("tw.slit_offsets_arcsec = 2000000: offsets must be non-zero and within 1e6 arcsec"));
+  CHECK_THAT(validate_error(tw, "tw"),
+             Contains("tw.slit_offsets_arcsec = 2000000: offsets must be non-zero and within 1e6 arcsec"));
 
   // observation.psf (issue 12): the schema once said beta > 1 and fwhm >= 0,
   // PsfOptions::validate [2, 1000] and [0, 30].
@@ -90,7 +91,8 @@ TEST_CASE("bounds that disagreed: refused at load time with the key and line, an
              Contains("c.yaml:3: observation.psf.fwhm_arcsec = 31: must be in [0, 30]"));
   mock::PsfOptions psf;
   psf.beta = 1.5;
-  CHECK_THAT(validate_error(psf, "observation.psf"), Contains("observation.psf.beta = 1.5: must be in [2, 1000]"));
+  CHECK_THAT(validate_error(psf, "observation.psf"),
+             Contains("observation.psf.beta = 1.5: must be in [2, 1000]"));
 }
 
 TEST_CASE("the schema's bounds are the option structs' own", "[config]") {
@@ -148,8 +150,9 @@ TEST_CASE("validate() runs at load time: a cross-key rule names the key and its 
   const auto path = dir / "c.yaml";
   std::ofstream(path) << "model:\n  spiral:\n    r_inner_kpc: 9\n    r_outer_kpc: [20, 8]\n";
   const CampaignConfig c = load_campaign_config(path, {});
-  CHECK_THROWS_WITH(plan_campaign(c), Contains("(task model.spiral.r_outer_kpc=8)") &&
-                                          Contains("model.spiral.r_outer_kpc = 8: must be > r_inner_kpc = 9"));
+  CHECK_THROWS_WITH(plan_campaign(c),
+                    Contains("(task model.spiral.r_outer_kpc=8)") &&
+                        Contains("model.spiral.r_outer_kpc = 8: must be > r_inner_kpc = 9"));
 }
 
 TEST_CASE("enum names: one table each, read by to_string, parse and the schema", "[config]") {
@@ -180,9 +183,11 @@ TEST_CASE("enum names: one table each, read by to_string, parse and the schema",
         "particle_bootstrap");
   CHECK(type_of("tw.methods") == "list of tw_average | tw_fit | mk");
   twmock_test::ScratchDir dir("config-enum-names");
-  CHECK_THAT(error_of(dir, "observation:\n  psf:\n    type: moffatt\n"),
-             Contains("c.yaml:3: observation.psf.type = moffatt: expected one of none | gaussian | moffat | manga") &&
-                 Contains("did you mean 'moffat'?"));
+  CHECK_THAT(
+      error_of(dir, "observation:\n  psf:\n    type: moffatt\n"),
+      Contains(
+          "c.yaml:3: observation.psf.type = moffatt: expected one of none | gaussian | moffat | manga") &&
+          Contains("did you mean 'moffat'?"));
   CHECK_THAT(error_of(dir, "tw:\n  slits: list\n"), Contains("tw.slits = list: expected one of inner | all"));
   CHECK_THAT(error_of(dir, "tw:\n  bar_half_length_kpc: intrinsic:ellipse\n"),
              Contains("with one of phase, a2_fraction, contrast, ellipse_max, ellipse_min, paper"));

@@ -13,8 +13,9 @@ using detail::cat;
 PatternSpeedMethod parse_pattern_speed_method(const std::string& name) {
   PatternSpeedMethod m{};
   if (twcore::lookup_enum(name, m)) return m;
-  throw twcore::ConfigError(cat("pattern speed method '", name, "': expected one of ",
-                                twcore::join_names(twcore::canonical_names<PatternSpeedMethod>(), ", ", ", ")));
+  throw twcore::ConfigError(
+      cat("pattern speed method '", name, "': expected one of ",
+          twcore::join_names(twcore::canonical_names<PatternSpeedMethod>(), ", ", ", ")));
 }
 
 void IntrinsicOptions::validate() const {

@@ -210,10 +210,12 @@ TwSetup tw_setup(const MeasureArgs& a) {
   if (f.omega_err) {
     // The estimates twcore computes itself; the particle ones need a simulation (twmock run).
     using twcore::ErrorMethod;
-    constexpr ErrorMethod measured[] = {ErrorMethod::automatic, ErrorMethod::scatter, ErrorMethod::pair_jackknife,
-                                        ErrorMethod::slit_bootstrap, ErrorMethod::monte_carlo};
+    constexpr ErrorMethod measured[] = {ErrorMethod::automatic, ErrorMethod::scatter,
+                                        ErrorMethod::pair_jackknife, ErrorMethod::slit_bootstrap,
+                                        ErrorMethod::monte_carlo};
     ErrorMethod e{};
-    if (!twcore::lookup_enum(*f.omega_err, e) || std::find(std::begin(measured), std::end(measured), e) == std::end(measured))
+    if (!twcore::lookup_enum(*f.omega_err, e) ||
+        std::find(std::begin(measured), std::end(measured), e) == std::end(measured))
       throw twcore::ConfigError("--omega-err " + *f.omega_err + ": expected " +
                                 twcore::join_names(twcore::canonical_names<ErrorMethod>(measured)) +
                                 " (the particle resamplings need the simulation: twmock run)");

@@ -148,7 +148,8 @@ const Choices<mock::PsfType> psf_choices = table_choices<mock::PsfType>();
 const Choices<twcore::TwMethod> method_choices = table_choices<twcore::TwMethod>();
 const Choices<twcore::SlitFootprint> footprint_choices = table_choices<twcore::SlitFootprint>();
 const Choices<twcore::XcVsysMode> xc_vsys_choices = table_choices<twcore::XcVsysMode>();
-const Choices<twcore::ErrorMethod> error_choices = table_choices<twcore::ErrorMethod>(twcore::omega_err_choices);
+const Choices<twcore::ErrorMethod> error_choices =
+    table_choices<twcore::ErrorMethod>(twcore::omega_err_choices);
 const Choices<mock::BinAverage> bin_average_choices = table_choices<mock::BinAverage>();
 const Choices<mock::PoissonCounts> poisson_counts_choices = table_choices<mock::PoissonCounts>();
 const Choices<mock::ModelKind> model_kind_choices = table_choices<mock::ModelKind>();
@@ -368,8 +369,7 @@ Field bar_length_field(Stage ana) {
       if (criterion[0] != ':' || std::find(names.begin(), names.end(), criterion.substr(1)) == names.end())
         throw ConfigError(w + " = " + n.Scalar() +
                           ": expected a number or intrinsic[:criterion] with one of " +
-                          twcore::join_names(names, ", ", ", ") +
-                          did_you_mean(criterion.substr(1), names));
+                          twcore::join_names(names, ", ", ", ") + did_you_mean(criterion.substr(1), names));
       c.bar_length_intrinsic = criterion.substr(1);
       return;
     }
@@ -491,8 +491,8 @@ std::vector<Field> build_schema() {
       "kinematic (continuity-exact fields) or response (test-particle orbits in a rotating bar potential)",
       src);
   s.integer<long long>(
-      "model.n_particles", [](auto& c) -> auto& { return c.model.n_particles; }, mock::GalaxyModelParams::n_particles_bounds,
-      "number of particles", src);
+      "model.n_particles", [](auto& c) -> auto& { return c.model.n_particles; },
+      mock::GalaxyModelParams::n_particles_bounds, "number of particles", src);
   s.integer<unsigned long long>(
       "model.seed", [](auto& c) -> auto& { return c.model.seed; }, Bounds{0.0, 9.0e18},
       "random seed of the realisation", src);
@@ -537,7 +537,8 @@ std::vector<Field> build_schema() {
       "km/s/kpc", "spiral pattern speed", src);
   s.number(
       "model.spiral.mass_fraction", [](auto& c) -> auto& { return c.model.spiral.mass_fraction; },
-      mock::SpiralParams::mass_fraction_bounds, "", "fraction of the disk mass in the spiral population", src);
+      mock::SpiralParams::mass_fraction_bounds, "", "fraction of the disk mass in the spiral population",
+      src);
   s.number(
       "model.spiral.amplitude", [](auto& c) -> auto& { return c.model.spiral.amplitude; },
       mock::SpiralParams::amplitude_bounds, "", "peak relative density contrast of the arms", src);
@@ -558,7 +559,8 @@ std::vector<Field> build_schema() {
       "radial streaming eps along the arms, as model.bar_streaming", src);
   s.number(
       "model.outer_m2.amplitude", [](auto& c) -> auto& { return c.model.outer_m2.amplitude; },
-      mock::OuterM2Params::amplitude_bounds, "", "peak A(R) of a co-rotating m = 2 beyond the bar; 0 = off", src);
+      mock::OuterM2Params::amplitude_bounds, "", "peak A(R) of a co-rotating m = 2 beyond the bar; 0 = off",
+      src);
   s.number(
       "model.outer_m2.r_inner_kpc", [](auto& c) -> auto& { return c.model.outer_m2.r_inner_kpc; },
       non_negative, "kpc", "inner end of the outer m = 2", src);
@@ -567,7 +569,8 @@ std::vector<Field> build_schema() {
       "kpc", "outer end of the outer m = 2", src);
   s.number(
       "model.response.bar_strength", [](auto& c) -> auto& { return c.model.response.bar_strength; },
-      mock::ResponseParams::bar_strength_bounds, "", "bar potential amplitude A, in units of v_flat^2 (model.kind response)", src);
+      mock::ResponseParams::bar_strength_bounds, "",
+      "bar potential amplitude A, in units of v_flat^2 (model.kind response)", src);
   s.number(
       "model.response.bar_radius_kpc", [](auto& c) -> auto& { return c.model.response.bar_radius_kpc; },
       positive, "kpc", "scale r_b of the bar potential (its m = 2 peaks at R = r_b)", src);
@@ -619,8 +622,7 @@ std::vector<Field> build_schema() {
       mock::PsfOptions::fwhm_arcsec_bounds, "arcsec", "seeing FWHM; 0 = no convolution", psf);
   s.number(
       "observation.psf.beta", [](auto& c) -> auto& { return c.observation.psf.beta; },
-      mock::PsfOptions::beta_bounds,
-      "", "Moffat index", psf);
+      mock::PsfOptions::beta_bounds, "", "Moffat index", psf);
   s.boolean(
       "observation.noise.enabled", [](auto& c) -> auto& { return c.observation.noise.enabled; },
       "add sky and photon noise", ana);
@@ -757,8 +759,7 @@ std::vector<Field> build_schema() {
   }
   s.integer<int>(
       "tw.n_slit_pairs", [](auto& c) -> auto& { return c.tw.n_slit_pairs; },
-      twcore::TwOptions::n_slit_pairs_bounds,
-      "slit pairs; 0 = as many as fit in the field of view", ana);
+      twcore::TwOptions::n_slit_pairs_bounds, "slit pairs; 0 = as many as fit in the field of view", ana);
   s.add(bar_length_field(ana));
   {
     Field f = SchemaBuilder::base("tw.bar_ellipticity", "number in [0, 1] or intrinsic", "",
@@ -769,7 +770,8 @@ std::vector<Field> build_schema() {
     f.range_sweep = true;
     f.apply = [](RunConfig& c, const YAML::Node& n, const std::string& w) {
       c.bar_ellipticity_intrinsic = is_intrinsic(n);
-      if (!c.bar_ellipticity_intrinsic) c.tw.bar_ellipticity = checked_number(n, w, twcore::TwOptions::bar_ellipticity_bounds);
+      if (!c.bar_ellipticity_intrinsic)
+        c.tw.bar_ellipticity = checked_number(n, w, twcore::TwOptions::bar_ellipticity_bounds);
     };
     f.emit = [](const RunConfig& c) {
       return c.bar_ellipticity_intrinsic ? ConfigValue::make_string("intrinsic")
@@ -803,7 +805,8 @@ std::vector<Field> build_schema() {
       "km/s", "paper_box: search range of Vsys; light: plausible range (outside: flagged)"));
   s.number(
       "tw.convergence.tolerance", [](auto& c) -> auto& { return c.tw.convergence.tolerance; },
-      twcore::ConvergenceOptions::tolerance_bounds, "", "relative band about the value at the longest slit", ana);
+      twcore::ConvergenceOptions::tolerance_bounds, "", "relative band about the value at the longest slit",
+      ana);
   s.integer<int>(
       "tw.convergence.n_lengths", [](auto& c) -> auto& { return c.tw.convergence.n_lengths; },
       twcore::ConvergenceOptions::n_lengths_bounds, "half-lengths sampled for the convergence profile", ana);
@@ -815,8 +818,8 @@ std::vector<Field> build_schema() {
       twcore::UncertaintyOptions::min_pairs_bounds, "fewer independent opposite slit pairs: flagged", ana);
   s.integer<int>(
       "tw.uncertainty.particle_groups", [](auto& c) -> auto& { return c.tw.uncertainty.particle_groups; },
-      twcore::UncertaintyOptions::particle_groups_bounds, "particle jackknife groups re-observed per task; 0 = off",
-      ana);
+      twcore::UncertaintyOptions::particle_groups_bounds,
+      "particle jackknife groups re-observed per task; 0 = off", ana);
   s.integer<int>(
       "tw.uncertainty.n_particle_bootstrap",
       [](auto& c) -> auto& { return c.tw.uncertainty.n_particle_bootstrap; },
@@ -827,7 +830,8 @@ std::vector<Field> build_schema() {
       twcore::UncertaintyOptions::n_bootstrap_bounds, "bootstrap resamples of the slits; 0 = off", ana);
   s.integer<int>(
       "tw.uncertainty.n_monte_carlo", [](auto& c) -> auto& { return c.tw.uncertainty.n_monte_carlo; },
-      twcore::UncertaintyOptions::n_monte_carlo_bounds, "map-noise / geometry realisations (with error maps or sigma_*); 0 = off", ana);
+      twcore::UncertaintyOptions::n_monte_carlo_bounds,
+      "map-noise / geometry realisations (with error maps or sigma_*); 0 = off", ana);
   s.number(
       "tw.uncertainty.sigma_pa_deg", [](auto& c) -> auto& { return c.tw.uncertainty.sigma_pa_deg; },
       non_negative, "deg", "PA uncertainty", ana);

@@ -50,8 +50,8 @@ constexpr std::span<const EnumName<ErrorMethod>> enum_names(ErrorMethod) { retur
 // The estimates a user may ask for as omega_err (tw.uncertainty.omega_err):
 // none and propagated are outcomes, not choices.
 inline constexpr ErrorMethod omega_err_choices[] = {
-    ErrorMethod::automatic,      ErrorMethod::scatter,     ErrorMethod::pair_jackknife,
-    ErrorMethod::slit_bootstrap, ErrorMethod::monte_carlo, ErrorMethod::particle_jackknife,
+    ErrorMethod::automatic,         ErrorMethod::scatter,     ErrorMethod::pair_jackknife,
+    ErrorMethod::slit_bootstrap,    ErrorMethod::monte_carlo, ErrorMethod::particle_jackknife,
     ErrorMethod::particle_bootstrap};
 
 enum class SlitFootprint { aligned, irregular, exact };

@@ -16,13 +16,15 @@ void TwOptions::validate(const std::string& path) const {
     check_option(!slit_offsets_arcsec.empty(), path, "slit_offsets_arcsec", "[]",
                  "slits = list needs at least one offset");
     for (const double o : slit_offsets_arcsec)
-      check_option(slit_offset_bounds.contains(o), path, "slit_offsets_arcsec", o,
-                   "offsets must be non-zero and within 1e6 arcsec (a slit on the major axis has no TW signal)");
+      check_option(
+          slit_offset_bounds.contains(o), path, "slit_offsets_arcsec", o,
+          "offsets must be non-zero and within 1e6 arcsec (a slit on the major axis has no TW signal)");
   }
   check_bounds(n_slit_pairs_bounds, path, "n_slit_pairs", n_slit_pairs, "(0 = as many as fit)");
   check_option(std::isfinite(bar_half_length_kpc) && bar_half_length_kpc >= 0.0, path, "bar_half_length_kpc",
                bar_half_length_kpc, "must be >= 0 (0 = data-driven inner slits)");
-  check_bounds(bar_ellipticity_bounds, path, "bar_ellipticity", bar_ellipticity, "(1 - b/a; 1 = a thin line)");
+  check_bounds(bar_ellipticity_bounds, path, "bar_ellipticity", bar_ellipticity,
+               "(1 - b/a; 1 = a thin line)");
   if (phi_bar_deg)
     check_option(std::isfinite(*phi_bar_deg) && *phi_bar_deg >= 0.0 && *phi_bar_deg <= 180.0, path,
                  "phi_bar_deg", *phi_bar_deg, "must be in [0, 180]");
@@ -44,7 +46,8 @@ void TwOptions::validate(const std::string& path) const {
   check_bounds(u.min_pairs_bounds, path, "uncertainty.min_pairs", u.min_pairs);
   check_bounds(u.n_bootstrap_bounds, path, "uncertainty.n_bootstrap", u.n_bootstrap);
   check_bounds(u.particle_groups_bounds, path, "uncertainty.particle_groups", u.particle_groups, "(0 = off)");
-  check_bounds(u.n_particle_bootstrap_bounds, path, "uncertainty.n_particle_bootstrap", u.n_particle_bootstrap);
+  check_bounds(u.n_particle_bootstrap_bounds, path, "uncertainty.n_particle_bootstrap",
+               u.n_particle_bootstrap);
   check_bounds(u.n_monte_carlo_bounds, path, "uncertainty.n_monte_carlo", u.n_monte_carlo);
   check_option(std::isfinite(u.sigma_pa_deg) && u.sigma_pa_deg >= 0.0, path, "uncertainty.sigma_pa_deg",
                u.sigma_pa_deg, "must be >= 0");

@@ -28,6 +28,7 @@ struct SpiralParams {
   static constexpr twcore::Bounds amplitude_bounds{0.0, 1.0, false, true};
   static constexpr twcore::Bounds pitch_deg_bounds{-90.0, 90.0, true, true, true};
   void validate(const std::string& path) const;  // path: "model.spiral"
+  bool operator==(const SpiralParams&) const = default;
 };
 
 // Optional co-rotating m = 2 response beyond the bar (Zou et al., Sect. 4.1:
@@ -42,6 +43,7 @@ struct OuterM2Params {
   double r_outer_kpc = 8.0;  // to the paper's ~8 kpc
   static constexpr twcore::Bounds amplitude_bounds{0.0, 1.0, false, true};
   void validate(const std::string& path) const;  // path: "model.outer_m2"
+  bool operator==(const OuterM2Params&) const = default;
 };
 
 // Which built-in galaxy: the kinematic model (its mean field constructed to
@@ -72,6 +74,7 @@ struct ResponseParams {
   // far beyond any need (a bound on the run time).
   static constexpr twcore::Bounds steps_per_orbit_bounds{16.0, 1.0e4};
   void validate(const std::string& path) const;  // path: "model.response"
+  bool operator==(const ResponseParams&) const = default;
 };
 
 struct GalaxyModelParams {
@@ -104,6 +107,7 @@ struct GalaxyModelParams {
   // < 1 so that the surface density stays positive.
   static constexpr twcore::Bounds bar_amplitude_bounds{0.0, 1.0, false, true};
   void validate(const std::string& path) const;  // path: "model"
+  bool operator==(const GalaxyModelParams&) const = default;
 };
 
 }  // namespace mock

@@ -49,7 +49,10 @@ TEST_CASE("nonexistent paths, empty files and unknown formats", "[snapshot][inpu
                     Contains("blob.bin") && Contains("unknown snapshot format") && Contains("de ad be ef"));
   CHECK_THROWS_AS(parse_snapshot_format("fits"), twcore::ConfigError);
   CHECK_THROWS_WITH(parse_snapshot_format("fits"),
-                    Contains("'fits'") && Contains("auto, hdf5, gadget2, ascii"));
+                    Contains("'fits'") && Contains("auto, hdf5, gadget, ascii"));
+  CHECK(parse_snapshot_format("Gadget2") == SnapshotFormat::gadget2);  // aliases, in any case
+  CHECK(parse_snapshot_format("H5") == SnapshotFormat::hdf5);
+  CHECK(std::string(to_string(SnapshotFormat::gadget2)) == "gadget");  // the name configs write
   // A forced format that does not match the content.
   SnapshotReadOptions o;
   o.format = SnapshotFormat::gadget2;

@@ -14,20 +14,33 @@
 #include <filesystem>
 #include <functional>
 #include <optional>
+#include <span>
 #include <string>
 #include <string_view>
 #include <vector>
 
 #include "mock/particles.hpp"
+#include "twcore/enum_names.hpp"
 
 namespace mock {
 
 enum class SnapshotFormat { automatic, hdf5, gadget2, ascii };
 
-// "auto", "hdf5", "gadget2" (also "gadget"), "ascii" (also "csv", "text");
-// anything else is a ConfigError naming the value.
+// The names of a format (twcore/enum_names.hpp): the first of each value is
+// the one written out (snapshot.format in resolved_config.yaml), the others
+// are accepted.
+inline constexpr twcore::EnumName<SnapshotFormat> snapshot_format_names[] = {
+    {"auto", SnapshotFormat::automatic}, {"hdf5", SnapshotFormat::hdf5},       {"gadget", SnapshotFormat::gadget2},
+    {"ascii", SnapshotFormat::ascii},    {"automatic", SnapshotFormat::automatic}, {"h5", SnapshotFormat::hdf5},
+    {"gadget2", SnapshotFormat::gadget2}, {"csv", SnapshotFormat::ascii},       {"text", SnapshotFormat::ascii}};
+constexpr std::span<const twcore::EnumName<SnapshotFormat>> enum_names(SnapshotFormat) {
+  return snapshot_format_names;
+}
+using twcore::to_string;
+
+// A name of the table, in any case; anything else is a ConfigError naming
+// the value.
 SnapshotFormat parse_snapshot_format(std::string_view name);
-std::string to_string(SnapshotFormat format);
 
 // The particle types read when SnapshotReadOptions::types is empty: those of
 // 2 (disk), 3 (bulge) and 4 (stars) that the file has. Gas (0), dark matter

@@ -19,25 +19,11 @@ namespace fs = std::filesystem;
 SnapshotFormat parse_snapshot_format(std::string_view name) {
   std::string s(name);
   std::transform(s.begin(), s.end(), s.begin(), [](unsigned char c) { return std::tolower(c); });
-  if (s == "auto" || s == "automatic") return SnapshotFormat::automatic;
-  if (s == "hdf5" || s == "h5") return SnapshotFormat::hdf5;
-  if (s == "gadget2" || s == "gadget") return SnapshotFormat::gadget2;
-  if (s == "ascii" || s == "csv" || s == "text") return SnapshotFormat::ascii;
-  throw twcore::ConfigError(cat("snapshot format '", name, "': expected one of auto, hdf5, gadget2, ascii"));
-}
-
-std::string to_string(SnapshotFormat format) {
-  switch (format) {
-    case SnapshotFormat::automatic:
-      return "auto";
-    case SnapshotFormat::hdf5:
-      return "hdf5";
-    case SnapshotFormat::gadget2:
-      return "gadget2";
-    case SnapshotFormat::ascii:
-      return "ascii";
-  }
-  return "unknown";
+  SnapshotFormat format{};
+  if (!twcore::lookup_enum(s, format))
+    throw twcore::ConfigError(cat("snapshot format '", name, "': expected one of ",
+                                  twcore::join_names(twcore::canonical_names<SnapshotFormat>(), ", ", ", ")));
+  return format;
 }
 
 void SnapshotReadOptions::validate() const {

@@ -153,10 +153,7 @@ const Choices<twcore::ErrorMethod> error_choices =
 const Choices<mock::BinAverage> bin_average_choices = table_choices<mock::BinAverage>();
 const Choices<mock::PoissonCounts> poisson_counts_choices = table_choices<mock::PoissonCounts>();
 const Choices<mock::ModelKind> model_kind_choices = table_choices<mock::ModelKind>();
-const Choices<mock::SnapshotFormat> format_choices = {{"auto", mock::SnapshotFormat::automatic},
-                                                      {"hdf5", mock::SnapshotFormat::hdf5},
-                                                      {"gadget", mock::SnapshotFormat::gadget2},
-                                                      {"ascii", mock::SnapshotFormat::ascii}};
+const Choices<mock::SnapshotFormat> format_choices = table_choices<mock::SnapshotFormat>();
 
 class SchemaBuilder {
  public:

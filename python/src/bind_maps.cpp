@@ -156,7 +156,13 @@ twcore::MapSet observe_view(const mock::ParticleSet& particles, const pipelines:
                             std::optional<mock::VoronoiResult>* bins = nullptr,
                             std::string* no_field = nullptr,
                             std::optional<twcore::FieldOfView>* field = nullptr) {
-  mock::Projector projector;
+  // One projector per Python thread, kept: its per-thread integer grids are
+  // reused from view to view (zeroed, not reallocated). A fresh projector
+  // per call made a second Python thread map and unmap those grids on every
+  // view, and the unmapping stalled both threads (4x slower per view;
+  // docs/PERFORMANCE.md, "Python"). The deposit is exact, so reuse changes
+  // no number.
+  thread_local mock::Projector projector;
   twcore::MapSet maps = mock::observe(particles, c.view, c.observation, shared_convolver(), projector);
   maps.provenance.omega_true_kms_kpc = omega_true;
   pipelines::ObservedTask observed = pipelines::observe_task(std::move(maps), c, c.snapshot.re_kpc);

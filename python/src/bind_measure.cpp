@@ -101,13 +101,7 @@ void bind_measure(py::module_& m) {
           // The convergence verdict at the field's edge, as the executor
           // applies it to its rows (observe_task.hpp, apply_fov_verdict).
           const auto& oc = maps.observed->config;
-          const pipelines::FovVerdict v = pipelines::fov_verdict(r, oc, oc.snapshot.re_kpc);
-          if (!v.converged) {
-            for (auto& mr : r.methods) {
-              if (mr.status == twcore::TwStatus::ok) mr.status = twcore::TwStatus::flagged;
-              mr.reason += (mr.reason.empty() ? "" : "; ") + v.reason;
-            }
-          }
+          pipelines::apply_fov_verdict(pipelines::fov_verdict(r, oc, oc.snapshot.re_kpc), r);
         }
         py::dict d;
         d["results_csv"] = twcore::results_table(r).to_string();

@@ -63,7 +63,8 @@ struct FovVerdict {
 // converged inside it.
 FovVerdict fov_verdict(const twcore::TwResult& result, const RunConfig& config, std::optional<double> re_kpc);
 
-// Flags every ok method row of an unconverged verdict and adds its reason.
-void apply_fov_verdict(const FovVerdict& verdict, std::vector<MethodResult>& methods);
+// Flags every ok method of an unconverged verdict and adds its reason (the
+// campaign's rows and `twmock.measure` then carry it alike).
+void apply_fov_verdict(const FovVerdict& verdict, twcore::TwResult& result);
 
 }  // namespace pipelines

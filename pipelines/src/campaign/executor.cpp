@@ -225,9 +225,9 @@ class PipelineExecutor : public TaskExecutor {
                                 field ? &*field : nullptr};
       const std::vector<twcore::Resampling> resamplings =
           resampler_.resamplings(particle_set, obs, tw.uncertainty, &resampling_s);
-      const twcore::TwResult r = twcore::measure_tw(maps, tw, resamplings);
+      twcore::TwResult r = twcore::measure_tw(maps, tw, resamplings);
+      if (has_field_of_view(c)) apply_fov_verdict(fov_verdict(r, c, re_kpc), r);
       fill(result, r, c);
-      if (has_field_of_view(c)) apply_fov_verdict(fov_verdict(r, c, re_kpc), result.methods);
     } catch (const twcore::NumericalError& e) {
       // An undefined measurement is a row with a reason, not a failed campaign.
       for (const auto m : c.tw.methods) {

@@ -106,10 +106,10 @@ FovVerdict fov_verdict(const twcore::TwResult& r, const RunConfig& c, std::optio
   return v;
 }
 
-void apply_fov_verdict(const FovVerdict& v, std::vector<MethodResult>& methods) {
+void apply_fov_verdict(const FovVerdict& v, twcore::TwResult& result) {
   if (v.converged) return;
-  for (auto& m : methods) {
-    if (m.status == "ok") m.status = "flagged";
+  for (auto& m : result.methods) {
+    if (m.status == twcore::TwStatus::ok) m.status = twcore::TwStatus::flagged;
     m.reason += (m.reason.empty() ? "" : "; ") + v.reason;
   }
 }

@@ -173,3 +173,28 @@ TEST_CASE("a swept number keeps its value; its label is the config text", "[conf
   CHECK(r.view.incl_deg == 0.1 + 0.2);
   CHECK(config_text(std::numeric_limits<double>::quiet_NaN()).empty());  // never "nan"
 }
+
+TEST_CASE("every key's typed setter writes back what emit reads", "[config][property]") {
+  // set() is how a task gets its swept values (no YAML per task): setting a
+  // key to its own emitted value must leave every key as it was, for the
+  // defaults and for the keys' other shapes (intrinsic, lists, null, presets).
+  twmock_test::ScratchDir dir("config-typed-set");
+  const auto c = load_text(dir,
+                           "snapshot:\n  omega_true: intrinsic\n  re_kpc: intrinsic\n  types: [2, 4]\n"
+                           "  series: [a.hdf5, b.hdf5]\n  units:\n    length_kpc: 0.7\n"
+                           "observation:\n  instrument: MaNGA-127\n  fov:\n    size_re: null\n"
+                           "tw:\n  slits: [0.4, -1.2]\n  bar_half_length_kpc: intrinsic:ellipse_min\n"
+                           "  bar_ellipticity: intrinsic\n  methods: [tw_fit, tw_average]\n"
+                           "  xc_vsys:\n    xc_range_pc: [-300, 250]\n");
+  for (const RunConfig& config : {RunConfig{}, c.base}) {
+    for (const auto& f : config_schema()) {
+      INFO(f.path);
+      RunConfig copy = config;
+      f.set(copy, f.emit(config));
+      for (const auto& g : config_schema()) {
+        INFO(g.path);
+        CHECK(g.emit(copy) == g.emit(config));
+      }
+    }
+  }
+}

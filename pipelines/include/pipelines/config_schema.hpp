@@ -29,9 +29,16 @@ struct Field {
   // True when a YAML sequence given for this key is a sweep (a list of
   // values) rather than one list-typed value.
   std::function<bool(const YAML::Node&)> is_sweep_sequence;
-  // Parses and range-checks a value, throwing ConfigError prefixed by `where`.
-  std::function<void(RunConfig&, const YAML::Node&, const std::string& where)> apply;
+  // Parses and range-checks a YAML value (config file, --set) into the typed
+  // value `emit` gives back, throwing ConfigError prefixed by `where`. YAML
+  // is read here only, when a config is loaded.
+  std::function<ConfigValue(const YAML::Node&, const std::string& where)> read;
+  // Writes a value that `read` or `emit` made into a RunConfig: no text and no
+  // check (it was checked when read). Every task's swept values go this way.
+  std::function<void(RunConfig&, const ConfigValue&)> set;
   std::function<ConfigValue(const RunConfig&)> emit;
+
+  void apply(RunConfig& c, const YAML::Node& n, const std::string& where) const { set(c, read(n, where)); }
 };
 
 // Every key, in the order of docs/CONFIG.md.

@@ -36,6 +36,9 @@ struct ConfigValue {
 // formatter, twcore::format_number, in its config style; a non-finite value
 // (an unbounded side of a range, an unset number) is empty, never "nan".
 std::string config_text(double value);
+// The number config_text(value) reads back as (a swept {from, to, step}
+// point, a preset's value): rounded to 12 significant digits.
+double config_rounded(double value);
 // Quotes a string for JSON.
 std::string json_quote(const std::string& s);
 

@@ -8,6 +8,7 @@
 #include <string>
 #include <vector>
 
+#include "pipelines/config_value.hpp"
 #include "pipelines/run_config.hpp"
 #include "twcore/field_of_view.hpp"
 
@@ -41,8 +42,8 @@ const std::vector<InstrumentPreset>& instrument_presets();
 const InstrumentPreset* find_instrument_preset(const std::string& name);
 std::vector<std::string> instrument_preset_names();
 
-// The keys a preset sets, with their values as YAML scalars, in schema order.
-std::vector<std::pair<std::string, std::string>> preset_keys(const InstrumentPreset& preset);
+// The keys a preset sets, with their typed values, in schema order.
+std::vector<std::pair<std::string, ConfigValue>> preset_keys(const InstrumentPreset& preset);
 bool preset_sets_key(const std::string& path);
 
 // Sets the preset's keys on `config`, except those in config.explicit_keys.

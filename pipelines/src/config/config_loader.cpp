@@ -53,29 +53,6 @@ std::size_t checked_task_count(const std::string& source,
 }
 
 // The line of a node for messages ("" when unknown).
-// A typed value as the schema's parsers read it (Field::apply takes YAML):
-// a number as its shortest exact text, so that it reads back bit for bit.
-YAML::Node to_node(const ConfigValue& v) {
-  switch (v.kind) {
-    case ConfigValue::Kind::null:
-      return YAML::Node(YAML::NodeType::Null);
-    case ConfigValue::Kind::boolean:
-      return YAML::Node(v.boolean ? "true" : "false");
-    case ConfigValue::Kind::integer:
-      return YAML::Node(std::to_string(v.integer));
-    case ConfigValue::Kind::number:
-      return YAML::Node(twcore::format_number(v.number));
-    case ConfigValue::Kind::string:
-      return YAML::Node(v.text);
-    case ConfigValue::Kind::list: {
-      YAML::Node list(YAML::NodeType::Sequence);
-      for (const auto& item : v.items) list.push_back(to_node(item));
-      return list;
-    }
-  }
-  return {};
-}
-
 std::string line_of(const YAML::Node& n) {
   const YAML::Mark m = n.Mark();
   return m.line >= 0 ? std::to_string(m.line + 1) : std::string();
@@ -212,7 +189,9 @@ class Loader {
       v[k] = d;
     }
     std::vector<YAML::Node> out;
-    for (const double d : expand_range(v[0], v[1], v[2], w)) out.push_back(to_node(ConfigValue::make_number(d)));
+    // As YAML scalars, so that each point is read and checked as a value in
+    // the file would be: its shortest exact text reads back bit for bit.
+    for (const double d : expand_range(v[0], v[1], v[2], w)) out.emplace_back(twcore::format_number(d));
     return out;
   }
 
@@ -398,7 +377,7 @@ std::vector<double> expand_range(double from, double to, double step, const std:
   for (std::size_t k = 0; k < n; ++k) {
     // value_k = from + k*step (no accumulated drift), rounded to 12 digits.
     const double v = from + static_cast<double>(k) * step;
-    out.push_back(std::strtod(config_text(v).c_str(), nullptr));
+    out.push_back(config_rounded(v));
   }
   return out;
 }
@@ -411,8 +390,7 @@ std::size_t CampaignConfig::task_count() const {
 
 void CampaignConfig::apply_axis_value(RunConfig& config, std::size_t a, std::size_t index) const {
   const SweepAxis& axis = axes.at(a);
-  const Field* f = find_field(axis.path);
-  f->apply(config, to_node(axis.values.at(index)), source + ": " + axis.path);
+  find_field(axis.path)->set(config, axis.values.at(index));
 }
 
 std::string CampaignConfig::resolved_yaml() const {

@@ -121,6 +121,26 @@ std::string choice_name(E value, const Choices<E>& choices) {
   return "?";
 }
 
+// The typed value of a key as `read` made it: its kind is fixed by the key,
+// so a mismatch is a bug here, never bad input.
+const ConfigValue& of_kind(const ConfigValue& v, ConfigValue::Kind kind) {
+  twcore::require(v.kind == kind, "internal: a config value of the wrong kind");
+  return v;
+}
+double number_of(const ConfigValue& v) { return of_kind(v, ConfigValue::Kind::number).number; }
+const std::string& text_of(const ConfigValue& v) { return of_kind(v, ConfigValue::Kind::string).text; }
+const std::vector<ConfigValue>& items_of(const ConfigValue& v) {
+  return of_kind(v, ConfigValue::Kind::list).items;
+}
+
+// The value of a name `read` accepted.
+template <class E>
+E choice_value(const std::string& name, const Choices<E>& choices) {
+  for (const auto& [n, value] : choices)
+    if (n == name) return value;
+  throw twcore::Error("internal: '" + name + "' is not a choice of this key");
+}
+
 bool scalar_sweep(const YAML::Node& n) { return n.IsSequence(); }
 // A list-typed key: a sequence is one value unless every element is a list.
 bool list_sweep(const YAML::Node& n) {
@@ -165,9 +185,10 @@ class SchemaBuilder {
     Field f = base(path, "number", unit, help, stage);
     f.range_sweep = true;
     f.type = b.lo == -inf && b.hi == inf ? "number" : "number " + b.text();
-    f.apply = [acc, b](RunConfig& c, const YAML::Node& n, const std::string& w) {
-      acc(c) = checked_number(n, w, b);
+    f.read = [b](const YAML::Node& n, const std::string& w) {
+      return ConfigValue::make_number(checked_number(n, w, b));
     };
+    f.set = [acc](RunConfig& c, const ConfigValue& v) { acc(c) = number_of(v); };
     f.emit = [acc](const RunConfig& c) { return ConfigValue::make_number(acc(c)); };
     fields.push_back(std::move(f));
   }
@@ -178,11 +199,14 @@ class SchemaBuilder {
     const bool bounded = b.lo != -inf || b.hi != inf;
     Field f = base(path, bounded ? "number " + b.text() + " or null" : "number or null", unit, help, stage);
     f.range_sweep = true;
-    f.apply = [acc, b](RunConfig& c, const YAML::Node& n, const std::string& w) {
-      if (n.IsNull()) {
+    f.read = [b](const YAML::Node& n, const std::string& w) {
+      return n.IsNull() ? ConfigValue::make_null() : ConfigValue::make_number(checked_number(n, w, b));
+    };
+    f.set = [acc](RunConfig& c, const ConfigValue& v) {
+      if (v.kind == ConfigValue::Kind::null) {
         acc(c).reset();
       } else {
-        acc(c) = checked_number(n, w, b);
+        acc(c) = number_of(v);
       }
     };
     f.emit = [acc](const RunConfig& c) {
@@ -195,8 +219,11 @@ class SchemaBuilder {
   void integer(const std::string& path, Access acc, const Bounds& b, const std::string& help, Stage stage) {
     Field f = base(path, "integer " + b.text(), "", help, stage);
     f.range_sweep = true;
-    f.apply = [acc, b](RunConfig& c, const YAML::Node& n, const std::string& w) {
-      acc(c) = static_cast<T>(checked_integer(n, w, b));
+    f.read = [b](const YAML::Node& n, const std::string& w) {
+      return ConfigValue::make_int(checked_integer(n, w, b));
+    };
+    f.set = [acc](RunConfig& c, const ConfigValue& v) {
+      acc(c) = static_cast<T>(of_kind(v, ConfigValue::Kind::integer).integer);
     };
     f.emit = [acc](const RunConfig& c) { return ConfigValue::make_int(static_cast<long long>(acc(c))); };
     fields.push_back(std::move(f));
@@ -205,7 +232,12 @@ class SchemaBuilder {
   template <class Access>
   void boolean(const std::string& path, Access acc, const std::string& help, Stage stage) {
     Field f = base(path, "boolean", "", help, stage);
-    f.apply = [acc](RunConfig& c, const YAML::Node& n, const std::string& w) { acc(c) = parse_bool(n, w); };
+    f.read = [](const YAML::Node& n, const std::string& w) {
+      return ConfigValue::make_bool(parse_bool(n, w));
+    };
+    f.set = [acc](RunConfig& c, const ConfigValue& v) {
+      acc(c) = of_kind(v, ConfigValue::Kind::boolean).boolean;
+    };
     f.emit = [acc](const RunConfig& c) { return ConfigValue::make_bool(acc(c)); };
     fields.push_back(std::move(f));
   }
@@ -213,9 +245,10 @@ class SchemaBuilder {
   template <class Access>
   void string(const std::string& path, Access acc, const std::string& help, Stage stage) {
     Field f = base(path, "string", "", help, stage);
-    f.apply = [acc](RunConfig& c, const YAML::Node& n, const std::string& w) {
-      acc(c) = n.IsNull() ? std::string() : parse_string(n, w);
+    f.read = [](const YAML::Node& n, const std::string& w) {
+      return ConfigValue::make_string(n.IsNull() ? std::string() : parse_string(n, w));
     };
+    f.set = [acc](RunConfig& c, const ConfigValue& v) { acc(c) = text_of(v); };
     f.emit = [acc](const RunConfig& c) { return ConfigValue::make_string(acc(c)); };
     fields.push_back(std::move(f));
   }
@@ -224,8 +257,11 @@ class SchemaBuilder {
   void choice(const std::string& path, Access acc, const Choices<E>& choices, const std::string& help,
               Stage stage) {
     Field f = base(path, "one of " + choice_list(choices), "", help, stage);
-    f.apply = [acc, choices](RunConfig& c, const YAML::Node& n, const std::string& w) {
-      acc(c) = parse_choice(n, w, choices);
+    f.read = [choices](const YAML::Node& n, const std::string& w) {
+      return ConfigValue::make_string(choice_name(parse_choice(n, w, choices), choices));
+    };
+    f.set = [acc, choices](RunConfig& c, const ConfigValue& v) {
+      acc(c) = choice_value(text_of(v), choices);
     };
     f.emit = [acc, choices](const RunConfig& c) {
       return ConfigValue::make_string(choice_name(acc(c), choices));
@@ -253,14 +289,19 @@ template <class Access>
 Field range_pair(const std::string& path, Access acc, const std::string& unit, const std::string& help) {
   Field f = SchemaBuilder::base(path, "list [min, max] of numbers", unit, help, Stage::analysis);
   f.is_sweep_sequence = list_sweep;
-  f.apply = [acc](RunConfig& c, const YAML::Node& n, const std::string& w) {
+  f.read = [](const YAML::Node& n, const std::string& w) {
     if (!n.IsSequence() || n.size() != 2)
       throw ConfigError(w + ": expected a list [min, max] of two numbers, got " + describe(n));
     const double lo = parse_number(n[0], w + "[0]");
     const double hi = parse_number(n[1], w + "[1]");
     if (lo > hi)
       throw ConfigError(w + " = [" + config_text(lo) + ", " + config_text(hi) + "]: min must be <= max");
-    acc(c) = {lo, hi};
+    return ConfigValue::make_list({ConfigValue::make_number(lo), ConfigValue::make_number(hi)});
+  };
+  f.set = [acc](RunConfig& c, const ConfigValue& v) {
+    const auto& p = items_of(v);
+    twcore::require(p.size() == 2, "internal: a [min, max] value of " + std::to_string(p.size()) + " items");
+    acc(c) = {number_of(p[0]), number_of(p[1])};
   };
   f.emit = [acc](const RunConfig& c) {
     RunConfig copy = c;
@@ -295,10 +336,14 @@ void add_intrinsic_fields(SchemaBuilder& s, Stage src) {
                             "from the particles (docs/INTRINSIC.md)",
                             src);
     f.range_sweep = true;
-    f.apply = [](RunConfig& c, const YAML::Node& n, const std::string& w) {
-      c.snapshot.omega_true_intrinsic = is_intrinsic(n);
+    f.read = [](const YAML::Node& n, const std::string& w) {
+      if (is_intrinsic(n)) return ConfigValue::make_string("intrinsic");
+      return n.IsNull() ? ConfigValue::make_null() : ConfigValue::make_number(checked_number(n, w, any));
+    };
+    f.set = [](RunConfig& c, const ConfigValue& v) {
+      c.snapshot.omega_true_intrinsic = v.kind == ConfigValue::Kind::string;
       c.snapshot.omega_true.reset();
-      if (!n.IsNull() && !c.snapshot.omega_true_intrinsic) c.snapshot.omega_true = checked_number(n, w, any);
+      if (v.kind == ConfigValue::Kind::number) c.snapshot.omega_true = v.number;
     };
     f.emit = [](const RunConfig& c) {
       if (c.snapshot.omega_true_intrinsic) return ConfigValue::make_string("intrinsic");
@@ -313,15 +358,17 @@ void add_intrinsic_fields(SchemaBuilder& s, Stage src) {
                                   "snapshot.omega_true: intrinsic; [] = the snapshot alone",
                                   src);
     f.is_sweep_sequence = list_sweep;
-    f.apply = [](RunConfig& c, const YAML::Node& n, const std::string& w) {
+    f.read = [](const YAML::Node& n, const std::string& w) {
+      std::vector<ConfigValue> series;
+      if (!n.IsNull() && !n.IsSequence()) series.push_back(ConfigValue::make_string(parse_string(n, w)));
+      if (n.IsSequence())
+        for (std::size_t k = 0; k < n.size(); ++k)
+          series.push_back(ConfigValue::make_string(parse_string(n[k], w + "[" + std::to_string(k) + "]")));
+      return ConfigValue::make_list(series);
+    };
+    f.set = [](RunConfig& c, const ConfigValue& v) {
       c.snapshot.series.clear();
-      if (n.IsNull()) return;
-      if (!n.IsSequence()) {
-        c.snapshot.series.push_back(parse_string(n, w));
-        return;
-      }
-      for (std::size_t k = 0; k < n.size(); ++k)
-        c.snapshot.series.push_back(parse_string(n[k], w + "[" + std::to_string(k) + "]"));
+      for (const auto& p : items_of(v)) c.snapshot.series.push_back(text_of(p));
     };
     f.emit = [](const RunConfig& c) {
       std::vector<ConfigValue> v;
@@ -337,10 +384,14 @@ void add_intrinsic_fields(SchemaBuilder& s, Stage src) {
                             "radius of the particles",
                             Stage::analysis);
     f.range_sweep = true;
-    f.apply = [](RunConfig& c, const YAML::Node& n, const std::string& w) {
-      c.snapshot.re_intrinsic = is_intrinsic(n);
+    f.read = [](const YAML::Node& n, const std::string& w) {
+      if (is_intrinsic(n)) return ConfigValue::make_string("intrinsic");
+      return n.IsNull() ? ConfigValue::make_null() : ConfigValue::make_number(checked_number(n, w, positive));
+    };
+    f.set = [](RunConfig& c, const ConfigValue& v) {
+      c.snapshot.re_intrinsic = v.kind == ConfigValue::Kind::string;
       c.snapshot.re_kpc.reset();
-      if (!n.IsNull() && !c.snapshot.re_intrinsic) c.snapshot.re_kpc = checked_number(n, w, positive);
+      if (v.kind == ConfigValue::Kind::number) c.snapshot.re_kpc = v.number;
     };
     f.emit = [](const RunConfig& c) {
       if (c.snapshot.re_intrinsic) return ConfigValue::make_string("intrinsic");
@@ -358,9 +409,8 @@ Field bar_length_field(Stage ana) {
                           "measured (criterion ellipse_min unless given, docs/INTRINSIC.md)",
                           ana);
   f.range_sweep = true;
-  f.apply = [](RunConfig& c, const YAML::Node& n, const std::string& w) {
-    c.bar_length_intrinsic.clear();
-    const std::string prefix = "intrinsic";
+  static const std::string prefix = "intrinsic";
+  f.read = [](const YAML::Node& n, const std::string& w) {
     if (n.IsScalar() && n.Scalar().rfind(prefix, 0) == 0) {
       std::string criterion = n.Scalar().substr(prefix.size());
       if (criterion.empty()) criterion = ":ellipse_min";
@@ -369,10 +419,17 @@ Field bar_length_field(Stage ana) {
         throw ConfigError(w + " = " + n.Scalar() +
                           ": expected a number or intrinsic[:criterion] with one of " +
                           twcore::join_names(names, ", ", ", ") + did_you_mean(criterion.substr(1), names));
-      c.bar_length_intrinsic = criterion.substr(1);
+      return ConfigValue::make_string(prefix + criterion);
+    }
+    return ConfigValue::make_number(checked_number(n, w, non_negative));
+  };
+  f.set = [](RunConfig& c, const ConfigValue& v) {
+    c.bar_length_intrinsic.clear();
+    if (v.kind == ConfigValue::Kind::string) {
+      c.bar_length_intrinsic = text_of(v).substr(prefix.size() + 1);  // after "intrinsic:"
       return;
     }
-    c.tw.bar_half_length_kpc = checked_number(n, w, non_negative);
+    c.tw.bar_half_length_kpc = number_of(v);
   };
   f.emit = [](const RunConfig& c) {
     if (!c.bar_length_intrinsic.empty())
@@ -390,16 +447,21 @@ void add_instrument_fields(SchemaBuilder& s, Stage proj, Stage ana) {
                                   "instrument or survey preset of the paper's Tables 1-2 (docs/INSTRUMENTS.md); "
                                   "keys given in the config override it",
                                   proj);
-    f.apply = [](RunConfig& c, const YAML::Node& n, const std::string& w) {
+    f.read = [](const YAML::Node& n, const std::string& w) {
       const std::string name = n.IsNull() ? std::string("none") : parse_string(n, w);
-      c.instrument.clear();
-      if (name == "none" || name.empty()) return;
-      const InstrumentPreset* p = find_instrument_preset(name);
-      if (!p)
+      if (name == "none" || name.empty()) return ConfigValue::make_string("none");
+      if (!find_instrument_preset(name))
         throw ConfigError(w + " = " + name + ": expected none or a preset of docs/INSTRUMENTS.md (" +
                           std::to_string(instrument_presets().size()) + " presets)" +
                           did_you_mean(name, instrument_preset_names()));
-      c.instrument = name;
+      return ConfigValue::make_string(name);
+    };
+    f.set = [](RunConfig& c, const ConfigValue& v) {
+      c.instrument.clear();
+      if (text_of(v) == "none") return;
+      const InstrumentPreset* p = find_instrument_preset(text_of(v));
+      twcore::require(p != nullptr, "internal: no instrument preset " + text_of(v));
+      c.instrument = text_of(v);
       apply_instrument_preset(c, *p);
     };
     f.emit = [](const RunConfig& c) {
@@ -446,15 +508,21 @@ std::vector<Field> build_schema() {
         "snapshot.types", "list of integers in [0, 5]", "",
         "Gadget particle types to use; [] = those of 2 (disk), 3 (bulge), 4 (stars) in the file", src);
     f.is_sweep_sequence = list_sweep;
-    f.apply = [](RunConfig& c, const YAML::Node& n, const std::string& w) {
+    f.read = [](const YAML::Node& n, const std::string& w) {
       YAML::Node list = n;
       if (!n.IsSequence()) {
         list = YAML::Node(YAML::NodeType::Sequence);
         list.push_back(n);
       }
-      std::vector<int> types;
+      std::vector<ConfigValue> types;
       for (std::size_t k = 0; k < list.size(); ++k)
-        types.push_back(static_cast<int>(checked_integer(list[k], w, Bounds{0.0, 5.0})));
+        types.push_back(ConfigValue::make_int(checked_integer(list[k], w, Bounds{0.0, 5.0})));
+      return ConfigValue::make_list(types);
+    };
+    f.set = [](RunConfig& c, const ConfigValue& v) {
+      std::vector<int> types;
+      for (const auto& t : items_of(v))
+        types.push_back(static_cast<int>(of_kind(t, ConfigValue::Kind::integer).integer));
       c.snapshot.read.types = types;
     };
     f.emit = [](const RunConfig& c) {
@@ -686,7 +754,7 @@ std::vector<Field> build_schema() {
     Field f = SchemaBuilder::base("tw.methods", "list of " + choice_list(method_choices), "",
                                   "TW variants measured on every mock (one results row each)", ana);
     f.is_sweep_sequence = list_sweep;
-    f.apply = [](RunConfig& c, const YAML::Node& n, const std::string& w) {
+    f.read = [](const YAML::Node& n, const std::string& w) {
       YAML::Node list = n;
       if (n.IsScalar()) {
         list = YAML::Node(YAML::NodeType::Sequence);
@@ -696,12 +764,19 @@ std::vector<Field> build_schema() {
         throw ConfigError(w + ": expected a non-empty list of " + choice_list(method_choices) + ", got " +
                           describe(n));
       std::vector<twcore::TwMethod> methods;
+      std::vector<ConfigValue> names;
       for (std::size_t k = 0; k < list.size(); ++k) {
         const auto m = parse_choice(list[k], w + "[" + std::to_string(k) + "]", method_choices);
         if (std::find(methods.begin(), methods.end(), m) != methods.end())
           throw ConfigError(w + ": method '" + list[k].Scalar() + "' listed twice");
         methods.push_back(m);
+        names.push_back(ConfigValue::make_string(choice_name(m, method_choices)));
       }
+      return ConfigValue::make_list(names);
+    };
+    f.set = [](RunConfig& c, const ConfigValue& v) {
+      std::vector<twcore::TwMethod> methods;
+      for (const auto& m : items_of(v)) methods.push_back(choice_value(text_of(m), method_choices));
       c.tw.methods = methods;
     };
     f.emit = [](const RunConfig& c) {
@@ -729,22 +804,27 @@ std::vector<Field> build_schema() {
       }
       return false;
     };
-    f.apply = [](RunConfig& c, const YAML::Node& n, const std::string& w) {
-      if (n.IsSequence()) {
-        if (n.size() == 0) throw ConfigError(w + ": expected inner, all or a non-empty list of offsets");
-        std::vector<double> offsets;
-        for (std::size_t k = 0; k < n.size(); ++k)
-          offsets.push_back(
-              checked_number(n[k], w + "[" + std::to_string(k) + "]", twcore::TwOptions::slit_offset_bounds));
-        c.tw.slits = twcore::SlitSelection::list;
-        c.tw.slit_offsets_arcsec = offsets;
+    // By name: inner or all (a list is given as its offsets).
+    static constexpr twcore::SlitSelection by_name[] = {twcore::SlitSelection::inner,
+                                                        twcore::SlitSelection::all};
+    static const Choices<twcore::SlitSelection> named = table_choices<twcore::SlitSelection>(by_name);
+    f.read = [](const YAML::Node& n, const std::string& w) {
+      if (!n.IsSequence()) return ConfigValue::make_string(choice_name(parse_choice(n, w, named), named));
+      if (n.size() == 0) throw ConfigError(w + ": expected inner, all or a non-empty list of offsets");
+      std::vector<ConfigValue> offsets;
+      for (std::size_t k = 0; k < n.size(); ++k)
+        offsets.push_back(ConfigValue::make_number(
+            checked_number(n[k], w + "[" + std::to_string(k) + "]", twcore::TwOptions::slit_offset_bounds)));
+      return ConfigValue::make_list(offsets);
+    };
+    f.set = [](RunConfig& c, const ConfigValue& v) {
+      c.tw.slit_offsets_arcsec.clear();
+      if (v.kind == ConfigValue::Kind::string) {
+        c.tw.slits = choice_value(text_of(v), named);
         return;
       }
-      // By name: inner or all (a list is given as its offsets).
-      constexpr twcore::SlitSelection by_name[] = {twcore::SlitSelection::inner, twcore::SlitSelection::all};
-      const Choices<twcore::SlitSelection> sel = table_choices<twcore::SlitSelection>(by_name);
-      c.tw.slits = parse_choice(n, w, sel);
-      c.tw.slit_offsets_arcsec.clear();
+      c.tw.slits = twcore::SlitSelection::list;
+      for (const auto& o : items_of(v)) c.tw.slit_offsets_arcsec.push_back(number_of(o));
     };
     f.emit = [](const RunConfig& c) {
       if (c.tw.slits == twcore::SlitSelection::list) {
@@ -767,10 +847,14 @@ std::vector<Field> build_schema() {
                                   "(docs/INTRINSIC.md)",
                                   ana);
     f.range_sweep = true;
-    f.apply = [](RunConfig& c, const YAML::Node& n, const std::string& w) {
-      c.bar_ellipticity_intrinsic = is_intrinsic(n);
-      if (!c.bar_ellipticity_intrinsic)
-        c.tw.bar_ellipticity = checked_number(n, w, twcore::TwOptions::bar_ellipticity_bounds);
+    f.read = [](const YAML::Node& n, const std::string& w) {
+      return is_intrinsic(n)
+                 ? ConfigValue::make_string("intrinsic")
+                 : ConfigValue::make_number(checked_number(n, w, twcore::TwOptions::bar_ellipticity_bounds));
+    };
+    f.set = [](RunConfig& c, const ConfigValue& v) {
+      c.bar_ellipticity_intrinsic = v.kind == ConfigValue::Kind::string;
+      if (!c.bar_ellipticity_intrinsic) c.tw.bar_ellipticity = number_of(v);
     };
     f.emit = [](const RunConfig& c) {
       return c.bar_ellipticity_intrinsic ? ConfigValue::make_string("intrinsic")

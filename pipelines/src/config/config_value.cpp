@@ -2,6 +2,7 @@
 
 #include <cmath>
 #include <cstdio>
+#include <cstdlib>
 
 #include "twcore/csv_table.hpp"
 
@@ -41,6 +42,8 @@ ConfigValue ConfigValue::make_list(std::vector<ConfigValue> list) {
 std::string config_text(double value) {
   return std::isfinite(value) ? twcore::format_number(value, twcore::Digits::config) : std::string();
 }
+
+double config_rounded(double value) { return std::strtod(config_text(value).c_str(), nullptr); }
 
 std::string json_quote(const std::string& s) {
   std::string out = "\"";

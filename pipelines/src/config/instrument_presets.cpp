@@ -165,18 +165,20 @@ std::vector<std::string> instrument_preset_names() {
   return names;
 }
 
-std::vector<std::pair<std::string, std::string>> preset_keys(const InstrumentPreset& p) {
-  // A rectangle's height is kept; other shapes have none.
+std::vector<std::pair<std::string, ConfigValue>> preset_keys(const InstrumentPreset& p) {
+  // A rectangle's height is kept; other shapes have none. Numbers as their
+  // 12-digit text reads back, as a config file giving them would set them.
   const double height = p.shape == FovShape::rectangle ? p.height_arcsec : 0.0;
-  return {{keys[0], config_text(p.spaxel_arcsec)},
-          {keys[1], config_text(p.psf_fwhm_arcsec)},
-          {keys[2], config_text(preset_velocity_noise_kms(p.sigma_kms))},
-          {keys[3], twcore::to_string(p.shape)},
-          {keys[4], config_text(p.width_arcsec)},
-          {keys[5], config_text(height)},
-          {keys[6], "0"},
-          {keys[7], config_text(preset_slit_width_arcsec(p.spaxel_arcsec))},
-          {keys[8], p.size_re ? config_text(*p.size_re) : std::string("null")}};
+  const auto number = [](double v) { return ConfigValue::make_number(config_rounded(v)); };
+  return {{keys[0], number(p.spaxel_arcsec)},
+          {keys[1], number(p.psf_fwhm_arcsec)},
+          {keys[2], number(preset_velocity_noise_kms(p.sigma_kms))},
+          {keys[3], ConfigValue::make_string(twcore::to_string(p.shape))},
+          {keys[4], number(p.width_arcsec)},
+          {keys[5], number(height)},
+          {keys[6], number(0.0)},
+          {keys[7], number(preset_slit_width_arcsec(p.spaxel_arcsec))},
+          {keys[8], p.size_re ? number(*p.size_re) : ConfigValue::make_null()}};
 }
 
 bool preset_sets_key(const std::string& path) {
@@ -188,7 +190,7 @@ void apply_instrument_preset(RunConfig& config, const InstrumentPreset& preset) 
     if (config.explicit_keys.count(key)) continue;
     const Field* f = find_field(key);
     twcore::require(f != nullptr, "internal: instrument preset key " + key + " is not in the schema");
-    f->apply(config, YAML::Load(value), "observation.instrument = " + preset.name + ": " + key);
+    f->set(config, value);
   }
 }
 

@@ -3,10 +3,16 @@
 // given (pipelines/src/cli/cmd_measure.cpp, run_measure): the slit width is
 // the whole number of spaxels nearest 1.2", the footprint aligned where whole
 // spaxel rows tile the slits and exact otherwise. The tables are twcore's
-// (results_table, slits_table): new columns reach Python by themselves.
+// (results_table, slits_table): new columns reach Python by themselves, as
+// typed numpy columns (no CSV text to parse back).
+#include <pybind11/numpy.h>
 #include <pybind11/stl.h>
 
 #include <cmath>
+#include <cstdint>
+#include <limits>
+#include <optional>
+#include <variant>
 
 #include "maps.hpp"
 #include "mock/fine_grid.hpp"
@@ -27,6 +33,46 @@ namespace {
 
 py::object opt(const std::optional<double>& v) {
   return v ? py::object(py::float_(*v)) : py::object(py::none());
+}
+
+// A table as typed columns, [(name, column), ...] in column order, from the
+// cells as twcore added them: a column holding any text is a list of str
+// (an empty cell ""), a column of integers only (flags are 0/1) int64, any
+// other float64 (an empty cell, an undefined number, is NaN).
+py::list typed_columns(const twcore::CsvTable& t) {
+  const auto& rows = t.cells();
+  const auto n = static_cast<py::ssize_t>(rows.size());
+  py::list out;
+  for (std::size_t k = 0; k < t.columns().size(); ++k) {
+    bool text = false, integers = !rows.empty();
+    for (const auto& row : rows) {
+      text = text || std::holds_alternative<std::string>(row[k].value());
+      integers = integers && std::holds_alternative<long long>(row[k].value());
+    }
+    py::object column;
+    if (text) {
+      py::list cells;
+      for (const auto& row : rows) cells.append(row[k].text());
+      column = cells;
+    } else if (integers) {
+      py::array_t<std::int64_t> a(n);
+      auto v = a.mutable_unchecked<1>();
+      for (py::ssize_t i = 0; i < n; ++i) v(i) = std::get<long long>(rows[i][k].value());
+      column = a;
+    } else {
+      py::array_t<double> a(n);
+      auto v = a.mutable_unchecked<1>();
+      for (py::ssize_t i = 0; i < n; ++i) {
+        const auto& cell = rows[i][k].value();
+        v(i) = std::holds_alternative<double>(cell)      ? std::get<double>(cell)
+               : std::holds_alternative<long long>(cell) ? static_cast<double>(std::get<long long>(cell))
+                                                         : std::numeric_limits<double>::quiet_NaN();
+      }
+      column = a;
+    }
+    out.append(py::make_tuple(t.columns()[k], column));
+  }
+  return out;
 }
 
 }  // namespace
@@ -72,7 +118,7 @@ void bind_measure(py::module_& m) {
           throw twcore::NumericalError(maps.observed->no_field);  // the executor's undefined rows
         o.validate("tw");
         twcore::TwResult r;
-        std::string pa;
+        std::optional<twcore::CsvTable> pa;
         {
           py::gil_scoped_release release;
           ThreadsGuard guard(threads);
@@ -94,8 +140,7 @@ void bind_measure(py::module_& m) {
             resamplings = resampler.resamplings(ob.particles, task, o.uncertainty);
           }
           r = twcore::measure_tw(ms, o, resamplings);
-          if (c.pa_scan.enabled)
-            pa = twcore::pa_scan_table(twcore::pa_diagnostic(ms, o, c.pa_scan.range)).to_string();
+          if (c.pa_scan.enabled) pa = twcore::pa_scan_table(twcore::pa_diagnostic(ms, o, c.pa_scan.range));
         }
         if (maps.observed && pipelines::has_field_of_view(maps.observed->config)) {
           // The convergence verdict at the field's edge, as the executor
@@ -104,9 +149,12 @@ void bind_measure(py::module_& m) {
           pipelines::apply_fov_verdict(pipelines::fov_verdict(r, oc, oc.snapshot.re_kpc), r);
         }
         py::dict d;
-        d["results_csv"] = twcore::results_table(r).to_string();
-        d["slits_csv"] = twcore::slits_table(r).to_string();
-        d["pa_scan_csv"] = pa;
+        const twcore::CsvTable results = twcore::results_table(r), slits = twcore::slits_table(r);
+        d["results"] = typed_columns(results);
+        d["slits"] = typed_columns(slits);
+        d["pa_scan"] = pa ? py::object(typed_columns(*pa)) : py::object(py::none());
+        d["results_csv"] = results.to_string();  // the text `twmock measure` writes
+        d["slits_csv"] = slits.to_string();
         py::dict fit;
         fit["xc_kpc"] = r.xc_vsys.xc_kpc;
         fit["vsys_kms"] = r.xc_vsys.vsys_kms;

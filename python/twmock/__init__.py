@@ -156,12 +156,26 @@ def table_from_csv(text):
     if not rows:
         return np.zeros(0)
     header, body = rows[0], rows[1:]
-    cols = [_column(h, [r[k] if k < len(r) else "" for r in body]) for k, h in enumerate(header)]
-    dtype = [(h, c.dtype) for h, c in zip(header, cols)]
-    out = np.zeros(len(body), dtype=dtype)
-    for h, c in zip(header, cols):
+    return _structured(header, [_column(h, [r[k] if k < len(r) else "" for r in body]) for k, h in enumerate(header)])
+
+
+def _structured(names, cols):
+    dtype = [(h, c.dtype) for h, c in zip(names, cols)]
+    out = np.zeros(len(cols[0]) if cols else 0, dtype=dtype)
+    for h, c in zip(names, cols):
         out[h] = c
     return out
+
+
+def _typed_table(columns):
+    """The binding's typed columns [(name, column)] as a structured array: a
+    list of str (text), int64 or float64 (NaN: an undefined number)."""
+    names = [n for n, _ in columns]
+    cols = [
+        np.array(c, dtype=str) if isinstance(c, list) or (n in _TEXT_COLUMNS and len(c) == 0) else c
+        for n, c in columns
+    ]
+    return _structured(names, cols)
 
 
 def _pandas(table):
@@ -182,9 +196,9 @@ class Measurement:
     def __init__(self, raw):
         self.results_csv = raw["results_csv"]
         self.slits_csv = raw["slits_csv"]
-        self.results = table_from_csv(raw["results_csv"])
-        self.slits = table_from_csv(raw["slits_csv"])
-        self.pa_scan = table_from_csv(raw["pa_scan_csv"]) if raw["pa_scan_csv"] else None
+        self.results = _typed_table(raw["results"])
+        self.slits = _typed_table(raw["slits"])
+        self.pa_scan = _typed_table(raw["pa_scan"]) if raw["pa_scan"] is not None else None
         for k in (
             "xc_vsys",
             "footprint",

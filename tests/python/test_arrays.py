@@ -178,3 +178,20 @@ def test_to_pandas(view):
             else:
                 assert [str(v) for v in frame[name]] == [str(v) for v in table[name]]
     assert list(results["method"])[:2] == METHODS  # tw_fit also gives its tw_fit_odr row (docs/TW_METHOD.md)
+
+
+def test_measurement_tables_are_the_typed_cells_of_its_csv(view):
+    # The binding hands typed columns (no CSV parsed back): the same numbers
+    # as the CSV text it carries, exactly, with dtypes from the cells' types.
+    m = twmock.measure(view, methods=METHODS)
+    for typed, text in ((m.results, m.results_csv), (m.slits, m.slits_csv)):
+        parsed = twmock.table_from_csv(text)
+        assert typed.dtype.names == parsed.dtype.names
+        for name in typed.dtype.names:
+            a, b = typed[name], parsed[name]
+            if a.dtype.kind == "f":
+                assert np.array_equal(a, b.astype(np.float64), equal_nan=True), name
+            else:
+                assert list(a) == list(b), name
+    assert m.slits["inner"].dtype == np.int64 and m.slits["offset_arcsec"].dtype == np.float64
+    assert m.results["method"].dtype.kind == "U"

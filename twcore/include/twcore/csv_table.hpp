@@ -31,8 +31,12 @@ class CsvValue {
   // The cell's text, unquoted: throws NumericalError for a non-finite number.
   std::string text() const;
 
+  using Value = std::variant<std::monostate, std::string, double, long long>;
+  // The typed cell (for callers that want numbers, not text: the Python module).
+  const Value& value() const { return value_; }
+
  private:
-  std::variant<std::monostate, std::string, double, long long> value_;
+  Value value_;
 };
 
 // How many digits a number's text keeps. shortest: the shortest text that
@@ -56,6 +60,8 @@ class CsvTable {
   std::size_t n_rows() const { return rows_.size(); }
   // The cells of each row as text, unquoted (quoting happens in to_string).
   const std::vector<std::vector<std::string>>& rows() const { return rows_; }
+  // The same cells, typed as they were added.
+  const std::vector<std::vector<CsvValue>>& cells() const { return cells_; }
 
   // Appends a row; throws Error if it has not one value per column.
   void add_row(std::vector<CsvValue> row);
@@ -70,6 +76,7 @@ class CsvTable {
  private:
   std::vector<std::string> columns_;
   std::vector<std::vector<std::string>> rows_;
+  std::vector<std::vector<CsvValue>> cells_;
 };
 
 // Writes `text` to `path` atomically (temporary name in the same directory,

@@ -68,6 +68,7 @@ void CsvTable::add_row(std::vector<CsvValue> row) {
   text.reserve(row.size());
   for (const auto& value : row) text.push_back(value.text());
   rows_.push_back(std::move(text));
+  cells_.push_back(std::move(row));
 }
 
 std::string CsvTable::to_string() const {

@@ -8,4 +8,7 @@ twmock_test(test_mock_snapshot
     ${CMAKE_CURRENT_LIST_DIR}/test_snapshot_type_rule.cpp
     ${CMAKE_CURRENT_LIST_DIR}/test_snapshot_tools.cpp
     ${CMAKE_CURRENT_LIST_DIR}/test_snapshot_model_frame.cpp
+    ${CMAKE_CURRENT_LIST_DIR}/test_snapshot_isolated_check.cpp
   LIBS mock_snapshot mock_model)
+# The child-process check is internal to mock_snapshot (src/snapshot).
+target_include_directories(test_mock_snapshot PRIVATE ${PROJECT_SOURCE_DIR}/mock/src)

@@ -7,6 +7,7 @@
 #include <vector>
 
 #include "snapshot/hdf5_handle.hpp"
+#include "snapshot/isolated_check.hpp"
 #include "snapshot/snapshot_detail.hpp"
 #include "twcore/error.hpp"
 
@@ -377,10 +378,8 @@ std::vector<fs::path> file_list(const fs::path& path, const Header& h) {
           " but the name does not follow <base>.<k>.hdf5, so the other files cannot be found"));
 }
 
-}  // namespace
-
-SnapshotInfo read_hdf5(const fs::path& path, const SnapshotReadOptions& options,
-                       const ParticleChunkSink* sink) {
+SnapshotInfo read_in_process(const fs::path& path, const SnapshotReadOptions& options,
+                             const ParticleChunkSink* sink) {
   const h5::ErrorSilencer silence;
   SnapshotInfo info;
   info.path = path;
@@ -482,6 +481,23 @@ SnapshotInfo read_hdf5(const fs::path& path, const SnapshotReadOptions& options,
     }
   }
   return info;
+}
+
+}  // namespace
+
+SnapshotInfo read_hdf5(const fs::path& path, const SnapshotReadOptions& options,
+                       const ParticleChunkSink* sink) {
+  // libhdf5 1.10 reads freed memory on some damaged object headers (a heap
+  // use-after-free in H5O__msg_iterate_real under H5Aexists, found by
+  // fuzzing: tests/fuzz/corpus/hdf5/finding-libhdf5-attribute-use-after-free)
+  // before any check of ours can see them. So the metadata pass (every
+  // header, unit attribute and dataset shape of every file, no particle
+  // data) runs first in a child process; only if the child lived does this
+  // process repeat it and read the particles.
+  if (const auto failure = run_isolated([&] { (void)read_in_process(path, options, nullptr); }))
+    throw twcore::InputError(cat(path.string(), ": libhdf5 failed on this file's metadata (", *failure,
+                                 ", in a child process): a corrupt or crafted HDF5 file, not read"));
+  return read_in_process(path, options, sink);
 }
 
 }  // namespace mock::detail

@@ -2,6 +2,7 @@
 #include <catch2/catch.hpp>
 #include <cmath>
 #include <map>
+#include <thread>
 
 #include "twcore/conventions.hpp"
 #include "twcore/error.hpp"
@@ -148,4 +149,69 @@ TEST_CASE("a masked spaxel shortens only its slit, on both sides", "[slits]") {
     CHECK(slits[1].length_limit != "masked spaxel");
     CHECK(slits[0].cells.size() == 3 * 23);
   }
+}
+
+namespace {
+
+// Every field of every slit's every cell, compared by value.
+bool same_layout(const std::vector<Slit>& a, const std::vector<Slit>& b) {
+  if (a.size() != b.size()) return false;
+  for (std::size_t i = 0; i < a.size(); ++i) {
+    const Slit &s = a[i], &t = b[i];
+    if (s.spec.offset_arcsec != t.spec.offset_arcsec || s.spec.width_arcsec != t.spec.width_arcsec ||
+        s.spec.pair != t.spec.pair || s.spec.side != t.spec.side || s.half_length_kpc != t.half_length_kpc ||
+        s.length_limit != t.length_limit || s.cells.size() != t.cells.size())
+      return false;
+    for (std::size_t k = 0; k < s.cells.size(); ++k) {
+      const SlitCell &c = s.cells[k], &d = t.cells[k];
+      if (c.index != d.index || c.weight != d.weight || c.x_kpc != d.x_kpc || c.y_kpc != d.y_kpc ||
+          c.x_lo_kpc != d.x_lo_kpc || c.x_hi_kpc != d.x_hi_kpc)
+        return false;
+    }
+  }
+  return true;
+}
+
+// The layout as a thread that has laid no slits before computes it.
+std::vector<Slit> fresh_layout(const MapSet& m, const TwOptions& o) {
+  std::vector<Slit> out;
+  std::thread([&] { out = lay_slits(m, o); }).join();
+  return out;
+}
+
+}  // namespace
+
+TEST_CASE("a layout reused for the same grid and mask is the layout computed afresh", "[slits][property]") {
+  // lay_slits keeps each thread's last few layouts (a mock's resampled
+  // replicas ask for the same one): a change in anything the layout reads
+  // must give the layout of the changed input, not the remembered one.
+  TwOptions o;
+  o.footprint = SlitFootprint::exact;
+  o.half_length_kpc = 3.0;
+  const MapSet base = simple_maps(61, 60.0);
+  std::vector<std::pair<MapSet, TwOptions>> cases;
+  cases.emplace_back(base, o);
+  MapSet masked = base;
+  masked.mask.assign(masked.flux.size(), 1);
+  const auto first = fresh_layout(base, o);
+  REQUIRE(first.size() >= 2);
+  REQUIRE(first[0].cells.size() > 4);
+  masked.mask[first[0].cells[first[0].cells.size() / 2].index] = 0;  // a hole in the first slit
+  cases.emplace_back(masked, o);
+  MapSet moved = base;
+  moved.geometry.centre_x_pix += 0.25;
+  cases.emplace_back(moved, o);
+  cases.emplace_back(simple_maps(61, 61.0), o);
+  TwOptions wider = o, longer = o, irregular = o;
+  wider.slit_width_arcsec = 2.0;
+  longer.half_length_kpc = 4.0;
+  irregular.footprint = SlitFootprint::irregular;
+  for (const TwOptions& v : {wider, longer, irregular}) cases.emplace_back(base, v);
+  for (int pass = 0; pass < 2; ++pass) {  // the second pass finds them remembered (or evicted)
+    for (const auto& [m, opt] : cases) {
+      const auto here = lay_slits(m, opt);
+      CHECK(same_layout(here, fresh_layout(m, opt)));
+    }
+  }
+  CHECK_FALSE(same_layout(lay_slits(masked, o), lay_slits(base, o)));  // the hole is seen
 }

@@ -1,6 +1,8 @@
 #include "twcore/slits.hpp"
 
 #include <algorithm>
+#include <array>
+#include <bit>
 #include <cmath>
 #include <exception>
 #include <limits>
@@ -331,11 +333,53 @@ Slit build_slit(const MapSet& maps, const SlitSpec& spec, SlitFootprint footprin
   return slit;
 }
 
+namespace {
+
+// Everything build_slit reads: the grid, its mask, the slits asked for
+// (numbers by their bits, so that a hit gives the same bytes: -0 != +0).
+struct LayoutKey {
+  int nx = 0, ny = 0;
+  SlitFootprint footprint = SlitFootprint::aligned;
+  std::vector<std::uint64_t> numbers;  // spaxel size, centre, angle, half-length, then offset and width per slit
+  std::vector<std::uint8_t> mask;
+  bool operator==(const LayoutKey&) const = default;
+};
+
+// lay_slits is a pure function of its key, and a campaign asks for the same
+// layout again for every resampled replica of a mock (17 per view with the
+// default 16-group jackknife); with the exact footprint that is a polygon
+// clip per spaxel each time. So each thread keeps its last few layouts.
+struct LayoutMemo {
+  static constexpr std::size_t size = 4;
+  std::array<std::pair<LayoutKey, std::vector<Slit>>, size> entries;
+  std::size_t next = 0;
+};
+
+}  // namespace
+
 std::vector<Slit> lay_slits(const MapSet& maps, const TwOptions& options) {
   const double angle = major_axis_angle_rad(maps.geometry.pa_disk_deg);
+  const std::vector<SlitSpec> specs = slit_layout(maps, options);
+  const auto& g = maps.geometry;
+  LayoutKey key{maps.nx(), maps.ny(), options.footprint, {}, maps.mask};
+  for (const double v : {g.spaxel_kpc(), g.spaxel_arcsec, g.centre_x_pix, g.centre_y_pix, angle,
+                         options.half_length_kpc})
+    key.numbers.push_back(std::bit_cast<std::uint64_t>(v));
+  for (const SlitSpec& spec : specs)
+    for (const double v : {spec.offset_arcsec, spec.width_arcsec}) key.numbers.push_back(std::bit_cast<std::uint64_t>(v));
+
+  thread_local LayoutMemo memo;
+  for (const auto& [k, slits] : memo.entries) {
+    if (!(k == key)) continue;
+    std::vector<Slit> out = slits;
+    for (std::size_t i = 0; i < out.size(); ++i) out[i].spec = specs[i];  // pair and side too
+    return out;
+  }
   std::vector<Slit> slits;
-  for (const SlitSpec& spec : slit_layout(maps, options))
+  for (const SlitSpec& spec : specs)
     slits.push_back(build_slit(maps, spec, options.footprint, angle, options.half_length_kpc));
+  memo.entries[memo.next] = {std::move(key), slits};
+  memo.next = (memo.next + 1) % LayoutMemo::size;
   return slits;
 }
 

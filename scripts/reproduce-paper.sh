@@ -4,12 +4,17 @@
 # every figure with scripts/plot_*.py, and write OUTDIR/index.html with the
 # figures and the paper's findings (Sect. 5, (i)-(viii)) beside the run's.
 #
-#   scripts/reproduce-paper.sh [--quick] [--snapshot SNAP --omega-true auto|VALUE] OUTDIR
+#   scripts/reproduce-paper.sh [--quick] [--snapshot SNAP --omega-true auto|VALUE]
+#                              [--series "SNAP_0 SNAP_1 ..."] OUTDIR
 #
 # --quick     smaller sweeps (the same experiments on fewer views), for CI
 # --snapshot  run on a snapshot instead of the built-in galaxy; --omega-true
 #             gives its true pattern speed [km/s/kpc], or `auto` for the
 #             single-snapshot estimate of `twmock intrinsic`
+# --series    with --snapshot: the simulation's snapshots in time order (three
+#             or more, quoted as one argument or a glob) for Fig. 2, the m = 2
+#             spectrogram that `twmock intrinsic` measures on them; without
+#             it Fig. 2 needs the built-in galaxy's own time evolution
 # Environment: BUILD_DIR (default build), TWMOCK (the executable), THREADS.
 # Exit status 1 if a run failed or a figure is missing, empty or blank; the
 # report is written in any case. docs/REPRODUCTION.md explains the results.
@@ -17,12 +22,13 @@ set -uo pipefail
 root=$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)
 usage() { sed -n '2,16p' "${BASH_SOURCE[0]}" | sed 's/^# \{0,1\}//'; exit 2; }
 
-quick=0 snapshot="" omega="" out=""
+quick=0 snapshot="" omega="" out="" series=()
 while [ $# -gt 0 ]; do
   case "$1" in
     --quick) quick=1 ;;
     --snapshot) snapshot=${2:?--snapshot needs a file}; shift ;;
     --omega-true) omega=${2:?--omega-true needs auto or a value}; shift ;;
+    --series) read -r -a series <<< "${2:?--series needs the snapshots, quoted as one argument}"; shift ;;
     -h|--help) usage ;;
     -*) echo "reproduce-paper: unknown option $1" >&2; usage ;;
     *) [ -z "$out" ] || { echo "reproduce-paper: one OUTDIR only (got $out and $1)" >&2; exit 2; }; out=$1 ;;
@@ -46,8 +52,16 @@ if [ -n "$snapshot" ]; then
     [[ $omega =~ ^[-+]?[0-9]*\.?[0-9]+([eE][-+]?[0-9]+)?$ ]] || { echo "reproduce-paper: --omega-true $omega: expected auto or a number [km/s/kpc]" >&2; exit 2; }
     common+=(--set "snapshot.omega_true=$omega")
   fi
+elif [ ${#series[@]} -gt 0 ]; then
+  echo "reproduce-paper: --series is for --snapshot (the built-in galaxy writes its own series)" >&2; exit 2
 elif [ -n "$omega" ]; then
   echo "reproduce-paper: --omega-true is for --snapshot (the built-in galaxy knows its Omega_b)" >&2; exit 2
+fi
+if [ ${#series[@]} -gt 0 ]; then
+  [ ${#series[@]} -ge 3 ] || { echo "reproduce-paper: --series: ${#series[@]} snapshot(s); a spectrogram needs three or more" >&2; exit 2; }
+  for s in "${series[@]}"; do
+    [ -r "$s" ] || { echo "reproduce-paper: --series: $s: no such readable file" >&2; exit 2; }
+  done
 fi
 [ -n "${THREADS:-}" ] && common+=(--threads "$THREADS")
 
@@ -73,6 +87,7 @@ declare -A quick_args=(
   [binning_severe]="--set view.phi_bar=[45, 135]|--set view.incl=[45, 60]"
   [recasting]="--set view.phi_bar=[15, 45, 135]|--set view.pa_disk={from: 0, to: 90, step: 10}"
   [xc_vsys]="--set view.phi_bar=[45, 75, 135]|--set view.incl=[30, 45, 60]"
+  [instruments]="--set view.phi_bar=[45]|--set view.incl=[45, 60]|--set observation.distance_mpc=[100]"
 )
 run() {
   local name=$1 config=$2; shift 2
@@ -164,6 +179,18 @@ if [ -z "$snapshot" ]; then
   fig fig02_spectrogram.png intrinsic_spiral,convergence_spiral plot_spectrogram.py "$R/intrinsic_spiral" \
     --pattern "$(model "m['omega_bar_kms_kpc']")" --pattern "$(model "m['spiral']['omega_kms_kpc']")" \
     --bar-half-length "$(model "m['bar_half_length_kpc']")"
+elif [ ${#series[@]} -gt 0 ]; then
+  # Fig. 2 on the user's own series, marked at the truth the report uses.
+  t0=$(date +%s%N)
+  rm -rf "$R/intrinsic_series"
+  "$tw" intrinsic "${series[@]}" --out "$R/intrinsic_series" > "$out/logs/intrinsic_series.log" 2>&1
+  rc=$?
+  printf 'intrinsic_series\trun\t%d\t%s\t%s\t%s\n' $rc "$(elapsed "$t0")" "$(load)" \
+    "$( [ $rc -eq 0 ] || tail -n 1 "$out/logs/intrinsic_series.log" | tr '\t' ' ')" >> "$status"
+  echo "reproduce-paper: run intrinsic_series: $( [ $rc -eq 0 ] && echo ok || echo "FAILED (logs/intrinsic_series.log)") [$(elapsed "$t0") s]"
+  marks=()
+  [[ $omega =~ ^[-+]?[0-9]*\.?[0-9]+([eE][-+]?[0-9]+)?$ ]] && marks=(--pattern "$omega")
+  fig fig02_spectrogram.png intrinsic_series plot_spectrogram.py "$R/intrinsic_series" "${marks[@]}"
 fi
 fig fig03_mock_maps.png mock_maps plot_mock_maps.py "$R/mock_maps"
 fig fig04_pseudo_slits.png mock_maps plot_pseudo_slits.py "$R/mock_maps"

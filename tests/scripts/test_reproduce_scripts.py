@@ -32,6 +32,38 @@ def check(out):
     return p.returncode, p.stdout + p.stderr
 
 
+class ReproduceOptions(unittest.TestCase):
+    """scripts/reproduce-paper.sh refuses a bad --series before it runs anything."""
+
+    def run_script(self, *args):
+        env = dict(os.environ, TWMOCK="/bin/true")  # never called: every case stops at the options
+        with tempfile.TemporaryDirectory() as out:
+            p = subprocess.run(["bash", os.path.join(SCRIPTS, "reproduce-paper.sh"), *args, out],
+                               capture_output=True, text=True, env=env)
+            self.assertFalse(os.path.exists(os.path.join(out, "status.tsv")), "nothing run")
+        return p.returncode, p.stderr
+
+    def test_series_needs_a_snapshot(self):
+        rc, err = self.run_script("--series", "a b c")
+        self.assertEqual(rc, 2)
+        self.assertIn("--series is for --snapshot", err)
+
+    def test_series_needs_three_readable_snapshots(self):
+        with tempfile.TemporaryDirectory() as d:
+            snaps = []
+            for k in range(3):
+                snaps.append(os.path.join(d, f"s_{k:03d}.hdf5"))
+                open(snaps[-1], "w").close()
+            rc, err = self.run_script("--snapshot", snaps[0], "--omega-true", "36.3", "--series", " ".join(snaps[:2]))
+            self.assertEqual(rc, 2)
+            self.assertIn("2 snapshot(s); a spectrogram needs three or more", err)
+            missing = os.path.join(d, "missing.hdf5")
+            rc, err = self.run_script("--snapshot", snaps[0], "--omega-true", "36.3", "--series",
+                                      " ".join(snaps[:2] + [missing]))
+            self.assertEqual(rc, 2)
+            self.assertIn(f"--series: {missing}: no such readable file", err)
+
+
 class CheckFigures(unittest.TestCase):
     def setUp(self):
         self.tmp = tempfile.TemporaryDirectory()

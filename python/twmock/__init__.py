@@ -156,7 +156,8 @@ def table_from_csv(text):
     if not rows:
         return np.zeros(0)
     header, body = rows[0], rows[1:]
-    return _structured(header, [_column(h, [r[k] if k < len(r) else "" for r in body]) for k, h in enumerate(header)])
+    cols = [_column(h, [r[k] if k < len(r) else "" for r in body]) for k, h in enumerate(header)]
+    return _structured(header, cols)
 
 
 def _structured(names, cols):

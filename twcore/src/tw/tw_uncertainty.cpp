@@ -14,6 +14,7 @@
 #include <random>
 #include <set>
 #include <string>
+#include <utility>
 #include <vector>
 
 #include "tw/tw_stages.hpp"
@@ -310,36 +311,28 @@ void consistency(TwResult& res) {
   }
 }
 
+// Where each estimator leaves its error bar in a method's result.
+constexpr std::pair<ErrorMethod, std::optional<double> MethodResult::*> error_fields[] = {
+    {ErrorMethod::scatter, &MethodResult::omega_err_scatter},
+    {ErrorMethod::pair_jackknife, &MethodResult::omega_err_jackknife},
+    {ErrorMethod::slit_bootstrap, &MethodResult::omega_err_bootstrap},
+    {ErrorMethod::monte_carlo, &MethodResult::omega_err_monte_carlo},
+    {ErrorMethod::particle_jackknife, &MethodResult::omega_err_particle_jackknife},
+    {ErrorMethod::particle_bootstrap, &MethodResult::omega_err_particle_bootstrap},
+};
+
 void adopt_errors(const TwOptions& options, TwResult& res) {
   consistency(res);
   const ErrorMethod wanted = options.uncertainty.omega_err;
   const int min_pairs = options.uncertainty.min_pairs;
   for (auto& m : res.methods) {
     auto value = [&m](ErrorMethod e) -> std::optional<double> {
-      std::optional<double> v;
-      switch (e) {
-        case ErrorMethod::scatter:
-          v = m.omega_err_scatter;
-          break;
-        case ErrorMethod::pair_jackknife:
-          v = m.omega_err_jackknife;
-          break;
-        case ErrorMethod::slit_bootstrap:
-          v = m.omega_err_bootstrap;
-          break;
-        case ErrorMethod::monte_carlo:
-          v = m.omega_err_monte_carlo;
-          break;
-        case ErrorMethod::particle_jackknife:
-          v = m.omega_err_particle_jackknife;
-          break;
-        case ErrorMethod::particle_bootstrap:
-          v = m.omega_err_particle_bootstrap;
-          break;
-        default:
-          break;
-      }
-      return v && std::isfinite(*v) ? v : std::nullopt;
+      for (const auto& [method, field] : error_fields)
+        if (method == e) {
+          const std::optional<double>& v = m.*field;
+          return v && std::isfinite(*v) ? v : std::nullopt;
+        }
+      return std::nullopt;
     };
     m.omega_err.reset();
     m.omega_err_method.clear();

@@ -11,7 +11,10 @@
 #include <string>
 
 #include "../mock/test_snapshot_writers.hpp"
+#include "mock/galaxy_model.hpp"
+#include "mock/particle_order.hpp"
 #include "mock/snapshot_io.hpp"
+#include "mock/snapshot_prepare.hpp"
 #include "mock/snapshot_tools.hpp"
 
 namespace {
@@ -34,6 +37,48 @@ double seconds(F&& f, int repeat = 3) {
     }
   }
   return best;
+}
+
+// mock::prepare_snapshot on a file, then each of its stages alone (the
+// steps of to_disk_frame with its default options, then the Morton order),
+// each on a fresh copy of what the previous stage left, best of 3.
+void prepare_breakdown(const char* label, const std::filesystem::path& file) {
+  const double tp = seconds([&] { (void)mock::prepare_snapshot(file, {}, {}); });
+  std::printf("  %s: prepare_snapshot %.3f s (CPU %.3f)\n", label, tp, last_cpu);
+  mock::ParticleSet p;
+  const double tr = seconds([&] { p = mock::read_snapshot(file); });
+  std::printf("    read %.3f (CPU %.3f)", tr, last_cpu);
+  const mock::DiskFrameOptions o;
+  mock::Vec3 c, v;
+  const double tc = seconds([&] { c = mock::find_centre(p, o.centre); });
+  std::printf("   find_centre %.3f (CPU %.3f)", tc, last_cpu);
+  const double tv = seconds([&] { v = mock::systemic_velocity(p, c, o.velocity_radius_kpc); });
+  std::printf("   systemic_velocity %.3f (CPU %.3f)\n", tv, last_cpu);
+  mock::ParticleSet q;
+  const double tm = seconds([&] {
+    q = p;
+    mock::recentre(q, c, v);
+    (void)mock::make_prograde(q, o.spin_radius_kpc);
+  });
+  std::printf("    copy + recentre + make_prograde %.3f (CPU %.3f)", tm, last_cpu);
+  double r90 = 0.0;
+  const double t9 = seconds([&] { r90 = mock::mass_radius(q, mock::Vec3{}, 0.9); });
+  std::printf("   mass_radius %.3f (CPU %.3f)", t9, last_cpu);
+  mock::A2Annulus peak;
+  const double ta = seconds([&] { peak = mock::a2_maximum(q, r90, 20, 200); });
+  std::printf("   a2_maximum %.3f (CPU %.3f)\n", ta, last_cpu);
+  const double rb = peak.n > 0 ? peak.r_outer_kpc : r90;
+  mock::ParticleSet s;
+  const double tb = seconds([&] {
+    s = q;
+    (void)mock::align_bar(s, rb);
+  });
+  std::printf("    copy + align_bar %.3f (CPU %.3f)", tb, last_cpu);
+  const double to = seconds([&] {
+    mock::ParticleSet t = s;
+    mock::sort_for_locality(t);
+  });
+  std::printf("   copy + sort_for_locality %.3f (CPU %.3f)\n", to, last_cpu);
 }
 
 }  // namespace
@@ -83,6 +128,26 @@ int main(int argc, char** argv) {
       "  find_centre %.3f s (CPU %.3f)   a2_profile (20 annuli) %.3f s (CPU %.3f)   to_disk_frame %.3f s "
       "(CPU %.3f)\n",
       tc, cc, ta, ca, tf, last_cpu);
+  prepare_breakdown("Gaussian disk above", h5);
+
+  // The built-in barred galaxy, moved, turned and set moving as in
+  // test_snapshot_model_frame: what a real snapshot's preparation costs.
+  {
+    mock::GalaxyModelParams prm;
+    prm.n_particles = n;
+    mock::ParticleSet g = mock::GalaxyModel(prm).sample();
+    mock::rotate_about_z(g, 0.4);
+    for (std::size_t i = 0; i < g.size(); ++i) {
+      g.x[i] += -4.0f;
+      g.y[i] += 6.5f;
+      g.z[i] += 1.0f;
+      g.vx[i] += 30.0f;
+      g.vy[i] += -200.0f;
+    }
+    const fs::path gal = dir / "galaxy.hdf5";
+    mock::write_snapshot_hdf5(g, gal);
+    prepare_breakdown("built-in galaxy, moved and turned", gal);
+  }
   fs::remove_all(dir);
   return 0;
 }

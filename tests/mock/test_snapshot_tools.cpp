@@ -4,6 +4,7 @@
 #include <algorithm>
 #include <catch2/catch.hpp>
 #include <cmath>
+#include <limits>
 #include <numbers>
 #include <random>
 
@@ -42,7 +43,88 @@ ParticleSet gaussian_bar(std::size_t n, double a, double q, double phi, double o
   return p;
 }
 
+// Shrinking spheres as the definition reads (Power et al. 2003, Sect. 2.2):
+// every step scans every particle in index order. find_centre looks the
+// particles up in shells about an anchor instead; it must take the same
+// particles at every step.
+Vec3 plain_shrinking_spheres(const ParticleSet& p, const ShrinkingSphereOptions& o) {
+  const auto sums = [&](const Vec3& c, double r, std::size_t& n_in) {
+    double m = 0.0, sx = 0.0, sy = 0.0, sz = 0.0;
+    n_in = 0;
+    for (std::size_t i = 0; i < p.size(); ++i) {
+      const double dx = p.x[i] - c.x, dy = p.y[i] - c.y, dz = p.z[i] - c.z;
+      if (dx * dx + dy * dy + dz * dz > r * r) continue;
+      ++n_in;
+      m += p.mass[i];
+      sx += static_cast<double>(p.mass[i]) * p.x[i];
+      sy += static_cast<double>(p.mass[i]) * p.y[i];
+      sz += static_cast<double>(p.mass[i]) * p.z[i];
+    }
+    return m > 0.0 ? Vec3{sx / m, sy / m, sz / m} : c;
+  };
+  std::size_t n = 0;
+  Vec3 c = sums(Vec3{}, std::numeric_limits<double>::infinity(), n);
+  double r = 0.0;
+  for (std::size_t i = 0; i < p.size(); ++i)
+    r = std::max(r, std::hypot(p.x[i] - c.x, p.y[i] - c.y, p.z[i] - c.z));
+  c = sums(c, r, n);
+  const auto n0 = static_cast<double>(n);
+  const auto n_stop = static_cast<std::size_t>(
+      std::max(1.0, std::min(n0 / 10.0, std::max(static_cast<double>(o.min_particles), o.min_fraction * n0))));
+  for (int step = 0; step < 2000; ++step) {
+    r *= o.shrink_factor;
+    const Vec3 next = sums(c, r, n);
+    if (n < n_stop) break;
+    c = next;
+  }
+  return c;
+}
+
 }  // namespace
+
+TEST_CASE("find_centre takes the particles of the plain shrinking-sphere loop at every step",
+          "[snapshot][tools][differential]") {
+  // Sets where the shells about the anchor matter: a lopsided clump (the
+  // centre walks kpc from the first anchor, so the index is rebuilt), a flat
+  // core (slow convergence), equal masses of few significant bits (every
+  // partial sum exact, so the centre must agree to the last bit) and random
+  // masses (the sums are added in another order: 1e-16 relative, so 1e-12
+  // kpc is far below any effect and far above rounding).
+  std::mt19937_64 rng(11);
+  std::normal_distribution<double> g(0.0, 1.0);
+  std::uniform_real_distribution<double> u(0.0, 1.0);
+  for (const int kind : {0, 1, 2}) {
+    CAPTURE(kind);
+    ParticleSet p;
+    for (int i = 0; i < 30000; ++i) {
+      const double m = kind == 2 ? 0.5 + 1.5 * u(rng) : 0.25;
+      if (kind == 1) {  // a uniform disk of radius 5 kpc about (1, -2, 0): a flat core
+        const double rr = 5.0 * std::sqrt(u(rng)), th = 2.0 * pi * u(rng);
+        p.push_back(static_cast<float>(rr * std::cos(th) + 1.0), static_cast<float>(rr * std::sin(th) - 2.0),
+                    static_cast<float>(0.2 * g(rng)), 0.0f, 0.0f, 0.0f, static_cast<float>(m), 2);
+      } else if (i % 4 == 0)  // a quarter of the mass in a clump 8 kpc out
+        p.push_back(static_cast<float>(8.0 + 0.3 * g(rng)), static_cast<float>(0.3 * g(rng)),
+                    static_cast<float>(0.3 * g(rng)), 0.0f, 0.0f, 0.0f, static_cast<float>(m), 2);
+      else
+        p.push_back(static_cast<float>(2.0 * g(rng)), static_cast<float>(2.0 * g(rng)),
+                    static_cast<float>(0.3 * g(rng)), 0.0f, 0.0f, 0.0f, static_cast<float>(m), 2);
+    }
+    const ShrinkingSphereOptions o;
+    const Vec3 want = plain_shrinking_spheres(p, o), got = find_centre(p, o);
+    if (kind == 2) {
+      CHECK_THAT(got.x, WithinAbs(want.x, 1e-12));
+      CHECK_THAT(got.y, WithinAbs(want.y, 1e-12));
+      CHECK_THAT(got.z, WithinAbs(want.z, 1e-12));
+    } else {
+      CHECK(got.x == want.x);
+      CHECK(got.y == want.y);
+      CHECK(got.z == want.z);
+    }
+  }
+  ParticleSet bad = gaussian_bar(100, 1.0, 0.5, 0.0, 0.0, {}, {}, 1);
+  bad.x[7] = std::numeric_limits<float>::quiet_NaN();
+  CHECK_THROWS_WITH(find_centre(bad), Catch::Contains("non-finite"));
+}
 
 TEST_CASE("shrinking spheres find the density peak, not the centre of mass", "[snapshot][tools][analytic]") {
   // A dense Gaussian clump at (5, -3, 2) plus a uniform, lopsided background
@@ -244,4 +326,80 @@ TEST_CASE("prepare_snapshot is read_snapshot, to_disk_frame and sort_for_localit
   const auto massless = dir / "massless.hdf5";
   write_snapshot_hdf5(empty, massless);
   CHECK_THROWS_WITH(prepare_snapshot(massless, {}, {}), Catch::Contains(massless.string()));
+}
+
+TEST_CASE("sort_for_locality orders by Morton key of (x, y), ties by index, and moves every array alike",
+          "[snapshot][tools]") {
+  // The definition: one sort of (key, index) pairs. Positions on a coarse
+  // lattice so that many particles share a key (ties), plus a clump so that
+  // one top-level bucket holds many.
+  std::mt19937_64 rng(5);
+  std::uniform_int_distribution<int> lattice(-40, 40);
+  std::normal_distribution<double> g(0.0, 0.01);
+  ParticleSet p;
+  for (int i = 0; i < 50000; ++i) {
+    const bool clump = i % 3 == 0;
+    const float x = clump ? static_cast<float>(g(rng)) : 0.25f * static_cast<float>(lattice(rng));
+    const float y = clump ? static_cast<float>(g(rng)) : 0.25f * static_cast<float>(lattice(rng));
+    p.push_back(x, y, static_cast<float>(i), static_cast<float>(i) + 0.5f, 0.0f, 0.0f, 1.0f,
+                static_cast<std::uint8_t>(i % 6));
+  }
+  float extent = 0.0f;
+  for (std::size_t i = 0; i < p.size(); ++i) extent = std::max({extent, std::fabs(p.x[i]), std::fabs(p.y[i])});
+  const auto spread = [](std::uint32_t v) {
+    std::uint32_t s = 0;
+    for (int b = 0; b < 16; ++b) s |= ((v >> b) & 1u) << (2 * b);
+    return s;
+  };
+  const double scale = 65535.0 / (2.0 * extent);
+  std::vector<std::pair<std::uint32_t, std::uint32_t>> want(p.size());
+  for (std::size_t i = 0; i < p.size(); ++i) {
+    const auto ix = static_cast<std::uint32_t>((p.x[i] + extent) * scale);
+    const auto iy = static_cast<std::uint32_t>((p.y[i] + extent) * scale);
+    want[i] = {spread(ix) | (spread(iy) << 1), static_cast<std::uint32_t>(i)};
+  }
+  std::sort(want.begin(), want.end());
+  ParticleSet q = p;
+  sort_for_locality(q);
+  bool same = q.size() == p.size();
+  for (std::size_t j = 0; same && j < q.size(); ++j) {
+    const std::size_t i = want[j].second;  // z holds the original index, so every array is checked
+    same = q.z[j] == p.z[i] && q.x[j] == p.x[i] && q.y[j] == p.y[i] && q.vx[j] == p.vx[i] &&
+           q.type[j] == p.type[i] && q.mass[j] == p.mass[i];
+  }
+  CHECK(same);
+}
+
+TEST_CASE("mass_radius is the radius where the mass summed outwards reaches the fraction",
+          "[snapshot][tools]") {
+  // The definition: sort by r (ties by mass), sum the masses in that order.
+  std::mt19937_64 rng(9);
+  std::normal_distribution<double> g(0.0, 2.0);
+  std::uniform_real_distribution<double> u(0.5, 2.0);
+  ParticleSet p;
+  for (int i = 0; i < 40000; ++i)
+    p.push_back(static_cast<float>(g(rng)), static_cast<float>(g(rng)), static_cast<float>(0.1 * g(rng)), 0.0f,
+                0.0f, 0.0f, i % 2 ? 1.0f : static_cast<float>(u(rng)), 2);
+  const Vec3 c{0.3, -0.2, 0.0};
+  std::vector<std::pair<double, double>> rm;
+  double total = 0.0;
+  for (std::size_t i = 0; i < p.size(); ++i) {
+    const double dx = p.x[i] - c.x, dy = p.y[i] - c.y, dz = p.z[i] - c.z;
+    rm.emplace_back(dx * dx + dy * dy + dz * dz, p.mass[i]);
+    total += p.mass[i];
+  }
+  std::sort(rm.begin(), rm.end());
+  for (const double f : {0.01, 0.5, 0.9, 0.999}) {
+    CAPTURE(f);
+    double cum = 0.0, want = 0.0;
+    for (const auto& [r2, m] : rm) {
+      cum += m;
+      if (cum >= f * total) {
+        want = std::sqrt(r2);
+        break;
+      }
+    }
+    CHECK(mass_radius(p, c, f) == want);  // the same particle, so the same double
+  }
+  CHECK(mass_radius(p, c, 1.0) == std::sqrt(rm.back().first));
 }

@@ -193,17 +193,18 @@ std::vector<fs::path> snapshot_files(const fs::path& path) {
 
 ParticleSet read_snapshot(const fs::path& path, const SnapshotReadOptions& options, SnapshotInfo* info) {
   ParticleSet all;
+  // Appended (not resized, then copied): no pass zeroing memory that the
+  // copy overwrites, which at 1e8 particles is 2.9 GB written twice.
   const ParticleChunkSink sink = [&](const ParticleSet& chunk) {
-    const auto n0 = static_cast<std::ptrdiff_t>(all.size());
-    all.resize(all.size() + chunk.size());
-    std::copy(chunk.x.begin(), chunk.x.end(), all.x.begin() + n0);
-    std::copy(chunk.y.begin(), chunk.y.end(), all.y.begin() + n0);
-    std::copy(chunk.z.begin(), chunk.z.end(), all.z.begin() + n0);
-    std::copy(chunk.vx.begin(), chunk.vx.end(), all.vx.begin() + n0);
-    std::copy(chunk.vy.begin(), chunk.vy.end(), all.vy.begin() + n0);
-    std::copy(chunk.vz.begin(), chunk.vz.end(), all.vz.begin() + n0);
-    std::copy(chunk.mass.begin(), chunk.mass.end(), all.mass.begin() + n0);
-    std::copy(chunk.type.begin(), chunk.type.end(), all.type.begin() + n0);
+    const auto append = [](auto& to, const auto& from) { to.insert(to.end(), from.begin(), from.end()); };
+    append(all.x, chunk.x);
+    append(all.y, chunk.y);
+    append(all.z, chunk.z);
+    append(all.vx, chunk.vx);
+    append(all.vy, chunk.vy);
+    append(all.vz, chunk.vz);
+    append(all.mass, chunk.mass);
+    append(all.type, chunk.type);
   };
   // Binary formats: reserve from the header so that chunks append without
   // reallocation (ASCII has no header: counting would mean parsing twice).

@@ -341,8 +341,8 @@ TEST_CASE("sort_for_locality orders by Morton key of (x, y), ties by index, and 
     const bool clump = i % 3 == 0;
     const float x = clump ? static_cast<float>(g(rng)) : 0.25f * static_cast<float>(lattice(rng));
     const float y = clump ? static_cast<float>(g(rng)) : 0.25f * static_cast<float>(lattice(rng));
-    p.push_back(x, y, static_cast<float>(i), static_cast<float>(i) + 0.5f, 0.0f, 0.0f, 1.0f,
-                static_cast<std::uint8_t>(i % 6));
+    p.push_back(x, y, static_cast<float>(i), static_cast<float>(i) + 0.5f, 0.0f, 0.0f,
+                static_cast<float>(i % 7), static_cast<std::uint8_t>(i % 6));
   }
   float extent = 0.0f;
   for (std::size_t i = 0; i < p.size(); ++i) extent = std::max({extent, std::fabs(p.x[i]), std::fabs(p.y[i])});
@@ -359,15 +359,18 @@ TEST_CASE("sort_for_locality orders by Morton key of (x, y), ties by index, and 
     want[i] = {spread(ix) | (spread(iy) << 1), static_cast<std::uint32_t>(i)};
   }
   std::sort(want.begin(), want.end());
-  ParticleSet q = p;
-  sort_for_locality(q);
-  bool same = q.size() == p.size();
-  for (std::size_t j = 0; same && j < q.size(); ++j) {
-    const std::size_t i = want[j].second;  // z holds the original index, so every array is checked
-    same = q.z[j] == p.z[i] && q.x[j] == p.x[i] && q.y[j] == p.y[i] && q.vx[j] == p.vx[i] &&
-           q.type[j] == p.type[i] && q.mass[j] == p.mass[i];
+  for (const std::size_t buffered_up_to : {std::size_t{0}, p.size()}) {  // in place, through the buffer
+    CAPTURE(buffered_up_to);
+    ParticleSet q = p;
+    sort_for_locality(q, buffered_up_to);
+    bool same = q.size() == p.size();
+    for (std::size_t j = 0; same && j < q.size(); ++j) {
+      const std::size_t i = want[j].second;  // z holds the original index, so every array is checked
+      same = q.z[j] == p.z[i] && q.x[j] == p.x[i] && q.y[j] == p.y[i] && q.vx[j] == p.vx[i] &&
+             q.type[j] == p.type[i] && q.mass[j] == p.mass[i];
+    }
+    CHECK(same);
   }
-  CHECK(same);
 }
 
 TEST_CASE("mass_radius is the radius where the mass summed outwards reaches the fraction",

@@ -77,7 +77,9 @@ void permute_in_place(ParticleSet& p, std::vector<std::uint32_t>& order) {
 
 }  // namespace
 
-void sort_for_locality(ParticleSet& p) {
+void sort_for_locality(ParticleSet& p) { sort_for_locality(p, std::size_t{1} << 24); }
+
+void sort_for_locality(ParticleSet& p, std::size_t buffered_up_to) {
   const std::size_t n = p.size();
   if (n < 2) return;
   twcore::require<twcore::InputError>(n <= std::numeric_limits<std::uint32_t>::max(),
@@ -124,9 +126,9 @@ void sort_for_locality(ParticleSet& p) {
       order[j] = static_cast<std::uint32_t>(bucket[j - start[b]]);
   }
   std::vector<std::uint16_t>().swap(low);
-  // Up to 2^24 particles (a 64 MB buffer) the faster way; beyond, where
-  // memory counts, the one that needs none.
-  if (n <= (std::size_t{1} << 24))
+  // Up to 2^24 particles by default (a 64 MB buffer) the faster way;
+  // beyond, where memory counts, the one that needs none.
+  if (n <= buffered_up_to)
     permute_through_buffer(p, order);
   else
     permute_in_place(p, order);

@@ -69,8 +69,8 @@ Vec3 plain_shrinking_spheres(const ParticleSet& p, const ShrinkingSphereOptions&
     r = std::max(r, std::hypot(p.x[i] - c.x, p.y[i] - c.y, p.z[i] - c.z));
   c = sums(c, r, n);
   const auto n0 = static_cast<double>(n);
-  const auto n_stop = static_cast<std::size_t>(
-      std::max(1.0, std::min(n0 / 10.0, std::max(static_cast<double>(o.min_particles), o.min_fraction * n0))));
+  const auto n_stop = static_cast<std::size_t>(std::max(
+      1.0, std::min(n0 / 10.0, std::max(static_cast<double>(o.min_particles), o.min_fraction * n0))));
   for (int step = 0; step < 2000; ++step) {
     r *= o.shrink_factor;
     const Vec3 next = sums(c, r, n);
@@ -345,7 +345,8 @@ TEST_CASE("sort_for_locality orders by Morton key of (x, y), ties by index, and 
                 static_cast<float>(i % 7), static_cast<std::uint8_t>(i % 6));
   }
   float extent = 0.0f;
-  for (std::size_t i = 0; i < p.size(); ++i) extent = std::max({extent, std::fabs(p.x[i]), std::fabs(p.y[i])});
+  for (std::size_t i = 0; i < p.size(); ++i)
+    extent = std::max({extent, std::fabs(p.x[i]), std::fabs(p.y[i])});
   const auto spread = [](std::uint32_t v) {
     std::uint32_t s = 0;
     for (int b = 0; b < 16; ++b) s |= ((v >> b) & 1u) << (2 * b);
@@ -381,8 +382,8 @@ TEST_CASE("mass_radius is the radius where the mass summed outwards reaches the 
   std::uniform_real_distribution<double> u(0.5, 2.0);
   ParticleSet p;
   for (int i = 0; i < 40000; ++i)
-    p.push_back(static_cast<float>(g(rng)), static_cast<float>(g(rng)), static_cast<float>(0.1 * g(rng)), 0.0f,
-                0.0f, 0.0f, i % 2 ? 1.0f : static_cast<float>(u(rng)), 2);
+    p.push_back(static_cast<float>(g(rng)), static_cast<float>(g(rng)), static_cast<float>(0.1 * g(rng)),
+                0.0f, 0.0f, 0.0f, i % 2 ? 1.0f : static_cast<float>(u(rng)), 2);
   const Vec3 c{0.3, -0.2, 0.0};
   std::vector<std::pair<double, double>> rm;
   double total = 0.0;

@@ -131,12 +131,13 @@ class RadialIndex {
     const double d = std::sqrt(distance2_points(c, anchor_));
     // A margin of 1e-9 r, far above the rounding of rho, r and d (1e-16
     // relative), so that a shell taken whole holds only particles that the
-    // one-by-one test would take, and a shell skipped only
-    // particles it would reject.
+    // one-by-one test would take, and a shell skipped only particles it
+    // would reject.
     const double lo = r * (1.0 - 1e-9) - d, hi = r * (1.0 + 1e-9) + d;
     const auto edge = [&](double rho) {
       return rho <= 0.0 ? std::size_t{0}
-                        : static_cast<std::size_t>(std::min(static_cast<double>(n_shells), std::floor(rho / width_)));
+                        : static_cast<std::size_t>(
+                              std::min(static_cast<double>(n_shells), std::floor(rho / width_)));
     };
     const std::size_t b_in = edge(lo), b_out = std::min(n_shells, edge(hi) + 1);
     Inside s = below_[b_in];
@@ -200,10 +201,10 @@ Vec3 find_centre(const ParticleSet& particles, const ShrinkingSphereOptions& opt
   // 5% of the radius (the shells tested one by one span r +- d), or when the
   // sphere has shrunk to under 50 shell widths (thresholds from the timings
   // of bench_snapshot_io: tighter ones rebuild more often than they save
-  // tests); a rebuild keeps the
-  // particles within 2 radii, taken from the index itself when it covers
-  // that ball (read at random, so only when it holds under 1/8 of the set;
-  // otherwise from every particle, in index order).
+  // tests); a rebuild keeps the particles within 2 radii, taken from the
+  // index itself when it covers that ball (read at random, so only when it
+  // holds under 1/8 of the set; otherwise from every particle, in index
+  // order).
   RadialIndex index;
   bool built = false;
   const auto gather = [&](const Vec3& centre, double radius) {

@@ -63,12 +63,20 @@ int main() {
   pipelines::ParticleResampler resampler;
   const auto shared = std::make_shared<const mock::ParticleSet>(particles);
   for (const int k : {10, 16}) {
-    const Cost split = best_of([&] { (void)resampler.jackknife(particles, t, k, tw); }, 3);
-    const Cost jk = best_of([&] { (void)resampler.jackknife(shared, t, k, tw); }, 4);  // the split kept
-    std::printf(
-        "particle jackknife K = %2d, split kept cpu %7.1f ms  wall %7.1f ms  (splitting again each task: "
-        "cpu %.1f ms)\n",
-        k, 1e3 * jk.cpu, 1e3 * jk.wall, 1e3 * split.cpu);
+    // A campaign's tasks each have their own seed (tasks.cpp): the groups
+    // are assigned again for every task.
+    unsigned long long seed = 1;
+    const Cost jk = best_of(
+        [&] {
+          twcore::TwOptions t_seed = tw;
+          t_seed.uncertainty.seed = ++seed;
+          (void)resampler.jackknife(shared, t, k, t_seed);
+        },
+        4);
+    const Cost kept = best_of([&] { (void)resampler.jackknife(shared, t, k, tw); }, 4);  // the groups kept
+    std::printf("particle jackknife K = %2d, per task  cpu %7.1f ms  wall %7.1f ms  (same seed, groups kept: "
+                "cpu %.1f ms)\n",
+                k, 1e3 * jk.cpu, 1e3 * jk.wall, 1e3 * kept.cpu);
   }
   const int draws = 10;
   const Cost pb = best_of([&] { (void)resampler.bootstrap(particles, t, draws, tw); }, 2);

@@ -10,6 +10,7 @@
 #include "mock/observe.hpp"
 #include "mock/projector.hpp"
 #include "twcore/conventions.hpp"
+#include "twcore/error.hpp"
 
 using Catch::Matchers::WithinAbs;
 using Catch::Matchers::WithinRel;
@@ -107,6 +108,65 @@ TEST_CASE("deposits are bit-identical with 1 and 2 threads", "[property][project
     }
     CHECK(same);
   }
+}
+
+TEST_CASE("a grouped deposit equals the deposit of each group alone, bit for bit", "[property][projector]") {
+  // project_groups keeps each group's own fixed-point scales (its count and
+  // largest |m|, |v|), so every group's maps must be exactly project() of its
+  // particles; some particles fall beyond the grid, and one group is empty.
+  ParticleSet p = random_disk(300000, 16.0, 13);
+  const int n_groups = 5;
+  std::vector<std::uint8_t> group(p.size());
+  std::vector<ParticleSet> alone(static_cast<std::size_t>(n_groups));
+  std::mt19937 rng(5);
+  for (std::size_t i = 0; i < p.size(); ++i) {
+    // Groups of 1/2, 1/4, 1/8, 1/8 of the particles (group 4 stays empty),
+    // group 0 with the heaviest particles, group 3 with the fastest: their
+    // fixed-point scales differ.
+    const unsigned r = rng() % 8;
+    group[i] = static_cast<std::uint8_t>(r < 4 ? 0 : (r < 6 ? 1 : (r == 6 ? 2 : 3)));
+    if (group[i] == 0) p.mass[i] *= 3.0f;
+    if (group[i] == 3) p.vz[i] *= 5.0f;
+    alone[group[i]].push_back(p.x[i], p.y[i], p.z[i], p.vx[i], p.vy[i], p.vz[i], p.mass[i], p.type[i]);
+  }
+  ObservationOptions opt;
+  FineGrid grid = make_fine_grid(opt);
+  grid.ratio = 1;  // the jackknife's spaxel grid
+  const ViewParams view{60.0, 55.0, 70.0, 3.0};
+  for (const DepositScheme s : {DepositScheme::ngp, DepositScheme::cic}) {
+    for (const int threads : {1, 2}) {
+      Projector proj;
+      omp_set_num_threads(threads);
+      std::vector<FineMaps> grouped;
+      proj.project_groups(p, group, n_groups, view, grid, s, true, grouped);
+      proj.project_groups(p, group, n_groups, view, grid, s, true, grouped);  // reused grids left zeroed
+      REQUIRE(grouped.size() == static_cast<std::size_t>(n_groups));
+      long long dropped = 0;
+      for (int g = 0; g < n_groups; ++g) {
+        const FineMaps one = proj.project(alone[static_cast<std::size_t>(g)], view, grid, s, true);
+        const FineMaps& two = grouped[static_cast<std::size_t>(g)];
+        CHECK(one.n_dropped == two.n_dropped);
+        CHECK(one.n_deposited == two.n_deposited);
+        dropped += two.n_dropped;
+        bool same = true;
+        for (std::size_t i = 0; i < one.sigma.size(); ++i)
+          same = same && one.sigma.values()[i] == two.sigma.values()[i] &&
+                 one.vsigma.values()[i] == two.vsigma.values()[i] &&
+                 one.v2sigma->values()[i] == two.v2sigma->values()[i];
+        CHECK(same);
+      }
+      CHECK(dropped > 0);
+      CHECK(grouped[4].n_deposited == 0);
+    }
+  }
+  std::vector<FineMaps> out;
+  Projector proj;
+  group[10] = 7;
+  CHECK_THROWS_AS(proj.project_groups(p, group, n_groups, view, grid, DepositScheme::ngp, false, out),
+                  twcore::InputError);
+  group.pop_back();
+  CHECK_THROWS_AS(proj.project_groups(p, group, n_groups, view, grid, DepositScheme::ngp, false, out),
+                  twcore::InputError);
 }
 
 TEST_CASE("particles outside the fine grid are dropped and counted", "[property][projector]") {

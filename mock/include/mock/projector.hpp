@@ -13,6 +13,7 @@
 // cells outside) are dropped and counted.
 #include <cstdint>
 #include <optional>
+#include <span>
 #include <vector>
 
 #include "mock/fine_grid.hpp"
@@ -43,13 +44,23 @@ class Projector {
   FineMaps project(const ParticleSet& particles, const ViewParams& view, const FineGrid& grid,
                    DepositScheme scheme, bool with_v2 = false);
 
+  // The particles split into n_groups (<= 256) groups, particle i in
+  // group[i], deposited in one pass: out[g] is bit for bit what project()
+  // gives for group g's particles alone (each group keeps its own
+  // fixed-point scales; integer sums do not depend on the order). For the
+  // particle jackknife: one read of the particles instead of a copy per group.
+  void project_groups(const ParticleSet& particles, std::span<const std::uint8_t> group, int n_groups,
+                      const ViewParams& view, const FineGrid& grid, DepositScheme scheme, bool with_v2,
+                      std::vector<FineMaps>& out);
+
   // The OpenMP threads of a deposit (mock/threads.hpp: 0 = OpenMP's
   // default). Fewer with fewer particles (one per 1e5), and at most 16, as
   // each holds its own grid.
   void set_threads(int threads) { threads_ = threads; }
 
  private:
-  std::vector<std::vector<std::int64_t>> grids_;  // per thread, kept zeroed between calls
+  std::vector<std::vector<std::int64_t>> grids_;        // per thread, kept zeroed between calls
+  std::vector<std::vector<std::int64_t>> group_grids_;  // the same for project_groups
   int threads_ = 0;
 };
 

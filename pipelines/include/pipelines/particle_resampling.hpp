@@ -10,11 +10,12 @@
 //
 //  - jackknife (default for simulations): the particles split into K random
 //    groups; replica k is the view without group k. The maps are linear in
-//    the particles, so the K groups are projected once each (one projection
-//    of all particles in total) and replica k = (sum - group k) K / (K - 1):
-//    one deposit, K PSF transforms and K TW measurements per task. The
-//    replicas are observed on the spaxel grid (deposit to spaxels, PSF
-//    sampled per spaxel), an approximation of the task's fine grid that only
+//    the particles, so the K groups are deposited in one pass over all
+//    particles (each group on its own grid, Projector::project_groups)
+//    and replica k = (sum - group k) K / (K - 1): one deposit, K PSF
+//    transforms and K TW measurements per task. The replicas are observed
+//    on the spaxel grid (deposit to spaxels, PSF sampled per spaxel), an
+//    approximation of the task's fine grid that only
 //    enters through the replicas' spread.
 //  - bootstrap (on request): N particles drawn with replacement, re-projected
 //    per draw (a full observation per draw).
@@ -57,7 +58,7 @@ void bootstrap_particles(const mock::ParticleSet& in, unsigned long long seed, u
 // Group of particle i among `groups` (a hash of (seed, i): random, not spatial).
 int jackknife_group(std::size_t i, unsigned long long seed, int groups);
 
-// One per thread: owns its projection buffers and the last particle split.
+// One per thread: owns its projection buffers and the last particle set's groups.
 // Each function returns measure_tw_core(replica, core) of every replica, for
 // a twcore::Resampling of measure_tw.
 class ParticleResampler {
@@ -88,17 +89,19 @@ class ParticleResampler {
                                      long long n_particles);
 
  private:
-  void split(const mock::ParticleSet& particles, unsigned long long seed, int groups);
-  std::vector<twcore::TwResult> jackknife_split(const TaskObservation& task, long long n_particles,
-                                                const twcore::TwOptions& core);
+  void assign_groups(std::size_t n, unsigned long long seed, int groups);
+  std::vector<twcore::TwResult> jackknife_groups(const mock::ParticleSet& particles, const TaskObservation& task,
+                                                 int groups, const twcore::TwOptions& core);
   mock::SpaxelSums project(const mock::ParticleSet& particles, const TaskObservation& task,
                            const mock::FineGrid& grid);
 
   mock::Projector projector_;
   mock::FineMaps fine_;
-  std::vector<mock::ParticleSet> groups_;  // the split of split_source_
-  std::shared_ptr<const mock::ParticleSet> split_source_;
-  unsigned long long split_seed_ = 0;
+  std::vector<mock::FineMaps> group_fine_;  // per group, reused from task to task
+  std::vector<std::uint8_t> group_;         // jackknife_group of each particle of group_source_
+  std::shared_ptr<const mock::ParticleSet> group_source_;
+  unsigned long long group_seed_ = 0;
+  int group_count_ = 0;
 };
 
 }  // namespace pipelines

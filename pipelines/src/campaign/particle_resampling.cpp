@@ -62,22 +62,27 @@ twcore::MapSet ParticleResampler::replica_maps(const TaskObservation& task, cons
   return maps;
 }
 
-void ParticleResampler::split(const mock::ParticleSet& particles, unsigned long long seed, int groups) {
-  groups_.assign(static_cast<std::size_t>(groups), mock::ParticleSet{});
-  for (auto& g : groups_) g.reserve(particles.size() / static_cast<std::size_t>(groups) + 64);
-  for (std::size_t i = 0; i < particles.size(); ++i)
-    groups_[static_cast<std::size_t>(jackknife_group(i, seed, groups))].push_back(
-        particles.x[i], particles.y[i], particles.z[i], particles.vx[i], particles.vy[i], particles.vz[i],
-        particles.mass[i], particles.type[i]);
+void ParticleResampler::assign_groups(std::size_t n, unsigned long long seed, int groups) {
+  // jackknife_group(i, seed, groups) for every i, the hash of the seed taken once.
+  group_.resize(n);
+  const std::uint64_t h = splitmix64(seed);
+  const auto k = static_cast<std::uint64_t>(groups);
+  if ((k & (k - 1)) == 0) {  // x % 2^j == x & (2^j - 1): no division per particle
+    for (std::size_t i = 0; i < n; ++i)
+      group_[i] = static_cast<std::uint8_t>(splitmix64(h ^ static_cast<std::uint64_t>(i)) & (k - 1));
+  } else {
+    for (std::size_t i = 0; i < n; ++i)
+      group_[i] = static_cast<std::uint8_t>(splitmix64(h ^ static_cast<std::uint64_t>(i)) % k);
+  }
 }
 
 std::vector<twcore::TwResult> ParticleResampler::jackknife(const mock::ParticleSet& particles,
                                                            const TaskObservation& task, int groups,
                                                            const twcore::TwOptions& core) {
   if (groups < 2 || particles.size() < static_cast<std::size_t>(groups)) return {};
-  split_source_.reset();
-  split(particles, core.uncertainty.seed, groups);
-  return jackknife_split(task, static_cast<long long>(particles.size()), core);
+  group_source_.reset();
+  assign_groups(particles.size(), core.uncertainty.seed, groups);
+  return jackknife_groups(particles, task, groups, core);
 }
 
 std::vector<twcore::TwResult> ParticleResampler::jackknife(
@@ -85,28 +90,31 @@ std::vector<twcore::TwResult> ParticleResampler::jackknife(
     const twcore::TwOptions& core) {
   if (groups < 2 || particles->size() < static_cast<std::size_t>(groups)) return {};
   const unsigned long long seed = core.uncertainty.seed;
-  if (split_source_ != particles || split_seed_ != seed ||
-      groups_.size() != static_cast<std::size_t>(groups)) {
-    split(*particles, seed, groups);
-    split_source_ = particles;
-    split_seed_ = seed;
+  if (group_source_ != particles || group_seed_ != seed || group_count_ != groups) {
+    assign_groups(particles->size(), seed, groups);
+    group_source_ = particles;
+    group_seed_ = seed;
+    group_count_ = groups;
   }
-  return jackknife_split(task, static_cast<long long>(particles->size()), core);
+  return jackknife_groups(*particles, task, groups, core);
 }
 
-std::vector<twcore::TwResult> ParticleResampler::jackknife_split(const TaskObservation& task,
-                                                                 long long n_particles,
-                                                                 const twcore::TwOptions& core) {
+std::vector<twcore::TwResult> ParticleResampler::jackknife_groups(const mock::ParticleSet& particles,
+                                                                  const TaskObservation& task, int groups,
+                                                                  const twcore::TwOptions& core) {
   // The replicas are observed on the spaxel grid itself (deposit straight to
   // spaxels, the PSF sampled per spaxel): their spread is what is used, not
   // their level, and this costs a fraction of the fine grid (with NGP the
-  // spaxel sums before the PSF are the same).
+  // spaxel sums before the PSF are the same). All groups are deposited in
+  // one pass over the particles, each on its own grid.
   mock::FineGrid coarse = *task.grid;
   coarse.ratio = 1;
-  const int groups = static_cast<int>(groups_.size());
+  projector_.project_groups(particles, group_, groups, *task.view, coarse, task.observation->deposit, false,
+                            group_fine_);
   std::vector<mock::SpaxelSums> part;
-  part.reserve(groups_.size());
-  for (const auto& g : groups_) part.push_back(project(g, task, coarse));
+  part.reserve(static_cast<std::size_t>(groups));
+  for (const mock::FineMaps& g : group_fine_)
+    part.push_back(mock::convolve_and_rebin(g, task.observation->psf, *task.convolver));
   mock::SpaxelSums total = part[0];
   for (int g = 1; g < groups; ++g) {
     for (std::size_t k = 0; k < total.sigma.size(); ++k) {
@@ -115,8 +123,9 @@ std::vector<twcore::TwResult> ParticleResampler::jackknife_split(const TaskObser
     }
   }
   const double scale = groups / (groups - 1.0);  // the replica's mass back to the whole set's
+  const auto n_particles = static_cast<long long>(particles.size());
   std::vector<twcore::TwResult> replicas;
-  replicas.reserve(groups_.size());
+  replicas.reserve(static_cast<std::size_t>(groups));
   mock::SpaxelSums s = total;
   for (int g = 0; g < groups; ++g) {
     const mock::SpaxelSums& p = part[static_cast<std::size_t>(g)];
@@ -124,7 +133,8 @@ std::vector<twcore::TwResult> ParticleResampler::jackknife_split(const TaskObser
       s.sigma.data()[k] = scale * (total.sigma.data()[k] - p.sigma.data()[k]);
       s.vsigma.data()[k] = scale * (total.vsigma.data()[k] - p.vsigma.data()[k]);
     }
-    const long long n = n_particles - static_cast<long long>(groups_[static_cast<std::size_t>(g)].size());
+    const mock::FineMaps& f = group_fine_[static_cast<std::size_t>(g)];
+    const long long n = n_particles - (f.n_deposited + f.n_dropped);  // the particles not in group g
     replicas.push_back(twcore::measure_tw_core(replica_maps(task, s, n), core));
   }
   return replicas;

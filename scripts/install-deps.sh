@@ -9,6 +9,7 @@ packages=(
   libyaml-cpp-dev libcli11-dev catch2 libfmt-dev
   libopenmpi-dev openmpi-bin
   python3-numpy python3-matplotlib python3-astropy python3-h5py python3-pandas
+  python3-scipy  # tests/bench/bench_vs_numpy.py (scripts/bench.sh --vs-numpy)
   pybind11-dev python3-pybind11 python3-dev python3-pytest  # the Python package (python/, docs/PYTHON.md)
   tmux  # the terminal progress-line test
   clang libclang-rt-14-dev libomp-14-dev  # libFuzzer targets (scripts/fuzz.sh)

@@ -60,9 +60,9 @@ void convergence(const MapSet& maps, const ConvergenceOptions& options, const Wo
   // At i = 0 the profile is of Omega_p sin i (no deprojection) and no slit
   // has a convergence distance of Omega_p.
   const double sin_i = res.sin_i > 0.0 ? res.sin_i : 1.0;
-  for (std::size_t k = 0; k < ws.slits().size(); ++k) {
+  for (std::size_t k = 0; k < ws.slits.size(); ++k) {
     SlitResult& r = res.slits[k];
-    compute_profile(ws.slits()[k], maps, options, xc, vsys, sin_i, r);
+    compute_profile(ws.slits[k], maps, options, xc, vsys, sin_i, r);
     if (res.sin_i == 0.0) r.converge_dist_kpc.reset();
     if (!flag || r.status == TwStatus::undefined || !r.omega_p) continue;
     if (!r.converge_dist_kpc || *r.converge_dist_kpc > 0.9 * r.half_length_kpc) {

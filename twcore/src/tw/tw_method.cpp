@@ -93,22 +93,16 @@ std::optional<double> safe_ratio(double num, double den, double scale) {
 
 }  // namespace
 
-void slit_moments(const MapSet& maps, const TwOptions& options, Workspace& ws, TwResult& res,
-                  const std::vector<Slit>* slits) {
+void slit_moments(const MapSet& maps, const TwOptions& options, Workspace& ws, TwResult& res) {
   const auto& g = maps.geometry;
   const double kpc_per_arcsec = g.spaxel_kpc() / g.spaxel_arcsec;
-  if (slits) {
-    ws.given_slits = slits;
-  } else {
-    ws.own_slits = lay_slits(maps, options);
-    ws.given_slits = nullptr;
-  }
+  ws.slits = lay_slits(maps, options);
   ws.sums.clear();
-  ws.sums.reserve(ws.slits().size());
+  ws.sums.reserve(ws.slits.size());
   ws.bar_end_sums.clear();
-  res.slits.assign(ws.slits().size(), SlitResult{});
-  for (std::size_t k = 0; k < ws.slits().size(); ++k) {
-    const Slit& sl = ws.slits()[k];
+  res.slits.assign(ws.slits.size(), SlitResult{});
+  for (std::size_t k = 0; k < ws.slits.size(); ++k) {
+    const Slit& sl = ws.slits[k];
     SlitResult& r = res.slits[k];
     const SlitSums s = slit_sums(sl, maps);
     ws.sums.push_back(s);
@@ -152,10 +146,10 @@ void mk_collapse(const MapSet& maps, const Workspace& ws, TwResult& res) {
   const LosvdCube& cube = *maps.losvd;
   const std::size_t npix = static_cast<std::size_t>(cube.nx) * cube.ny;
   std::vector<double> spec(static_cast<std::size_t>(cube.nchan));
-  for (std::size_t k = 0; k < ws.slits().size(); ++k) {
+  for (std::size_t k = 0; k < ws.slits.size(); ++k) {
     if (res.slits[k].status == TwStatus::undefined) continue;
     std::fill(spec.begin(), spec.end(), 0.0);
-    for (const SlitCell& cell : ws.slits()[k].cells)
+    for (const SlitCell& cell : ws.slits[k].cells)
       for (int c = 0; c < cube.nchan; ++c) spec[c] += cell.weight * cube.data[c * npix + cell.index];
     double m0 = 0.0, m1 = 0.0;
     for (int c = 0; c < cube.nchan; ++c) {
@@ -236,8 +230,8 @@ XcVsysFit centre_and_vsys(const MapSet& maps, const XcVsysOptions& options, cons
     const SlitSums& a = ws.sums[static_cast<std::size_t>(p.plus)];
     const SlitSums& b = ws.sums[static_cast<std::size_t>(p.minus)];
     terms.push_back({a.v_sigma, a.x_sigma, a.sigma, b.v_sigma, b.x_sigma, b.sigma});
-    light.push_back(&ws.slits()[static_cast<std::size_t>(p.plus)]);
-    light.push_back(&ws.slits()[static_cast<std::size_t>(p.minus)]);
+    light.push_back(&ws.slits[static_cast<std::size_t>(p.plus)]);
+    light.push_back(&ws.slits[static_cast<std::size_t>(p.minus)]);
   }
   std::optional<double> xc_light;
   int iterations = 0;
@@ -250,13 +244,13 @@ XcVsysFit centre_and_vsys(const MapSet& maps, const XcVsysOptions& options, cons
 
 void per_slit_tw(const MapSet& maps, const Workspace& ws, TwResult& res) {
   const double xc = res.xc_vsys.xc_kpc, vsys = res.xc_vsys.vsys_kms, sin_i = res.sin_i;
-  for (std::size_t k = 0; k < ws.slits().size(); ++k) {
+  for (std::size_t k = 0; k < ws.slits.size(); ++k) {
     SlitResult& r = res.slits[k];
     const SlitSums& s = ws.sums[k];
     if (r.status == TwStatus::undefined) continue;
     const double num = s.v_sigma - vsys * s.sigma;
     const double den = s.x_sigma - xc * s.sigma;
-    const double scale = std::fabs(s.x_sigma) + std::fabs(xc * s.sigma) + s.sigma * ws.slits()[k].spaxel_kpc;
+    const double scale = std::fabs(s.x_sigma) + std::fabs(xc * s.sigma) + s.sigma * ws.slits[k].spaxel_kpc;
     const auto ratio = safe_ratio(num, den, scale);
     if (!ratio) {
       degrade(r.status, r.reason, TwStatus::undefined,
@@ -310,7 +304,7 @@ void per_slit_tw(const MapSet& maps, const Workspace& ws, TwResult& res) {
 }
 
 TwResult measure(const MapSet& maps, const TwOptions& options, bool extras,
-                 std::span<const Resampling> resamplings, const std::vector<Slit>* slits) {
+                 std::span<const Resampling> resamplings) {
   check_inputs(maps, options);
   TwResult res;
   const auto& g = maps.geometry;
@@ -321,7 +315,7 @@ TwResult measure(const MapSet& maps, const TwOptions& options, bool extras,
   res.sin_i = std::sin(units::deg_to_rad(res.incl_deg));
 
   Workspace ws;
-  slit_moments(maps, options, ws, res, slits);
+  slit_moments(maps, options, ws, res);
   if (maps.losvd && has_method(options, TwMethod::mk)) mk_collapse(maps, ws, res);
   bar_angle(maps, options, res);
   inner_slits(maps, options, ws, res);
@@ -338,7 +332,7 @@ TwResult measure(const MapSet& maps, const TwOptions& options, bool extras,
   variant_flags(options, res);
   jackknife(maps, options, ws, res);
   if (extras) {
-    uncertainties(maps, options, ws, res);
+    uncertainties(maps, options, res);
     TwOptions core = options;
     core.uncertainty.n_bootstrap = 0;
     core.uncertainty.n_monte_carlo = 0;

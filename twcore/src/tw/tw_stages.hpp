@@ -25,11 +25,7 @@ struct PairIndex {
 
 // What the stages share beyond the result.
 struct Workspace {
-  // The slits: laid for these maps (own_slits), or the caller's when they are
-  // known to be the same (Monte Carlo draws at the nominal geometry).
-  std::vector<Slit> own_slits;
-  const std::vector<Slit>* given_slits = nullptr;
-  const std::vector<Slit>& slits() const { return given_slits ? *given_slits : own_slits; }
+  std::vector<Slit> slits;
   std::vector<SlitSums> sums;
   // The sums with the slit cut at the bar end, 1.2 a_bar (paper Sect. 4.1: a
   // bar's Omega_p profile has converged there); empty without a bar length.
@@ -41,15 +37,12 @@ std::string fmt_g(double v);
 
 // measure_tw (extras = convergence profiles, uncertainties and the caller's
 // resamplings) or measure_tw_core.
-// `slits`, if given, are those lay_slits(maps, options) would make (same
-// geometry, mask and slit options): they are used instead of laying them again.
 TwResult measure(const MapSet& maps, const TwOptions& options, bool extras,
-                 std::span<const Resampling> resamplings, const std::vector<Slit>* slits = nullptr);
+                 std::span<const Resampling> resamplings);
 
 // Lays the slits and fills each slit's sums, <X>, <V> and their errors;
 // empty and truncated slits get their status here.
-void slit_moments(const MapSet& maps, const TwOptions& options, Workspace& ws, TwResult& res,
-                  const std::vector<Slit>* slits = nullptr);
+void slit_moments(const MapSet& maps, const TwOptions& options, Workspace& ws, TwResult& res);
 // Merrifield & Kuijken: <V> from the slit's collapsed LOSVD spectrum.
 void mk_collapse(const MapSet& maps, const Workspace& ws, TwResult& res);
 // phi_bar (options, provenance or measured) and the projected bar extent.
@@ -81,7 +74,7 @@ int count_used_pairs(const std::vector<SlitResult>& slits);
 // without the pair (cheap: O(pairs^2) from the slit sums).
 void jackknife(const MapSet& maps, const TwOptions& options, const Workspace& ws, TwResult& res);
 // Bootstrap over slits and Monte Carlo (options.uncertainty).
-void uncertainties(const MapSet& maps, const TwOptions& options, const Workspace& ws, TwResult& res);
+void uncertainties(const MapSet& maps, const TwOptions& options, TwResult& res);
 // The spread of the caller's replicas (Resampling) into res.
 void apply_resamples(const std::vector<TwResult>& draws, ErrorMethod kind, TwResult& res);
 // Chooses omega_err and omega_err_method of every variant from what was computed.

@@ -125,7 +125,7 @@ void bootstrap(const TwOptions& options, TwResult& res) {
   if (auto* m = res.method(TwVariant::mk)) m->omega_err_bootstrap = std_dev(mk.empty() ? fit : mk);
 }
 
-void monte_carlo(const MapSet& maps, const TwOptions& options, const std::vector<Slit>& slits, TwResult& res) {
+void monte_carlo(const MapSet& maps, const TwOptions& options, TwResult& res) {
   const auto& u = options.uncertainty;
   const bool noise = maps.flux_err.has_value() || maps.velocity_err.has_value();
   const bool geometry = u.sigma_pa_deg > 0.0 || u.sigma_centre_arcsec > 0.0 || u.sigma_incl_deg > 0.0;
@@ -138,11 +138,6 @@ void monte_carlo(const MapSet& maps, const TwOptions& options, const std::vector
   const bool switch_footprint =
       options.footprint == SlitFootprint::aligned && (u.sigma_pa_deg > 0.0 || u.sigma_centre_arcsec > 0.0);
   if (switch_footprint) mc.footprint = SlitFootprint::exact;
-  // The slits depend on the geometry, the mask and the slit options only
-  // (slits.cpp): with the PA and centre unperturbed every draw has the
-  // nominal ones (the noise changes values, never the mask), so they are not
-  // laid again per draw (the inclination does not enter the slits).
-  const bool same_slits = u.sigma_pa_deg == 0.0 && u.sigma_centre_arcsec == 0.0 && !switch_footprint;
   const int n = u.n_monte_carlo;
   std::vector<TwResult> draws(static_cast<std::size_t>(n));
   std::vector<std::string> errors(static_cast<std::size_t>(n));
@@ -164,7 +159,7 @@ void monte_carlo(const MapSet& maps, const TwOptions& options, const std::vector
       g.centre_x_pix += sc * gauss(rng);
       g.centre_y_pix += sc * gauss(rng);
       if (g.incl_deg) g.incl_deg = std::clamp(*g.incl_deg + u.sigma_incl_deg * gauss(rng), 0.0, 90.0);
-      draws[static_cast<std::size_t>(r)] = measure(m, mc, false, {}, same_slits ? &slits : nullptr);
+      draws[static_cast<std::size_t>(r)] = measure(m, mc, false, {});
     } catch (const std::exception& e) {
       errors[static_cast<std::size_t>(r)] = e.what();
     }
@@ -272,9 +267,9 @@ void jackknife(const MapSet& maps, const TwOptions& options, const Workspace& ws
   }
 }
 
-void uncertainties(const MapSet& maps, const TwOptions& options, const Workspace& ws, TwResult& res) {
+void uncertainties(const MapSet& maps, const TwOptions& options, TwResult& res) {
   if (options.uncertainty.n_bootstrap > 0) bootstrap(options, res);
-  if (options.uncertainty.n_monte_carlo > 0) monte_carlo(maps, options, ws.slits(), res);
+  if (options.uncertainty.n_monte_carlo > 0) monte_carlo(maps, options, res);
 }
 
 void consistency(TwResult& res) {

@@ -54,8 +54,8 @@ struct Deposit {
   const double* scales = nullptr;
 };
 
-// Deposits particles [begin, end); returns the number dropped (added per
-// group to dropped[] when Grouped).
+// Deposits particles [begin, end); returns the number dropped (also counted
+// per group in dropped_per_group[] when Grouped).
 template <bool Cic, bool V2, bool Grouped = false>
 long long deposit_range(const ParticleSet& p, std::size_t begin, std::size_t end, const Deposit& d,
                         std::int64_t* grid, long long* dropped_per_group = nullptr) {

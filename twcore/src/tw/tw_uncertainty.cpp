@@ -33,14 +33,19 @@ std::mt19937_64 make_rng(unsigned long long seed, unsigned long long stream, uns
   return std::mt19937_64(seq);
 }
 
-std::optional<double> std_dev(const std::vector<double>& v) {
-  if (v.size() < 2) return std::nullopt;
+// sum (t_k - mean)^2 of at least two values.
+double squared_deviations(const std::vector<double>& v) {
   double m = 0.0;
   for (const double x : v) m += x;
   m /= v.size();
   double ss = 0.0;
   for (const double x : v) ss += (x - m) * (x - m);
-  return std::sqrt(ss / (v.size() - 1));
+  return ss;
+}
+
+std::optional<double> std_dev(const std::vector<double>& v) {
+  if (v.size() < 2) return std::nullopt;
+  return std::sqrt(squared_deviations(v) / (v.size() - 1));
 }
 
 // Spread of resampled values: the sample standard deviation (bootstrap) or
@@ -48,12 +53,7 @@ std::optional<double> std_dev(const std::vector<double>& v) {
 std::optional<double> spread(const std::vector<double>& v, ErrorMethod kind) {
   if (kind != ErrorMethod::particle_jackknife) return std_dev(v);
   if (v.size() < 2) return std::nullopt;
-  double m = 0.0;
-  for (const double x : v) m += x;
-  m /= v.size();
-  double ss = 0.0;
-  for (const double x : v) ss += (x - m) * (x - m);
-  return std::sqrt(ss * (v.size() - 1.0) / v.size());
+  return std::sqrt(squared_deviations(v) * (v.size() - 1.0) / v.size());
 }
 
 // Consistency thresholds (docs/TW_METHOD.md, "Consistency"). A drift is

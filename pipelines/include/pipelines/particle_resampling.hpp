@@ -55,9 +55,6 @@ struct TaskObservation {
 void bootstrap_particles(const mock::ParticleSet& in, unsigned long long seed, unsigned long long draw,
                          mock::ParticleSet& out);
 
-// Group of particle i among `groups` (a hash of (seed, i): random, not spatial).
-int jackknife_group(std::size_t i, unsigned long long seed, int groups);
-
 // One per thread: owns its projection buffers and the last particle set's groups.
 // Each function returns measure_tw_core(replica, core) of every replica, for
 // a twcore::Resampling of measure_tw.
@@ -98,7 +95,7 @@ class ParticleResampler {
   mock::Projector projector_;
   mock::FineMaps fine_;
   std::vector<mock::FineMaps> group_fine_;  // per group, reused from task to task
-  std::vector<std::uint8_t> group_;         // jackknife_group of each particle of group_source_
+  std::vector<std::uint8_t> group_;         // the jackknife group of each particle of group_source_ (assign_groups)
   std::shared_ptr<const mock::ParticleSet> group_source_;
   unsigned long long group_seed_ = 0;
   int group_count_ = 0;

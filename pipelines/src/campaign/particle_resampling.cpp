@@ -38,11 +38,6 @@ void bootstrap_particles(const mock::ParticleSet& in, unsigned long long seed, u
                     in.mass[i] * static_cast<float>(count[i]), in.type[i]);
 }
 
-int jackknife_group(std::size_t i, unsigned long long seed, int groups) {
-  return static_cast<int>(splitmix64(splitmix64(seed) ^ static_cast<std::uint64_t>(i)) %
-                          static_cast<std::uint64_t>(groups));
-}
-
 mock::SpaxelSums ParticleResampler::project(const mock::ParticleSet& particles, const TaskObservation& task,
                                             const mock::FineGrid& grid) {
   projector_.project(particles, *task.view, grid, task.observation->deposit, false, fine_);
@@ -63,7 +58,8 @@ twcore::MapSet ParticleResampler::replica_maps(const TaskObservation& task, cons
 }
 
 void ParticleResampler::assign_groups(std::size_t n, unsigned long long seed, int groups) {
-  // jackknife_group(i, seed, groups) for every i, the hash of the seed taken once.
+  // Group of particle i: splitmix64(splitmix64(seed) ^ i) % groups, a hash
+  // of (seed, i): random, not spatial; the hash of the seed taken once.
   group_.resize(n);
   const std::uint64_t h = splitmix64(seed);
   const auto k = static_cast<std::uint64_t>(groups);

@@ -8,6 +8,7 @@
 
 #include "pipelines/campaign.hpp"
 #include "pipelines/config_loader.hpp"
+#include "completed_groups.hpp"
 #include "journal.hpp"
 #include "pipelines/tasks.hpp"
 #include "test_support.hpp"
@@ -132,9 +133,9 @@ TEST_CASE("journal entries round-trip and a cut-short entry is dropped", "[campa
   CHECK(back.stage_seconds.at("tw") == 0.25);
   {
     Journal j(dir.path(), 42, false);
-    j.append(g);
+    j.append(serialize_group(g));
     g.group = 4;
-    j.append(g);
+    j.append(serialize_group(g));
   }
   // A kill in the middle of the next write leaves a partial entry.
   std::ofstream(Journal::path_in(dir.path()), std::ios::app) << "group 5\nR\tpartial";
@@ -143,11 +144,45 @@ TEST_CASE("journal entries round-trip and a cut-short entry is dropped", "[campa
     REQUIRE(j.recovered().size() == 2);
     CHECK(j.recovered()[1].group == 4);
     g.group = 5;
-    j.append(g);
+    j.append(serialize_group(g));
   }
   Journal j(dir.path(), 42, true);
   CHECK(j.recovered().size() == 3);
   CHECK_THROWS_WITH(Journal(dir.path(), 43, true), Contains("different config"));
+}
+
+TEST_CASE("completed groups keep their rows as text, in blocks, and read them back", "[campaign]") {
+  using pipelines::detail::CompletedGroups;
+  auto group = [](std::size_t id, std::size_t n_rows, std::size_t cell_size) {
+    GroupRows g;
+    g.group = id;
+    for (std::size_t r = 0; r < n_rows; ++r)
+      g.slits.push_back({std::to_string(id), std::string(cell_size, static_cast<char>('a' + r % 26)), "x,\"y\""});
+    g.results = {{"tab\there", "new\nline", ""}};
+    g.stage_seconds["tw"] = 0.125 * static_cast<double>(id);
+    return g;
+  };
+  // 300 groups of ~16 kB fill more than one 4 MB block; group 7 alone is
+  // larger than a block.
+  CompletedGroups done(300);
+  CHECK_FALSE(done.has(0));
+  for (std::size_t id = 0; id < 300; ++id) {
+    if (id == 150) continue;
+    done.add(id, serialize_group(group(id, id == 7 ? 5000 : 40, id == 7 ? 1000 : 400)));
+  }
+  CHECK_FALSE(done.has(150));
+  done.add(150, serialize_group(group(150, 40, 400)));
+  done.add(150, serialize_group(group(150, 1, 1)));  // the first entry of a group is kept
+  for (std::size_t id = 0; id < 300; ++id) {
+    REQUIRE(done.has(id));
+    const GroupRows want = group(id, id == 7 ? 5000 : 40, id == 7 ? 1000 : 400);
+    const GroupRows got = done.rows(id);
+    CHECK(got.group == id);
+    CHECK(got.slits == want.slits);
+    CHECK(got.results == want.results);
+    CHECK(got.stage_seconds == want.stage_seconds);
+  }
+  CHECK_THROWS(CompletedGroups(2).rows(1));
 }
 
 TEST_CASE("the runner's outputs do not depend on threads, and resume completes a stopped run",

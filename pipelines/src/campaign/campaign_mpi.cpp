@@ -118,8 +118,8 @@ RunSummary run_campaign_mpi(const CampaignPlan& plan, const ExecutorFactory& fac
   // Errors on rank 0 must still release the workers, or they wait forever.
   std::string error;
   OpenRun run;
-  run.done.resize(plan.groups.size());
-  std::vector<std::optional<GroupRows>>& done = run.done;
+  run.done = CompletedGroups(plan.groups.size());
+  CompletedGroups& done = run.done;
   std::deque<std::size_t> pending;
   std::string state;  // FFTW wisdom, for the workers
   try {
@@ -136,7 +136,7 @@ RunSummary run_campaign_mpi(const CampaignPlan& plan, const ExecutorFactory& fac
   broadcast_text(state, 0);
   summary.n_recovered = tasks_in(plan, done);
   for (std::size_t g = 0; g < done.size(); ++g)
-    if (!done[g]) pending.push_back(g);
+    if (!done.has(g)) pending.push_back(g);
 
   Progress progress(plan.tasks.size(), options.quiet, stderr, options.progress_interval_s);
   progress.set_initial(summary.n_recovered);
@@ -179,9 +179,8 @@ RunSummary run_campaign_mpi(const CampaignPlan& plan, const ExecutorFactory& fac
   auto take_result = [&](GroupRows&& rows) {
     if (!error.empty()) return;
     try {
-      run.journal->append(rows);
+      complete_group(rows, *run.journal, done);
       n_done += plan.groups[rows.group].size();
-      done[rows.group] = std::move(rows);
       progress.update(n_done);
       if (options.stop_after_groups && ++n_journaled >= *options.stop_after_groups) {
         const std::lock_guard<std::mutex> lock(mutex);

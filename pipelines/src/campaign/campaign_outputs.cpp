@@ -242,41 +242,54 @@ std::string utc_now_iso8601() {
   return buf;
 }
 
-std::size_t tasks_in(const CampaignPlan& plan, const std::vector<std::optional<GroupRows>>& done) {
+std::size_t tasks_in(const CampaignPlan& plan, const CompletedGroups& done) {
   std::size_t n = 0;
   for (std::size_t g = 0; g < done.size(); ++g)
-    if (done[g]) n += plan.groups[g].size();
+    if (done.has(g)) n += plan.groups[g].size();
   return n;
 }
 
-std::vector<std::string> write_outputs(const CampaignPlan& plan, const std::vector<std::optional<GroupRows>>& done,
+void complete_group(const GroupRows& rows, Journal& journal, CompletedGroups& done) {
+  const std::string entry = serialize_group(rows);
+  journal.append(entry);
+  done.add(rows.group, entry);
+}
+
+std::vector<std::string> write_outputs(const CampaignPlan& plan, const CompletedGroups& done,
                                        const RunOptions& options, const OutputContext& context,
                                        RunSummary& summary) {
   const auto& dir = options.out_dir;
-  auto table = [&](std::vector<std::string> columns, auto member) {
-    twcore::CsvTable t(std::move(columns));
-    for (const auto& g : done) {
-      twcore::require(g.has_value(), "internal: writing outputs before every group is done");
-      for (const auto& row : (*g).*member) t.add_row(std::vector<twcore::CsvValue>(row.begin(), row.end()));
-    }
-    return t;
+  auto with_parameters = [&](const std::vector<std::string>& columns) {
+    std::vector<std::string> cols = task_parameter_columns(plan);
+    cols.insert(cols.end(), columns.begin(), columns.end());
+    return cols;
   };
-  table(result_columns(plan), &GroupRows::results).write(dir / "results.csv");
-  std::vector<std::string> slit_cols = task_parameter_columns(plan);
-  slit_cols.insert(slit_cols.end(), context.slit_columns.begin(), context.slit_columns.end());
-  table(slit_cols, &GroupRows::slits).write(dir / "slits.csv");
-  std::vector<std::string> outputs = {"results.csv", "slits.csv"};
-  if (plan.config.base.output.profiles) {
-    std::vector<std::string> cols = task_parameter_columns(plan);
-    cols.insert(cols.end(), context.profile_columns.begin(), context.profile_columns.end());
-    table(cols, &GroupRows::profiles).write(dir / "profiles.csv");
-    outputs.push_back("profiles.csv");
+  // Every table streamed, one group's rows read back at a time.
+  struct Table {
+    std::unique_ptr<twcore::CsvWriter> writer;
+    std::vector<std::vector<std::string>> GroupRows::*rows;
+    const char* name;
+  };
+  std::vector<Table> tables;
+  auto open = [&](const char* name, std::vector<std::string> columns, auto member) {
+    tables.push_back({std::make_unique<twcore::CsvWriter>(dir / name, std::move(columns)), member, name});
+  };
+  open("results.csv", result_columns(plan), &GroupRows::results);
+  open("slits.csv", with_parameters(context.slit_columns), &GroupRows::slits);
+  if (plan.config.base.output.profiles)
+    open("profiles.csv", with_parameters(context.profile_columns), &GroupRows::profiles);
+  if (writes_pa_scan(plan)) open("pa_scan.csv", with_parameters(pa_scan_columns()), &GroupRows::pa_scan);
+  summary.stage_seconds.clear();
+  for (std::size_t g = 0; g < done.size(); ++g) {
+    const GroupRows rows = done.rows(g);
+    for (Table& t : tables)
+      for (const auto& row : rows.*t.rows) t.writer->add_row(row);
+    for (const auto& [stage, s] : rows.stage_seconds) summary.stage_seconds[stage] += s;
   }
-  if (writes_pa_scan(plan)) {
-    std::vector<std::string> cols = task_parameter_columns(plan);
-    cols.insert(cols.end(), pa_scan_columns().begin(), pa_scan_columns().end());
-    table(cols, &GroupRows::pa_scan).write(dir / "pa_scan.csv");
-    outputs.push_back("pa_scan.csv");
+  std::vector<std::string> outputs;
+  for (Table& t : tables) {
+    t.writer->commit();
+    outputs.emplace_back(t.name);
   }
   if (plan.config.base.output.maps) outputs.push_back("maps/");
   bool intrinsic = false;
@@ -288,9 +301,6 @@ std::vector<std::string> write_outputs(const CampaignPlan& plan, const std::vect
                                     plan.config.resolved_yaml());
   outputs.push_back("resolved_config.yaml");
 
-  summary.stage_seconds.clear();
-  for (const auto& g : done)
-    for (const auto& [stage, s] : g->stage_seconds) summary.stage_seconds[stage] += s;
   summary.wall_seconds =
       std::chrono::duration<double>(std::chrono::steady_clock::now() - context.start).count();
 

@@ -38,12 +38,12 @@ RunSummary run_campaign(const CampaignPlan& plan, const ExecutorFactory& factory
   detail::check_inputs(plan, *probe);  // a bad input is refused before the output directory is touched
   detail::OpenRun run = detail::open_run(plan, options, *probe);
   Journal& journal = *run.journal;
-  std::vector<std::optional<GroupRows>>& done = run.done;
+  detail::CompletedGroups& done = run.done;
   summary.n_recovered = detail::tasks_in(plan, done);
 
   std::vector<std::size_t> pending;
   for (std::size_t g = 0; g < done.size(); ++g)
-    if (!done[g]) pending.push_back(g);
+    if (!done.has(g)) pending.push_back(g);
 
   // OMP_NUM_THREADS is bounded as --threads is.
   const int max_threads = std::min(mock::resolve_threads(options.threads), max_thread_count());
@@ -64,9 +64,8 @@ RunSummary run_campaign(const CampaignPlan& plan, const ExecutorFactory& factory
   auto finish_group = [&](GroupRows&& rows) {
     std::lock_guard<std::mutex> lock(mutex);
     if (stop) return;
-    journal.append(rows);
+    detail::complete_group(rows, journal, done);
     n_done += plan.groups[rows.group].size();
-    done[rows.group] = std::move(rows);
     progress.update(n_done);
     if (options.stop_after_groups && ++n_journaled >= *options.stop_after_groups) stop = true;
   };

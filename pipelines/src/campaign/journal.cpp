@@ -326,6 +326,6 @@ Journal::~Journal() {
   if (fd_ >= 0) ::close(fd_);
 }
 
-void Journal::append(const GroupRows& rows) { write_all(fd_, serialize_group(rows), path_); }
+void Journal::append(const std::string& entry) { write_all(fd_, entry, path_); }
 
 }  // namespace pipelines

@@ -60,8 +60,9 @@ class Journal {
   // Why entries of the existing journal were dropped ("" if none was damaged).
   const std::string& damaged() const { return damaged_; }
 
-  // Appends one entry and fsyncs it. Not thread-safe: call from one thread.
-  void append(const GroupRows& rows);
+  // Appends one entry (serialize_group's text) and fsyncs it. Not
+  // thread-safe: call from one thread.
+  void append(const std::string& entry);
 
   static std::filesystem::path path_in(const std::filesystem::path& dir) { return dir / ".twmock-journal"; }
 

@@ -108,9 +108,8 @@ OpenRun open_run(const CampaignPlan& plan, const RunOptions& options, const Task
   if (!run.journal->damaged().empty())
     std::fprintf(stderr, "twmock: warning: %s\n", run.journal->damaged().c_str());
   run.dir->begin();
-  run.done.resize(plan.groups.size());
-  for (const auto& r : run.journal->recovered())
-    if (!run.done[r.group]) run.done[r.group] = r;
+  run.done = CompletedGroups(plan.groups.size());
+  for (const auto& r : run.journal->recovered()) run.done.add(r.group, serialize_group(r));
   return run;
 }
 

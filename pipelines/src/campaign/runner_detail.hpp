@@ -6,6 +6,7 @@
 #include <string>
 #include <vector>
 
+#include "completed_groups.hpp"
 #include "journal.hpp"
 #include "pipelines/campaign.hpp"
 
@@ -27,8 +28,9 @@ struct OutputContext {
 // Writes results.csv, slits.csv, profiles.csv (if asked), resolved_config.yaml
 // and manifest.json, each atomically; `done` must hold every group. Returns
 // the names written (for the completion marker).
-std::vector<std::string> write_outputs(const CampaignPlan& plan, const std::vector<std::optional<GroupRows>>& done,
-                   const RunOptions& options, const OutputContext& context, RunSummary& summary);
+std::vector<std::string> write_outputs(const CampaignPlan& plan, const CompletedGroups& done,
+                                       const RunOptions& options, const OutputContext& context,
+                                       RunSummary& summary);
 
 // The per-process state (FFTW wisdom) a run starts from: on resume the one
 // stored in the output directory, else options.fft_wisdom_file if it exists,
@@ -68,7 +70,7 @@ class RunDirectory;
 struct OpenRun {
   std::unique_ptr<RunDirectory> dir;
   std::unique_ptr<Journal> journal;
-  std::vector<std::optional<GroupRows>> done;
+  CompletedGroups done;
   OpenRun();
   OpenRun(OpenRun&&) noexcept;
   OpenRun& operator=(OpenRun&&) noexcept;
@@ -77,7 +79,10 @@ struct OpenRun {
 OpenRun open_run(const CampaignPlan& plan, const RunOptions& options, const TaskExecutor& probe);
 
 std::string utc_now_iso8601();
-std::size_t tasks_in(const CampaignPlan& plan, const std::vector<std::optional<GroupRows>>& done);
+std::size_t tasks_in(const CampaignPlan& plan, const CompletedGroups& done);
+
+// Journals a completed group and keeps its rows in `done` (one serialization).
+void complete_group(const GroupRows& rows, Journal& journal, CompletedGroups& done);
 
 #ifdef TWMOCK_WITH_MPI
 RunSummary run_campaign_mpi(const CampaignPlan& plan, const ExecutorFactory& factory,

@@ -7,6 +7,7 @@
 #include <initializer_list>
 #include <optional>
 #include <string>
+#include <string_view>
 #include <variant>
 #include <vector>
 
@@ -82,5 +83,40 @@ class CsvTable {
 // Writes `text` to `path` atomically (temporary name in the same directory,
 // then rename); throws InputError naming the path on failure.
 void write_text_atomically(const std::filesystem::path& path, const std::string& text);
+
+// A file written in pieces under a temporary name in its directory (never
+// through a symbolic link) and renamed over `path` by commit(); removed if
+// never committed. Throws InputError naming `path` on failure.
+class AtomicFile {
+ public:
+  explicit AtomicFile(std::filesystem::path path);
+  ~AtomicFile();
+  AtomicFile(const AtomicFile&) = delete;
+  AtomicFile& operator=(const AtomicFile&) = delete;
+
+  void append(std::string_view text);  // buffered: written 1 MB at a time
+  void commit();                       // flush, fsync, rename
+
+ private:
+  void flush();
+  std::filesystem::path path_, tmp_;
+  int fd_ = -1;
+  std::string buffer_;
+};
+
+// A CSV table written row by row as CsvTable::write would write it, without
+// holding the table: for campaign outputs that hold their rows already.
+class CsvWriter {
+ public:
+  CsvWriter(const std::filesystem::path& path, std::vector<std::string> columns);
+  // One row of unquoted text cells; throws Error if it has not one per column.
+  void add_row(const std::vector<std::string>& cells);
+  void commit() { file_.commit(); }
+
+ private:
+  AtomicFile file_;
+  std::size_t n_columns_;
+  std::size_t n_rows_ = 0;
+};
 
 }  // namespace twcore

@@ -18,15 +18,28 @@ namespace twcore {
 
 namespace {
 
-std::string quoted_if_needed(const std::string& text) {
-  if (text.find_first_of(",\"\n\r") == std::string::npos) return text;
-  std::string out = "\"";
-  for (const char c : text) {
-    if (c == '"') out += '"';
-    out += c;
+// One CSV line: the fields quoted where they need it (RFC 4180), '\n' ended.
+void append_line(std::string& out, const std::vector<std::string>& fields) {
+  for (std::size_t k = 0; k < fields.size(); ++k) {
+    if (k > 0) out += ',';
+    const std::string& text = fields[k];
+    if (text.find_first_of(",\"\n\r") == std::string::npos) {
+      out += text;
+      continue;
+    }
+    out += '"';
+    for (const char c : text) {
+      if (c == '"') out += '"';
+      out += c;
+    }
+    out += '"';
   }
-  out += '"';
-  return out;
+  out += '\n';
+}
+
+std::string row_size_error(std::size_t row, std::size_t n_values, std::size_t n_columns) {
+  return "CsvTable: row " + std::to_string(row) + " has " + std::to_string(n_values) +
+         " values but the table has " + std::to_string(n_columns) + " columns";
 }
 
 }  // namespace
@@ -60,10 +73,7 @@ CsvTable::CsvTable(std::vector<std::string> columns) : columns_(std::move(column
 }
 
 void CsvTable::add_row(std::vector<CsvValue> row) {
-  if (row.size() != columns_.size()) {
-    throw Error("CsvTable: row " + std::to_string(rows_.size() + 1) + " has " + std::to_string(row.size()) +
-                " values but the table has " + std::to_string(columns_.size()) + " columns");
-  }
+  if (row.size() != columns_.size()) throw Error(row_size_error(rows_.size() + 1, row.size(), columns_.size()));
   std::vector<std::string> text;
   text.reserve(row.size());
   for (const auto& value : row) text.push_back(value.text());
@@ -73,49 +83,87 @@ void CsvTable::add_row(std::vector<CsvValue> row) {
 
 std::string CsvTable::to_string() const {
   std::string out;
-  auto append_line = [&out](const std::vector<std::string>& fields) {
-    for (std::size_t k = 0; k < fields.size(); ++k) {
-      if (k > 0) out += ',';
-      out += quoted_if_needed(fields[k]);
-    }
-    out += '\n';
-  };
-  append_line(columns_);
-  for (const auto& row : rows_) append_line(row);
+  append_line(out, columns_);
+  for (const auto& row : rows_) append_line(out, row);
   return out;
 }
 
 void CsvTable::write(const std::filesystem::path& path) const { write_text_atomically(path, to_string()); }
 
 void write_text_atomically(const std::filesystem::path& path, const std::string& text) {
+  AtomicFile file(path);
+  file.append(text);
+  file.commit();
+}
+
+AtomicFile::AtomicFile(std::filesystem::path path) : path_(std::move(path)) {
   // A fresh name (O_EXCL, never through a symbolic link: a link planted
   // under the temporary's name must not redirect the write), written,
   // flushed to disk, then renamed over the target.
   static std::atomic<unsigned> counter{0};
-  std::filesystem::path tmp = path;
-  tmp += ".tmp-" + std::to_string(::getpid()) + "-" + std::to_string(counter++);
-  const int fd = ::open(tmp.c_str(), O_WRONLY | O_CREAT | O_EXCL | O_NOFOLLOW | O_CLOEXEC, 0644);
-  if (fd < 0)
-    throw InputError(path.string() + ": cannot create " + tmp.filename().string() + ": " + std::strerror(errno));
+  tmp_ = path_;
+  tmp_ += ".tmp-" + std::to_string(::getpid()) + "-" + std::to_string(counter++);
+  fd_ = ::open(tmp_.c_str(), O_WRONLY | O_CREAT | O_EXCL | O_NOFOLLOW | O_CLOEXEC, 0644);
+  if (fd_ < 0)
+    throw InputError(path_.string() + ": cannot create " + tmp_.filename().string() + ": " + std::strerror(errno));
+}
+
+AtomicFile::~AtomicFile() {
+  if (fd_ >= 0) {  // not committed: nothing half-written is left
+    ::close(fd_);
+    ::unlink(tmp_.c_str());
+  }
+}
+
+void AtomicFile::append(std::string_view text) {
+  buffer_.append(text);
+  if (buffer_.size() >= (std::size_t{1} << 20)) flush();
+}
+
+void AtomicFile::flush() {
   std::size_t done = 0;
   int error = 0;
-  while (done < text.size() && error == 0) {
-    const ssize_t n = ::write(fd, text.data() + done, text.size() - done);
+  while (done < buffer_.size() && error == 0) {
+    const ssize_t n = ::write(fd_, buffer_.data() + done, buffer_.size() - done);
     if (n < 0 && errno != EINTR) error = errno;
     if (n > 0) done += static_cast<std::size_t>(n);
   }
-  if (error == 0 && ::fsync(fd) != 0) error = errno;
-  if (::close(fd) != 0 && error == 0) error = errno;
+  buffer_.clear();
+  if (error != 0) throw InputError(path_.string() + ": write failed: " + std::strerror(error));
+}
+
+void AtomicFile::commit() {
+  require<Error>(fd_ >= 0, "AtomicFile: committed twice");
+  flush();
+  int error = ::fsync(fd_) != 0 ? errno : 0;
+  if (::close(fd_) != 0 && error == 0) error = errno;
+  fd_ = -1;
   if (error != 0) {
-    ::unlink(tmp.c_str());
-    throw InputError(path.string() + ": write failed: " + std::strerror(error));
+    ::unlink(tmp_.c_str());
+    throw InputError(path_.string() + ": write failed: " + std::strerror(error));
   }
-  if (::rename(tmp.c_str(), path.c_str()) != 0) {
+  if (::rename(tmp_.c_str(), path_.c_str()) != 0) {
     const int e = errno;
-    ::unlink(tmp.c_str());
-    throw InputError(path.string() + ": cannot rename the completed temporary file into place: " +
+    ::unlink(tmp_.c_str());
+    throw InputError(path_.string() + ": cannot rename the completed temporary file into place: " +
                      std::strerror(e));
   }
+}
+
+CsvWriter::CsvWriter(const std::filesystem::path& path, std::vector<std::string> columns)
+    : file_(path), n_columns_(columns.size()) {
+  require<Error>(!columns.empty(), "CsvTable: a table needs at least one column");
+  std::string line;
+  append_line(line, columns);
+  file_.append(line);
+}
+
+void CsvWriter::add_row(const std::vector<std::string>& cells) {
+  ++n_rows_;
+  if (cells.size() != n_columns_) throw Error(row_size_error(n_rows_, cells.size(), n_columns_));
+  std::string line;
+  append_line(line, cells);
+  file_.append(line);
 }
 
 }  // namespace twcore

@@ -86,3 +86,39 @@ TEST_CASE("the config digits: 12 significant, -0 as 0; shortest round-trips", "[
   CHECK_THROWS_AS(twcore::format_number(std::numeric_limits<double>::infinity(), twcore::Digits::config),
                   twcore::NumericalError);
 }
+
+TEST_CASE("CsvWriter streams the bytes CsvTable writes; nothing is left until commit", "[csv]") {
+  twmock_test::ScratchDir dir("csv_writer");
+  auto read = [](const std::filesystem::path& p) {
+    std::ifstream in(p);
+    std::stringstream ss;
+    ss << in.rdbuf();
+    return ss.str();
+  };
+  auto entries = [&] {
+    int n = 0;
+    for ([[maybe_unused]] const auto& e : std::filesystem::directory_iterator(dir.path())) ++n;
+    return n;
+  };
+  CsvTable table({"reason", "x"});
+  {
+    twcore::CsvWriter w(dir / "w.csv", {"reason", "x"});
+    // More than the writer's 1 MB buffer, quoting included.
+    for (int k = 0; k < 30000; ++k) {
+      const std::vector<std::string> row = {"a, b \"c\" " + std::to_string(k) + std::string(40, 'z'), "0.1"};
+      table.add_row({row[0], row[1]});
+      w.add_row(row);
+    }
+    CHECK_THROWS_WITH(w.add_row({"one"}), Catch::Contains("1 values") && Catch::Contains("2 columns"));
+    CHECK_FALSE(std::filesystem::exists(dir / "w.csv"));
+    w.commit();
+  }
+  CHECK(read(dir / "w.csv") == table.to_string());
+  CHECK(entries() == 1);
+  {
+    twcore::CsvWriter abandoned(dir / "abandoned.csv", {"x"});
+    abandoned.add_row({"1"});
+  }  // not committed: no file, no temporary
+  CHECK(entries() == 1);
+  CHECK_THROWS_AS(twcore::CsvWriter(dir / "no_such_dir" / "t.csv", {"x"}), twcore::InputError);
+}

@@ -10,6 +10,8 @@
 #include <chrono>
 #include <cmath>
 #include <memory>
+#include <mutex>
+#include <vector>
 
 #include "maps.hpp"
 #include "mock/observe.hpp"
@@ -144,6 +146,38 @@ Maps from_arrays(const py::array& flux, const py::array& vel, double spaxel_arcs
   return out;
 }
 
+// The projectors of observe() calls, kept between calls and lent to any
+// thread: as many as calls have run at once.
+class ProjectorLease {
+ public:
+  ProjectorLease() {
+    const std::lock_guard<std::mutex> lock(mutex());
+    if (!idle().empty()) {
+      projector_ = std::move(idle().back());
+      idle().pop_back();
+    }
+    if (!projector_) projector_ = std::make_unique<mock::Projector>();
+  }
+  ~ProjectorLease() {
+    const std::lock_guard<std::mutex> lock(mutex());
+    idle().push_back(std::move(projector_));
+  }
+  ProjectorLease(const ProjectorLease&) = delete;
+  ProjectorLease& operator=(const ProjectorLease&) = delete;
+  mock::Projector& projector() const { return *projector_; }
+
+ private:
+  static std::mutex& mutex() {
+    static std::mutex m;
+    return m;
+  }
+  static std::vector<std::unique_ptr<mock::Projector>>& idle() {
+    static auto* pool = new std::vector<std::unique_ptr<mock::Projector>>();  // never destroyed: no order at exit
+    return *pool;
+  }
+  std::unique_ptr<mock::Projector> projector_;
+};
+
 py::object opt(const std::optional<double>& v) {
   return v ? py::object(py::float_(*v)) : py::object(py::none());
 }
@@ -156,13 +190,14 @@ twcore::MapSet observe_view(const mock::ParticleSet& particles, const pipelines:
                             std::optional<mock::VoronoiResult>* bins = nullptr,
                             std::string* no_field = nullptr,
                             std::optional<twcore::FieldOfView>* field = nullptr) {
-  // One projector per Python thread, kept: its per-thread integer grids are
-  // reused from view to view (zeroed, not reallocated). A fresh projector
-  // per call made a second Python thread map and unmap those grids on every
-  // view, and the unmapping stalled both threads (4x slower per view;
-  // docs/PERFORMANCE.md, "Python"). The deposit is exact, so reuse changes
-  // no number.
-  thread_local mock::Projector projector;
+  // A projector lent from the pool, its integer grids reused (zeroed, not
+  // reallocated). A fresh projector per call made a second Python thread map
+  // and unmap those grids on every view, and the unmapping stalled both
+  // threads (4x slower per view); one per Python thread still made a new
+  // thread's first view allocate and fault in its own (docs/PERFORMANCE.md,
+  // "Python"). The deposit is exact, so which projector runs changes no number.
+  const ProjectorLease lease;
+  mock::Projector& projector = lease.projector();
   twcore::MapSet maps = mock::observe(particles, c.view, c.observation, shared_convolver(), projector);
   maps.provenance.omega_true_kms_kpc = omega_true;
   pipelines::ObservedTask observed = pipelines::observe_task(std::move(maps), c, c.snapshot.re_kpc);

@@ -80,8 +80,8 @@ py::list typed_columns(const twcore::CsvTable& t) {
 void bind_measure(py::module_& m) {
   m.def(
       "_measure",
-      [](const Maps& maps, const std::vector<std::string>& sets, bool width_given, bool footprint_given,
-         int threads) {
+      [](const Maps& maps, const std::vector<std::string>& sets, bool methods_given, bool width_given,
+         bool footprint_given, int threads) {
         // The planner checks an aligned footprint against the config's own
         // grid; here the grid is the maps', checked when the slits are laid
         // (twcore::check_slit_footprint, the same check): plan with exact
@@ -108,12 +108,9 @@ void bind_measure(py::module_& m) {
         if (maps.observed && !o.phi_bar_deg) {
           o.phi_bar_deg = pipelines::task_phi_bar_deg(maps.observed->config);  // as the executor's task
         }
+        if (!methods_given) o.methods = twcore::default_methods(ms);
         if (!width_given) o.slit_width_arcsec = twcore::default_slit_width_arcsec(ms.geometry.spaxel_arcsec);
-        if (!footprint_given) {
-          const bool tiles = twcore::aligned_footprint_tiles(ms, o.slit_width_arcsec);
-          o.footprint =
-              tiles && !c.pa_scan.enabled ? twcore::SlitFootprint::aligned : twcore::SlitFootprint::exact;
-        }
+        if (!footprint_given) o.footprint = twcore::default_footprint(ms, o.slit_width_arcsec, c.pa_scan.enabled);
         if (maps.observed && !maps.observed->no_field.empty())
           throw twcore::NumericalError(maps.observed->no_field);  // the executor's undefined rows
         o.validate("tw");
@@ -179,7 +176,7 @@ void bind_measure(py::module_& m) {
         d["two_pattern"] = two;
         return d;
       },
-      py::arg("maps"), py::arg("sets"), py::arg("width_given"), py::arg("footprint_given"),
+      py::arg("maps"), py::arg("sets"), py::arg("methods_given"), py::arg("width_given"), py::arg("footprint_given"),
       py::arg("threads") = 0);
 }
 

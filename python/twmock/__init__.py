@@ -361,14 +361,17 @@ Maps.from_arrays = staticmethod(_maps_from_arrays)
 def measure(maps, *, threads=0, **tw):
     """The TW method on `maps` with the `tw:` keys (methods, slits,
     slit_width_arcsec, footprint, half_length_kpc, xc_vsys={...},
-    uncertainty={...}, pa_scan={...}, ...). As `twmock measure`, a slit width
-    not given is the whole number of spaxels nearest 1.2", a footprint not
-    given aligned where spaxel rows tile the slits, else exact. Returns a
-    Measurement."""
+    uncertainty={...}, pa_scan={...}, ...). As `twmock measure`, methods not
+    given are tw_average and tw_fit (and mk when the maps carry an LOSVD
+    cube), a slit width not given is the whole number of spaxels nearest
+    1.2", a footprint not given aligned where spaxel rows tile the slits,
+    else exact. Returns a Measurement."""
     if not isinstance(maps, Maps):
         raise ValueError("twmock.measure: expected a twmock.Maps (observe, read_maps, Maps.from_arrays)")
     sets = _overrides(["tw"], tw, "twmock.measure")
-    raw = _c._measure(maps, sets, "slit_width_arcsec" in tw, "footprint" in tw, _check_threads(threads))
+    raw = _c._measure(
+        maps, sets, "methods" in tw, "slit_width_arcsec" in tw, "footprint" in tw, _check_threads(threads)
+    )
     return Measurement(raw)
 
 

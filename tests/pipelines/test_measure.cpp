@@ -44,9 +44,10 @@ TEST_CASE("twmock measure on a written FITS map set reproduces the in-memory res
   const Run r = twmock("measure " + (dir / "maps.fits").string() + " --out " + (dir / "out").string(), dir);
   INFO(r.out << r.err);
   REQUIRE(r.code == 0);
-  // The command's defaults are TwOptions' with all three methods (aligned at PA 90).
+  // The command's defaults are TwOptions' (aligned at PA 90), with TW
+  // averaging and fitting: no MK, as the maps carry no LOSVD cube.
   twcore::TwOptions o;
-  o.methods = {twcore::TwMethod::tw_average, twcore::TwMethod::tw_fit, twcore::TwMethod::mk};
+  o.methods = {twcore::TwMethod::tw_average, twcore::TwMethod::tw_fit};
   const twcore::TwResult mem = twcore::measure_tw(maps, o);
   const auto results = read_csv(dir / "out" / "results.csv");
   REQUIRE(results.size() == mem.methods.size());

@@ -119,6 +119,22 @@ def test_measure_equals_twmock_measure(twmock_bin, tmp_path, galaxy):
             assert a[col] == b[col], (col, a[col], b[col])
 
 
+def test_measure_default_methods_equal_twmock_measure(twmock_bin, tmp_path, galaxy):
+    # Methods not given: TW averaging and fitting, and MK only for maps with an LOSVD cube, alike.
+    for cube in (False, True):
+        maps = twmock.observe(galaxy, phi_bar=30, incl=60, cube={"enabled": cube})
+        assert (maps.losvd is not None) == cube
+        path = tmp_path / f"maps_{cube}.fits"
+        maps.to_fits(path)
+        out = tmp_path / f"measure_{cube}"
+        cli(twmock_bin, "measure", str(path), "--out", str(out))
+        m = twmock.measure(twmock.read_maps(path))
+        cli_methods = [row["method"] for row in read_csv(out / "results.csv")]
+        assert cli_methods == list(m.methods)
+        assert cli_methods == ["tw_average", "tw_fit", "tw_fit_odr"] + (["mk"] if cube else [])
+        assert twmock.measure(maps).methods == m.methods
+
+
 def test_run_equals_twmock_run(twmock_bin, tmp_path):
     sets = [f"model.n_particles={N_PARTICLES}", "view.incl=[40, 60]", "tw.methods=[tw_fit]"]
     results, _ = run_cli(twmock_bin, tmp_path, sets)

@@ -81,6 +81,13 @@ TEST_CASE("MK from the collapsed cube agrees with TW fitting; without a cube it 
     if (s.used) CHECK_THAT(*s.mk_v_mean_kms, WithinAbs(*s.v_mean_kms, 1e-3));
 }
 
+TEST_CASE("measure's default methods add MK only when the maps carry a cube", "[tw][mk]") {
+  MapSet maps = tw_test::bar_maps(45.0, 45.0);
+  CHECK(default_methods(maps) == std::vector<TwMethod>{TwMethod::tw_average, TwMethod::tw_fit});
+  add_cube(maps);
+  CHECK(default_methods(maps) == std::vector<TwMethod>{TwMethod::tw_average, TwMethod::tw_fit, TwMethod::mk});
+}
+
 TEST_CASE("the PA diagnostic's scatter about the mean prefers the true PA", "[tw][pa]") {
   // The true disk is turned by +3 deg from the assumed major axis.
   const MapSet maps = tw_test::bar_maps(45.0, 45.0, 90.0, 3.0);

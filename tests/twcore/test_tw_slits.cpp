@@ -58,6 +58,15 @@ TEST_CASE("aligned slits need the major axis on X_grid and rows that tile", "[sl
   CHECK_THAT(specs[0].offset_arcsec, WithinAbs(0.4, 1e-12));
 }
 
+TEST_CASE("measure's default footprint: aligned where rows tile, exact otherwise and with the PA scan",
+          "[slits]") {
+  CHECK(default_footprint(simple_maps(), 1.2, false) == SlitFootprint::aligned);  // 3 spaxels about the centre
+  CHECK(default_footprint(simple_maps(), 1.2, true) == SlitFootprint::exact);
+  CHECK(default_footprint(simple_maps(), 0.8, false) == SlitFootprint::exact);  // 2 spaxels: no row tiling
+  CHECK(default_footprint(simple_maps(61, 80.0), 1.2, false) == SlitFootprint::exact);  // axis off X_grid
+  CHECK(default_footprint(simple_maps(61, -90.0), 1.2, false) == SlitFootprint::aligned);
+}
+
 TEST_CASE("at PA_disk = 90 the three footprints are the same spaxel rows", "[slits][differential]") {
   const MapSet m = simple_maps();
   TwOptions o;

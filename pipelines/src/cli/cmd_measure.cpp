@@ -135,11 +135,11 @@ struct TwSetup {
   bool footprint_auto = true;
   std::optional<std::string> slit_width_text;
   bool slit_width_from_config = false;
+  bool methods_given = false;  // by --methods or the config file
 };
 
 TwSetup tw_setup(const MeasureArgs& a) {
   TwSetup s;
-  s.options.methods = {twcore::TwMethod::tw_average, twcore::TwMethod::tw_fit, twcore::TwMethod::mk};
   if (!a.config.empty()) {
     const CampaignConfig config = load_campaign_config(std::filesystem::path(a.config), {});
     for (const auto& axis : config.axes) {
@@ -157,6 +157,7 @@ TwSetup tw_setup(const MeasureArgs& a) {
     const YAML::Node root = YAML::LoadFile(a.config);
     s.slit_width_from_config = root["tw"] && root["tw"]["slit_width_arcsec"];
     s.footprint_auto = !(root["tw"] && root["tw"]["footprint"]);
+    s.methods_given = root["tw"] && root["tw"]["methods"];
   }
   const TwFlags& f = a.tw;
   twcore::TwOptions& o = s.options;
@@ -169,6 +170,7 @@ TwSetup tw_setup(const MeasureArgs& a) {
     o.methods.clear();
     for (const auto& m : f.methods) o.methods.push_back(twcore::parse_enum<twcore::TwMethod>(m, "--methods"));
     mark("methods");
+    s.methods_given = true;
   }
   if (f.slit_width) {
     s.slit_width_text = f.slit_width;
@@ -393,6 +395,7 @@ void run_measure(const MeasureArgs& a) {
   }
   twcore::TwOptions& o = setup.options;
   std::string width_note, footprint_note;
+  if (!setup.methods_given) o.methods = twcore::default_methods(maps);
   try {
     if (setup.slit_width_text) {
       o.slit_width_arcsec =
@@ -404,8 +407,8 @@ void run_measure(const MeasureArgs& a) {
     if (setup.footprint_auto) {
       // Whole rows only where they tile exactly; exact fractions otherwise.
       // The PA scan's trial axes leave the rows: exact there too.
+      o.footprint = twcore::default_footprint(maps, o.slit_width_arcsec, setup.pa_scan);
       const bool tiles = twcore::aligned_footprint_tiles(maps, o.slit_width_arcsec);
-      o.footprint = tiles && !setup.pa_scan ? twcore::SlitFootprint::aligned : twcore::SlitFootprint::exact;
       footprint_note += !tiles          ? " (auto: whole rows do not tile these slits)"
                         : setup.pa_scan ? " (auto: the PA scan turns the slits off the rows)"
                                         : " (auto: whole spaxel rows tile)";
@@ -484,7 +487,7 @@ void add_measure_command(CLI::App& app) {
       "slit width: arcsec (1.2), spaxels (3spx) or kpc (0.6kpc); default: whole spaxels nearest 1.2\"");
   cmd->add_option("--half-length", t.half_length_kpc, "slit half-length [kpc] (default 10)");
   cmd->add_option("--footprint", t.footprint, "auto, aligned, irregular or exact (default auto)");
-  cmd->add_option("--methods", t.methods, "tw_average, tw_fit, mk (comma-separated)")->delimiter(',');
+  cmd->add_option("--methods", t.methods, "tw_average, tw_fit, mk (comma-separated; default tw_average,tw_fit, and mk when the maps carry an LOSVD cube)")->delimiter(',');
   cmd->add_option("--slits", t.slits, "inner or all (default inner)");
   cmd->add_option("--offsets", t.offsets_arcsec, "explicit slit offsets [arcsec] (comma-separated)")
       ->delimiter(',');

@@ -108,6 +108,12 @@ void check_slit_footprint(const SkyGeometry& geometry, const TwOptions& options)
 // about a central slit, or pairs touching on the axis; see slit_layout).
 bool aligned_footprint_tiles(const MapSet& maps, double width_arcsec);
 
+// The footprint `twmock measure` and twmock.measure() take when none is
+// given: whole spaxel rows where they tile these slits exactly, exact
+// fractions otherwise, and always with the PA scan (its trial axes leave
+// the rows).
+SlitFootprint default_footprint(const MapSet& maps, double width_arcsec, bool pa_scan);
+
 // The default slit width on a grid of this spaxel: the whole number of
 // spaxels nearest the paper's 1.2" (3 spaxels of 0.4"; Sect. 3.3), at least one.
 double default_slit_width_arcsec(double spaxel_arcsec);

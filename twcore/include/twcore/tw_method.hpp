@@ -161,5 +161,10 @@ TwResult measure_tw(const MapSet& maps, const TwOptions& options,
 // Carlo realisation or one PA trial costs.
 TwResult measure_tw_core(const MapSet& maps, const TwOptions& options);
 
+// The methods `twmock measure` and twmock.measure() run when none are
+// given: TW averaging and fitting, and the MK method when the maps carry an
+// LOSVD cube (without one it has nothing to measure).
+std::vector<TwMethod> default_methods(const MapSet& maps);
+
 
 }  // namespace twcore

@@ -67,6 +67,10 @@ bool aligned_footprint_tiles(const MapSet& maps, double width_arcsec) {
   return t.central || t.touching;
 }
 
+SlitFootprint default_footprint(const MapSet& maps, double width_arcsec, bool pa_scan) {
+  return aligned_footprint_tiles(maps, width_arcsec) && !pa_scan ? SlitFootprint::aligned : SlitFootprint::exact;
+}
+
 double default_slit_width_arcsec(double spaxel_arcsec) {
   const double paper_width_arcsec = 1.2;  // 3 x 0.4" (paper Sect. 3.3)
   const double w = std::max(1.0, std::round(paper_width_arcsec / spaxel_arcsec)) * spaxel_arcsec;

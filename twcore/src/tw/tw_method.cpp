@@ -346,6 +346,12 @@ TwResult measure(const MapSet& maps, const TwOptions& options, bool extras,
 
 }  // namespace detail
 
+std::vector<TwMethod> default_methods(const MapSet& maps) {
+  std::vector<TwMethod> methods = {TwMethod::tw_average, TwMethod::tw_fit};
+  if (maps.losvd) methods.push_back(TwMethod::mk);
+  return methods;
+}
+
 TwResult measure_tw(const MapSet& maps, const TwOptions& options, std::span<const Resampling> resamplings) {
   return detail::measure(maps, options, true, resamplings);
 }

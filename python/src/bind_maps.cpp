@@ -151,29 +151,32 @@ Maps from_arrays(const py::array& flux, const py::array& vel, double spaxel_arcs
 class ProjectorLease {
  public:
   ProjectorLease() {
-    const std::lock_guard<std::mutex> lock(mutex());
-    if (!idle().empty()) {
-      projector_ = std::move(idle().back());
-      idle().pop_back();
+    Pool& p = pool();
+    const std::lock_guard<std::mutex> lock(p.mutex);
+    if (p.idle.empty()) {
+      projector_ = std::make_unique<mock::Projector>();
+    } else {
+      projector_ = std::move(p.idle.back());
+      p.idle.pop_back();
     }
-    if (!projector_) projector_ = std::make_unique<mock::Projector>();
   }
   ~ProjectorLease() {
-    const std::lock_guard<std::mutex> lock(mutex());
-    idle().push_back(std::move(projector_));
+    Pool& p = pool();
+    const std::lock_guard<std::mutex> lock(p.mutex);
+    p.idle.push_back(std::move(projector_));
   }
   ProjectorLease(const ProjectorLease&) = delete;
   ProjectorLease& operator=(const ProjectorLease&) = delete;
   mock::Projector& projector() const { return *projector_; }
 
  private:
-  static std::mutex& mutex() {
-    static std::mutex m;
-    return m;
-  }
-  static std::vector<std::unique_ptr<mock::Projector>>& idle() {
-    static auto* pool = new std::vector<std::unique_ptr<mock::Projector>>();  // never destroyed: no order at exit
-    return *pool;
+  struct Pool {
+    std::mutex mutex;
+    std::vector<std::unique_ptr<mock::Projector>> idle;
+  };
+  static Pool& pool() {
+    static auto* p = new Pool;  // never destroyed: no order of destruction at exit
+    return *p;
   }
   std::unique_ptr<mock::Projector> projector_;
 };

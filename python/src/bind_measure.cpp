@@ -110,7 +110,8 @@ void bind_measure(py::module_& m) {
         }
         if (!methods_given) o.methods = twcore::default_methods(ms);
         if (!width_given) o.slit_width_arcsec = twcore::default_slit_width_arcsec(ms.geometry.spaxel_arcsec);
-        if (!footprint_given) o.footprint = twcore::default_footprint(ms, o.slit_width_arcsec, c.pa_scan.enabled);
+        if (!footprint_given)
+          o.footprint = twcore::default_footprint(ms, o.slit_width_arcsec, c.pa_scan.enabled);
         if (maps.observed && !maps.observed->no_field.empty())
           throw twcore::NumericalError(maps.observed->no_field);  // the executor's undefined rows
         o.validate("tw");
@@ -176,8 +177,8 @@ void bind_measure(py::module_& m) {
         d["two_pattern"] = two;
         return d;
       },
-      py::arg("maps"), py::arg("sets"), py::arg("methods_given"), py::arg("width_given"), py::arg("footprint_given"),
-      py::arg("threads") = 0);
+      py::arg("maps"), py::arg("sets"), py::arg("methods_given"), py::arg("width_given"),
+      py::arg("footprint_given"), py::arg("threads") = 0);
 }
 
 }  // namespace twmock_python

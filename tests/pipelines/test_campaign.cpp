@@ -157,7 +157,8 @@ TEST_CASE("completed groups keep their rows as text, in blocks, and read them ba
     GroupRows g;
     g.group = id;
     for (std::size_t r = 0; r < n_rows; ++r)
-      g.slits.push_back({std::to_string(id), std::string(cell_size, static_cast<char>('a' + r % 26)), "x,\"y\""});
+      g.slits.push_back(
+          {std::to_string(id), std::string(cell_size, static_cast<char>('a' + r % 26)), "x,\"y\""});
     g.results = {{"tab\there", "new\nline", ""}};
     g.stage_seconds["tw"] = 0.125 * static_cast<double>(id);
     return g;

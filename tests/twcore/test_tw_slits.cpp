@@ -60,7 +60,8 @@ TEST_CASE("aligned slits need the major axis on X_grid and rows that tile", "[sl
 
 TEST_CASE("measure's default footprint: aligned where rows tile, exact otherwise and with the PA scan",
           "[slits]") {
-  CHECK(default_footprint(simple_maps(), 1.2, false) == SlitFootprint::aligned);  // 3 spaxels about the centre
+  // 3 spaxels about the centre tile the rows.
+  CHECK(default_footprint(simple_maps(), 1.2, false) == SlitFootprint::aligned);
   CHECK(default_footprint(simple_maps(), 1.2, true) == SlitFootprint::exact);
   CHECK(default_footprint(simple_maps(), 0.8, false) == SlitFootprint::exact);  // 2 spaxels: no row tiling
   CHECK(default_footprint(simple_maps(61, 80.0), 1.2, false) == SlitFootprint::exact);  // axis off X_grid

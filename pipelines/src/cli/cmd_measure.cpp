@@ -405,8 +405,6 @@ void run_measure(const MeasureArgs& a) {
       width_note = " (default: the whole number of spaxels nearest 1.2\")";
     }
     if (setup.footprint_auto) {
-      // Whole rows only where they tile exactly; exact fractions otherwise.
-      // The PA scan's trial axes leave the rows: exact there too.
       o.footprint = twcore::default_footprint(maps, o.slit_width_arcsec, setup.pa_scan);
       const bool tiles = twcore::aligned_footprint_tiles(maps, o.slit_width_arcsec);
       footprint_note += !tiles          ? " (auto: whole rows do not tile these slits)"
@@ -487,7 +485,10 @@ void add_measure_command(CLI::App& app) {
       "slit width: arcsec (1.2), spaxels (3spx) or kpc (0.6kpc); default: whole spaxels nearest 1.2\"");
   cmd->add_option("--half-length", t.half_length_kpc, "slit half-length [kpc] (default 10)");
   cmd->add_option("--footprint", t.footprint, "auto, aligned, irregular or exact (default auto)");
-  cmd->add_option("--methods", t.methods, "tw_average, tw_fit, mk (comma-separated; default tw_average,tw_fit, and mk when the maps carry an LOSVD cube)")->delimiter(',');
+  cmd->add_option("--methods", t.methods,
+                  "tw_average, tw_fit, mk (comma-separated; default tw_average,tw_fit, and mk when the maps "
+                  "carry an LOSVD cube)")
+      ->delimiter(',');
   cmd->add_option("--slits", t.slits, "inner or all (default inner)");
   cmd->add_option("--offsets", t.offsets_arcsec, "explicit slit offsets [arcsec] (comma-separated)")
       ->delimiter(',');

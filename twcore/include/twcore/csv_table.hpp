@@ -94,11 +94,12 @@ class AtomicFile {
   AtomicFile(const AtomicFile&) = delete;
   AtomicFile& operator=(const AtomicFile&) = delete;
 
-  void append(std::string_view text);  // buffered: written 1 MB at a time
+  void append(std::string_view text);  // buffered up to 1 MB
   void commit();                       // flush, fsync, rename
 
  private:
   void flush();
+  void write_all(std::string_view text);
   std::filesystem::path path_, tmp_;
   int fd_ = -1;
   std::string buffer_;

@@ -166,5 +166,4 @@ TwResult measure_tw_core(const MapSet& maps, const TwOptions& options);
 // LOSVD cube (without one it has nothing to measure).
 std::vector<TwMethod> default_methods(const MapSet& maps);
 
-
 }  // namespace twcore

@@ -73,7 +73,8 @@ CsvTable::CsvTable(std::vector<std::string> columns) : columns_(std::move(column
 }
 
 void CsvTable::add_row(std::vector<CsvValue> row) {
-  if (row.size() != columns_.size()) throw Error(row_size_error(rows_.size() + 1, row.size(), columns_.size()));
+  if (row.size() != columns_.size())
+    throw Error(row_size_error(rows_.size() + 1, row.size(), columns_.size()));
   std::vector<std::string> text;
   text.reserve(row.size());
   for (const auto& value : row) text.push_back(value.text());
@@ -105,7 +106,8 @@ AtomicFile::AtomicFile(std::filesystem::path path) : path_(std::move(path)) {
   tmp_ += ".tmp-" + std::to_string(::getpid()) + "-" + std::to_string(counter++);
   fd_ = ::open(tmp_.c_str(), O_WRONLY | O_CREAT | O_EXCL | O_NOFOLLOW | O_CLOEXEC, 0644);
   if (fd_ < 0)
-    throw InputError(path_.string() + ": cannot create " + tmp_.filename().string() + ": " + std::strerror(errno));
+    throw InputError(path_.string() + ": cannot create " + tmp_.filename().string() + ": " +
+                     std::strerror(errno));
 }
 
 AtomicFile::~AtomicFile() {
@@ -116,19 +118,28 @@ AtomicFile::~AtomicFile() {
 }
 
 void AtomicFile::append(std::string_view text) {
-  buffer_.append(text);
-  if (buffer_.size() >= (std::size_t{1} << 20)) flush();
+  constexpr std::size_t buffer_bytes = std::size_t{1} << 20;
+  if (buffer_.size() + text.size() < buffer_bytes) {
+    buffer_.append(text);
+    return;
+  }
+  flush();
+  write_all(text);  // a large piece goes to the file as it is, not copied
 }
 
 void AtomicFile::flush() {
+  write_all(buffer_);
+  buffer_.clear();
+}
+
+void AtomicFile::write_all(std::string_view text) {
   std::size_t done = 0;
   int error = 0;
-  while (done < buffer_.size() && error == 0) {
-    const ssize_t n = ::write(fd_, buffer_.data() + done, buffer_.size() - done);
+  while (done < text.size() && error == 0) {
+    const ssize_t n = ::write(fd_, text.data() + done, text.size() - done);
     if (n < 0 && errno != EINTR) error = errno;
     if (n > 0) done += static_cast<std::size_t>(n);
   }
-  buffer_.clear();
   if (error != 0) throw InputError(path_.string() + ": write failed: " + std::strerror(error));
 }
 

@@ -37,6 +37,11 @@ void append_line(std::string& out, const std::vector<std::string>& fields) {
   out += '\n';
 }
 
+// The checks CsvTable and CsvWriter share.
+void require_columns(std::size_t n_columns) {
+  require<Error>(n_columns > 0, "CsvTable: a table needs at least one column");
+}
+
 std::string row_size_error(std::size_t row, std::size_t n_values, std::size_t n_columns) {
   return "CsvTable: row " + std::to_string(row) + " has " + std::to_string(n_values) +
          " values but the table has " + std::to_string(n_columns) + " columns";
@@ -69,7 +74,7 @@ std::string CsvValue::text() const {
 }
 
 CsvTable::CsvTable(std::vector<std::string> columns) : columns_(std::move(columns)) {
-  require<Error>(!columns_.empty(), "CsvTable: a table needs at least one column");
+  require_columns(columns_.size());
 }
 
 void CsvTable::add_row(std::vector<CsvValue> row) {
@@ -163,7 +168,7 @@ void AtomicFile::commit() {
 
 CsvWriter::CsvWriter(const std::filesystem::path& path, std::vector<std::string> columns)
     : file_(path), n_columns_(columns.size()) {
-  require<Error>(!columns.empty(), "CsvTable: a table needs at least one column");
+  require_columns(columns.size());
   std::string line;
   append_line(line, columns);
   file_.append(line);

@@ -58,12 +58,14 @@ TEST_CASE("coverage: the default error bar covers Omega_b as often as it claims"
         scatter.add(dev, m->omega_err_scatter);
         jackknife.add(dev, m->omega_err_jackknife);
         CHECK(m->omega_err_method == "particle_jackknife");
-        // Favourable views of a model obeying continuity: nothing to flag,
-        // but a view with a single slit pair, which has no consistency test
-        // between pairs (issue 24: flagged whatever the error bar's source).
-        if (m->n_pairs < 2) {
-          REQUIRE(m->reason.entries().size() == 1);  // that reason only
+        // Favourable views of a model obeying continuity: nothing to flag.
+        // A view with a single slit pair says so: a note when the profile
+        // drift tests it, else a flag (that reason only).
+        if (m->n_pairs < 2 && !m->omega_p_bar_end) {
+          REQUIRE(m->reason.entries().size() == 1);
           CHECK(m->reason.has(twcore::Reason::one_pair));
+        } else if (m->n_pairs < 2 && m->status == twcore::TwStatus::ok) {
+          CHECK(m->notes.has(twcore::Reason::one_pair));
         } else if (m->status != twcore::TwStatus::ok) {
           ++flagged;
           report("coverage %s seed %llu phi %.0f i %.0f flagged: %s", method.c_str(), seed, phi, incl,

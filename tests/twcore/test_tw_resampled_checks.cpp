@@ -158,24 +158,41 @@ TEST_CASE("the thin-disk check flags a shift beyond omega_err, notes a smaller o
   }
 }
 
-TEST_CASE("one slit pair is flagged whatever the error bar's source", "[tw][uncertainty][pairs]") {
+TEST_CASE("one slit pair: a note when the profile drift tests it, else flagged whatever the error bar's source",
+          "[tw][uncertainty][pairs]") {
   const MapSet maps = tw_test::bar_maps(45.0, 45.0);
   TwOptions o = no_monte_carlo();
   o.slits = SlitSelection::list;
   o.slit_offsets_arcsec = {2.0, -2.0};
-  const TwResult r = measure_tw(maps, o, std::vector<Resampling>{scaled_replicas(maps, 8, 0.003)});
+  const std::vector<Resampling> rs = {scaled_replicas(maps, 8, 0.003)};
+  // The slits run beyond 1.2 a_bar: the drift between full and cut slits is
+  // the pair's consistency test.
+  const TwResult tested = measure_tw(maps, o, rs);
+  // No bar length, so no cut slits: the pair has no test at all.
+  o.bar_half_length_kpc = 0.0;
+  const TwResult untested = measure_tw(maps, o, rs);
   for (const char* name : {"tw_average", "tw_fit"}) {
-    const MethodResult* m = r.method(name);
+    const MethodResult* m = tested.method(name);
     REQUIRE(m->omega_p);
+    REQUIRE(m->omega_p_bar_end);
     CHECK(m->n_pairs == 1);
     CHECK(m->omega_err_method == "particle_jackknife");
-    CHECK(m->status == TwStatus::flagged);
-    CHECK(m->reason.text().find("fewer than two independent slit pairs (1)") != std::string::npos);
+    CHECK(m->status == TwStatus::ok);
+    CHECK(m->notes.has(Reason::one_pair));
+    CHECK(!m->reason.has(Reason::one_pair));
+    const MethodResult* u = untested.method(name);
+    REQUIRE(u->omega_p);
+    CHECK(!u->omega_p_bar_end);
+    CHECK(u->omega_err_method == "particle_jackknife");
+    CHECK(u->status == TwStatus::flagged);
+    CHECK(u->reason.has(Reason::one_pair));
+    CHECK(u->reason.text().find("fewer than two independent slit pairs (1)") != std::string::npos);
   }
-  // Two pairs: not this flag.
+  // Two pairs: not this reason.
   o.slit_offsets_arcsec = {2.0, -2.0, 4.0, -4.0};
-  const TwResult two = measure_tw(maps, o, std::vector<Resampling>{scaled_replicas(maps, 8, 0.003)});
-  CHECK(two.method("tw_average")->reason.text().find("fewer than two") == std::string::npos);
+  const TwResult two = measure_tw(maps, o, rs);
+  CHECK(!two.method("tw_average")->reason.has(Reason::one_pair));
+  CHECK(!two.method("tw_average")->notes.has(Reason::one_pair));
 }
 
 TEST_CASE("tw_fit's status, reason and error bar do not depend on the Xc/Vsys mode",

@@ -361,7 +361,8 @@ void adopt_errors(const TwOptions& options, TwResult& res) {
       m.omega_err = std::hypot(*m.omega_err, by);
       m.omega_err_method += std::string("+") + what;
     };
-    if (m.omega_p && m.omega_p_bar_end && m.drift_err && *m.drift_err > 0.0) {
+    const bool drift_tested = m.omega_p && m.omega_p_bar_end && m.drift_err && *m.drift_err > 0.0;
+    if (drift_tested) {
       const double drift = *m.omega_p - *m.omega_p_bar_end;
       if (std::fabs(drift) > kDriftSigma * *m.drift_err &&
           std::fabs(drift) > kDriftFloor * std::fabs(*m.omega_p)) {
@@ -435,13 +436,21 @@ void adopt_errors(const TwOptions& options, TwResult& res) {
       say(Reason::too_few_pairs, "only " + std::to_string(m.n_pairs) + " independent slit pair" + (m.n_pairs == 1 ? "" : "s") +
           " (tw.uncertainty.min_pairs = " + std::to_string(min_pairs) +
           "): the slit scatter is no error bar");
-    // One pair leaves nothing to test the pattern's rigidity against (no
-    // chi2, no pair jackknife, one drift): whatever the error bar's source,
-    // such a row is a number without a consistency check.
+    // One pair leaves no test of the pattern's rigidity between pairs (no
+    // chi2, no pair jackknife). Its slits cut at the bar's end still test it
+    // along the slit (the profile drift above): with that test made, a note;
+    // with none, whatever the error bar's source, a number without a
+    // consistency check is flagged. On the test galaxies the rows that only
+    // this flag would mark were bad less often than ok rows
+    // (docs/VALIDATION.md, "Flags on an N-body bar").
     const bool too_few_said = m.n_pairs < min_pairs && (slit_based || chosen == ErrorMethod::none);
-    if (m.n_pairs < 2 && !too_few_said)
-      say(Reason::one_pair, "fewer than two independent slit pairs (" + std::to_string(m.n_pairs) +
-          "): no consistency test between pairs");
+    if (m.n_pairs < 2 && !too_few_said) {
+      const std::string pairs = "fewer than two independent slit pairs (" + std::to_string(m.n_pairs) + ")";
+      if (drift_tested)
+        note(m, Reason::one_pair, pairs + ": no consistency test between pairs; the profile drift is the only one");
+      else
+        say(Reason::one_pair, pairs + ": no consistency test between pairs, and no profile drift to test");
+    }
     if (chosen == ErrorMethod::none)
       say(Reason::no_error_bar,
           wanted == ErrorMethod::automatic

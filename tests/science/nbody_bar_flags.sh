@@ -6,7 +6,10 @@
 # issue 24 (each a property of honest flags, none tuned to this galaxy):
 #   - no silent failure: no ok row > 10% off and outside 2 sigma;
 #   - recall: at least 95% of the rows > 10% off are flagged;
-#   - 2-sigma coverage of the adopted error bar at least 0.90.
+#   - 2-sigma coverage of the adopted error bar at least 0.90;
+#   - precision: every reason carried by 10 rows or more is bad (> 5% off or
+#     outside 2 sigma of the noise error bar) at least twice as often as ok
+#     rows are, so that no flag is a false alarm.
 set -euo pipefail
 twmock=$(realpath "$1") src=$(realpath "$2") out=$(realpath -m "$3")
 bar="$src/../shared/nbody-bar"
@@ -33,6 +36,9 @@ for name, m in r["methods"].items():
         bad.append(f"{name}: {m['silent_failures']} silent failures")
     if not m["cover2"] >= 0.90:
         bad.append(f"{name}: 2-sigma coverage {m['cover2']:.2f} < 0.90")
+for code, q in r["reasons"].items():
+    if q["rows"] >= 10 and not q["precision"] >= 2.0 * r["ok_bad_rate"]:
+        bad.append(f"{code}: precision {q['precision']:.2f} < twice the ok rows' bad rate {r['ok_bad_rate']:.2f}")
 recall = r["off10_caught"] / r["off10_rows"] if r["off10_rows"] else 1.0
 if recall < 0.95:
     bad.append(f"recall of > 10%-off rows {recall:.2f} < 0.95")

@@ -59,7 +59,9 @@ def write_config(path, phis, incls):
         f.write("  phi_bar: [%s]\n" % ", ".join(str(p) for p in phis))
         f.write("  incl: [%s]\n" % ", ".join(str(i) for i in incls))
         f.write("observation:\n  fov_kpc: 20\n  psf: {fwhm_arcsec: 2.0}\n")
-        f.write("tw:\n  methods: [tw_average, tw_fit]\n  slit_width_arcsec: 1.2\n")
+        # The bar length given, as before the default measured a snapshot's
+        # (tw.bar_half_length_kpc: auto): the timings have no intrinsic analysis.
+        f.write("tw:\n  methods: [tw_average, tw_fit]\n  slit_width_arcsec: 1.2\n  bar_half_length_kpc: 4.6\n")
 
 
 def run_twmock(twmock, config, snapshot, out, threads, extra):

@@ -220,7 +220,10 @@ void ellipse_criteria(const std::vector<Isophote>& all, const BarRegion& bar, st
       continue;
     }
     if (e[k] < e[low]) low = k;
-    if (e[k] > e[low] + rise && e[low] < e[top] - prominence(e[top])) {
+    // The bar ends beyond where its m = 2 phase is coherent (bar.r_inner):
+    // a dip inside that is the centre's noise (a few hundred particles in
+    // the innermost isophotes), not the bar's end.
+    if (e[k] > e[low] + rise && e[low] < e[top] - prominence(e[top]) && iso[low].sma_kpc >= bar.r_inner_kpc) {
       kmin = low;
       break;
     }
@@ -236,7 +239,7 @@ void ellipse_criteria(const std::vector<Isophote>& all, const BarRegion& bar, st
         ahead = std::min(ahead, e[j]);
       double peak = e[0];
       for (std::size_t j = 0; j < k; ++j) peak = std::max(peak, e[j]);
-      if (e[k] < peak - prominence(peak) && e[k] <= ahead + eta) {
+      if (e[k] < peak - prominence(peak) && e[k] <= ahead + eta && iso[k].sma_kpc >= bar.r_inner_kpc) {
         kmin = k;
         floor_rule = true;
         break;

@@ -42,8 +42,10 @@ struct TaskTruth {
   std::optional<double> omega_true;
   std::string omega_true_source;              // intrinsic:series | intrinsic:single | intrinsic (failed)
   std::optional<double> bar_half_length_kpc;  // the one the inner slits used
+  std::string bar_half_length_source;         // config | model | intrinsic:<criterion> | data-driven
   std::optional<double> re_kpc;
   std::string note;  // why a truth is missing (in every row's reason, measure_task)
+  std::string vertical_note;  // the bar's vertical structure at this inclination (in every row's notes)
 };
 
 struct TaskResult {

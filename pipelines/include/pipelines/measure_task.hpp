@@ -30,6 +30,7 @@ struct IntrinsicTruth {
   std::string bar_error;
   std::optional<double> re_kpc;
   std::optional<double> bar_ellipticity;  // at the first ellipticity maximum
+  std::string vertical_structure;         // what it found, when significant (buckling, a bent bar)
   std::string dir;                        // where its files went, relative to the output directory
 };
 

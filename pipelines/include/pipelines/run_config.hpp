@@ -84,11 +84,18 @@ struct RunConfig {
   // (mock::bar_length_criteria()); empty = the number in tw.
   std::string bar_length_intrinsic;
   bool bar_ellipticity_intrinsic = false;  // tw.bar_ellipticity: intrinsic
+  // tw.bar_half_length_kpc / tw.bar_ellipticity: auto (the defaults): the
+  // built-in model's own bar; a snapshot's measured one where the intrinsic
+  // analysis finds it (measure_task.cpp, docs/CONFIG.md).
+  bool bar_length_auto = true;
+  bool bar_ellipticity_auto = true;
 
   bool uses_model() const { return snapshot.path.empty(); }
+  // A snapshot whose bar the auto defaults measure.
+  bool measures_bar_by_default() const { return !uses_model() && (bar_length_auto || bar_ellipticity_auto); }
   bool uses_intrinsic() const {
     return snapshot.omega_true_intrinsic || snapshot.re_intrinsic || !bar_length_intrinsic.empty() ||
-           bar_ellipticity_intrinsic;
+           bar_ellipticity_intrinsic || measures_bar_by_default();
   }
 };
 

@@ -67,10 +67,16 @@ std::string truth_json(const RunConfig& c) {
   if (s.omega_true_intrinsic)
     omega = s.series.empty() ? "intrinsic: the snapshot's velocities (Dehnen, Semczuk & Schoenrich 2023)"
                              : "intrinsic: the bar angle of snapshot.series against time";
-  const std::string bar = c.bar_length_intrinsic.empty() ? "config" : "intrinsic:" + c.bar_length_intrinsic;
+  std::string bar = c.bar_length_intrinsic.empty() ? "config" : "intrinsic:" + c.bar_length_intrinsic;
+  if (c.bar_length_auto)
+    bar = c.uses_model() ? "auto: model (model.bar_half_length_kpc)"
+                         : "auto: intrinsic:consensus (data-driven where none is found)";
   const std::string re =
       s.re_intrinsic ? "intrinsic: projected half-mass radius" : (s.re_kpc ? "config" : "none");
-  const std::string eps = c.bar_ellipticity_intrinsic ? "intrinsic: first ellipticity maximum" : "config";
+  std::string eps = c.bar_ellipticity_intrinsic ? "intrinsic: first ellipticity maximum" : "config";
+  if (c.bar_ellipticity_auto)
+    eps = c.uses_model() ? "auto: the paper's epsilon"
+                         : "auto: first ellipticity maximum (the paper's epsilon where none is found)";
   return "{\"omega_true\": " + json_quote(omega) + ", \"bar_half_length_kpc\": " + json_quote(bar) +
          ", \"bar_ellipticity\": " + json_quote(eps) + ", \"re_kpc\": " + json_quote(re) + "}";
 }
@@ -121,7 +127,7 @@ std::vector<std::string> result_columns(const CampaignPlan& plan) {
   for (const char* c : {"n_bins", "recast", "footprint", "method", "n_slits", "n_pairs", "omega_p", "omega_err",
                         "omega_err_method", "omega_err_noise", "omega_p_thin_disk", "omega_true",
                         "omega_true_source", "rel_error", "xc", "vsys", "xc_vsys_mode", "converge_dist_kpc",
-                        "converge_dist_re", "bar_half_length_kpc", "status", "reason", "notes", "reason_codes",
+                        "converge_dist_re", "bar_half_length_kpc", "bar_half_length_source", "status", "reason", "notes", "reason_codes",
                         "note_codes"})
     cols.emplace_back(c);
   return cols;
@@ -180,6 +186,7 @@ GroupRows run_group_rows(const CampaignPlan& plan, TaskExecutor& executor, std::
       row.push_back(cell(mr.converge_dist_kpc));
       row.push_back(cell(converge_re));
       row.push_back(cell(r.truth.bar_half_length_kpc));
+      row.push_back(r.truth.bar_half_length_source);
       row.push_back(twcore::to_string(status));
       row.push_back(reason.text());
       row.push_back(m.notes.text());

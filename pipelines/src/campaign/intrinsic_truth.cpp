@@ -6,6 +6,7 @@
 #include "pipelines/config_schema.hpp"
 #include "pipelines/intrinsic.hpp"
 #include "pipelines/tasks.hpp"
+#include "twcore/csv_table.hpp"
 #include "twcore/error.hpp"
 
 namespace pipelines::detail {
@@ -52,6 +53,13 @@ IntrinsicTruth compute_intrinsic_truth(const RunConfig& c, const mock::ParticleS
     t.bar_lengths_kpc["consensus"] = r.bar_length_consensus_kpc;
     t.re_kpc = r.last.re_kpc;
     t.bar_ellipticity = r.last.lengths.ellipticity_max;
+    const mock::VerticalStructure& v = r.last.vertical;
+    if (v.significant) {
+      char text[200];
+      std::snprintf(text, sizeof text, "m = 2 of <z> %.3g kpc (noise %.2g), of <v_z> %.3g km/s (noise %.2g) over R = %.3g-%.3g kpc",
+                    v.z_m2_kpc, v.z_m2_noise_kpc, v.vz_m2_kms, v.vz_m2_noise_kms, v.r_inner_kpc, v.r_outer_kpc);
+      t.vertical_structure = text;
+    }
     t.bar_error.clear();
   };
   if (own) {
@@ -90,16 +98,23 @@ void apply_intrinsic_truth(const IntrinsicTruth& t, const RunConfig& c, twcore::
     r.omega_true_source = t.omega_kms_kpc ? t.omega_source : "intrinsic";
     if (!t.omega_kms_kpc) note("omega_true: intrinsic: " + t.omega_error);
   }
-  if (!c.bar_length_intrinsic.empty()) {
-    const auto it = t.bar_lengths_kpc.find(c.bar_length_intrinsic);
+  // The auto defaults of a snapshot ask for what intrinsic would, and fall
+  // back without a note: the source column says what was used.
+  const bool bar_auto = c.bar_length_auto && !c.uses_model();
+  if (bar_auto || !c.bar_length_intrinsic.empty()) {
+    const std::string criterion = bar_auto ? "consensus" : c.bar_length_intrinsic;
+    const auto it = t.bar_lengths_kpc.find(criterion);
     if (it != t.bar_lengths_kpc.end() && it->second) {
       tw.bar_half_length_kpc = *it->second;
+      r.bar_half_length_source = "intrinsic:" + criterion;
     } else {
       tw.bar_half_length_kpc = 0.0;  // data-driven inner slits
-      note("tw.bar_half_length_kpc: intrinsic:" + c.bar_length_intrinsic + " has no value (" +
-           (t.bar_error.empty() ? std::string("criterion undefined; ") + t.dir + "/intrinsic.json says why"
-                                : t.bar_error) +
-           "): data-driven inner slits");
+      r.bar_half_length_source = "data-driven";
+      if (!bar_auto)
+        note("tw.bar_half_length_kpc: intrinsic:" + criterion + " has no value (" +
+             (t.bar_error.empty() ? std::string("criterion undefined; ") + t.dir + "/intrinsic.json says why"
+                                  : t.bar_error) +
+             "): data-driven inner slits");
     }
   }
   if (c.bar_ellipticity_intrinsic) {
@@ -109,7 +124,18 @@ void apply_intrinsic_truth(const IntrinsicTruth& t, const RunConfig& c, twcore::
       note("tw.bar_ellipticity: intrinsic has no value (" +
            (t.bar_error.empty() ? std::string("no ellipticity maximum") : t.bar_error) + "): a thin bar (1)");
     }
+  } else if (c.bar_ellipticity_auto && !c.uses_model() && t.bar_ellipticity) {
+    tw.bar_ellipticity = *t.bar_ellipticity;
   }
+  // Where the analysis found the bar bent or buckling, the inclinations at
+  // which that biases TW say so (on the shared N-body bar: vertical motions
+  // at i 15, thickness at i 60-70; docs/VALIDATION.md).
+  const double incl = c.view.incl_deg;
+  if (!t.vertical_structure.empty() && (incl <= 30.0 || incl >= 60.0))
+    r.vertical_note = std::string("the snapshot's bar has vertical structure (") + t.vertical_structure + "): at i = " +
+                      twcore::format_number(incl, twcore::Digits::config) +
+                      (incl <= 30.0 ? " deg its vertical motions" : " deg its thickness") +
+                      " bias TW; omega_p_thin_disk shows by how much";
   if (c.snapshot.re_intrinsic) {
     r.re_kpc = t.re_kpc;
     if (!t.re_kpc) note("snapshot.re_kpc: intrinsic: " + t.bar_error);

@@ -50,6 +50,11 @@ TaskMeasurement measure_task(const twcore::MapSet& maps, const std::string& no_f
     if (times) (*times)[stage] += s;
   };
   if (!tw.phi_bar_deg) tw.phi_bar_deg = task_phi_bar_deg(c);  // known for a mock
+  out.truth.bar_half_length_source = "config";
+  if (c.bar_length_auto && c.uses_model()) {  // the built-in model's own bar
+    tw.bar_half_length_kpc = c.model.bar_half_length_kpc;
+    out.truth.bar_half_length_source = "model";
+  }
   if (c.uses_intrinsic()) {
     twcore::require(static_cast<bool>(source.truth), "internal: intrinsic keys without a truth source");
     const auto t0 = Clock::now();  // once per source, the first time; a lookup after
@@ -71,6 +76,8 @@ TaskMeasurement measure_task(const twcore::MapSet& maps, const std::string& no_f
     // Why a truth the keys ask for is missing: said on every row, the status kept.
     if (!out.truth.note.empty())
       for (auto& m : out.tw->methods) m.reason.add(twcore::Reason::no_truth, out.truth.note);
+    if (!out.truth.vertical_note.empty())
+      for (auto& m : out.tw->methods) m.notes.add(twcore::Reason::vertical_structure, out.truth.vertical_note);
   } catch (const twcore::NumericalError& e) {
     // An undefined measurement is a row with a reason, not a failed campaign.
     out.tw.reset();

@@ -2,9 +2,11 @@
 // outputs in --out DIR (docs/OUTPUTS.md), and a short summary table of the
 // recovered vs true pattern speeds.
 #include <cstdio>
+#include <cstdlib>
 #include <fstream>
 #include <memory>
 #include <optional>
+#include <set>
 #include <string>
 #include <vector>
 
@@ -83,15 +85,18 @@ void print_summary(const std::filesystem::path& results) {
   for (const auto& l : labels) label_index.push_back(column(l.c_str()));
   const int method = column("method"), omega = column("omega_p"), err = column("omega_err"),
             err_method = column("omega_err_method"), truth = column("omega_true"), rel = column("rel_error"),
-            status = column("status"), reason = column("reason");
+            status = column("status"), reason = column("reason"), bar = column("bar_half_length_kpc"),
+            bar_source = column("bar_half_length_source");
+  std::set<std::pair<std::string, std::string>> bars;  // the inner slits' bar lengths, and whence
   std::vector<PrintedRow> rows;
   std::size_t total = 0;
   const std::size_t max_rows = 40;
   while (std::getline(in, line)) {
     ++total;
-    if (rows.size() >= max_rows) continue;
     const std::vector<std::string> c = split_csv(line);
     auto get = [&](int k) { return k >= 0 && k < static_cast<int>(c.size()) ? c[k] : std::string(); };
+    if (bars.size() < 8) bars.emplace(get(bar), get(bar_source));
+    if (rows.size() >= max_rows) continue;
     auto number = [&](int k) -> std::optional<double> {
       const std::string v = get(k);
       return v.empty() ? std::nullopt : std::optional<double>(std::stod(v));
@@ -110,6 +115,10 @@ void print_summary(const std::filesystem::path& results) {
   }
   print_result_table(stdout, {"phi_bar", "incl", "seeing", "slit"}, rows, true, max_rows, total,
                      results.string());
+  for (const auto& [kpc, source] : bars)
+    if (!source.empty())
+      std::printf("inner slits: bar half-length %.3g kpc (%s)\n", std::strtod(kpc.c_str(), nullptr),
+                  source.c_str());
 }
 
 // FFTW_ESTIMATE plans unless asked otherwise: they do not depend on timing,

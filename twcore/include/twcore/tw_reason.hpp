@@ -61,6 +61,7 @@ enum class Reason {
   not_measurable,
   non_finite,
   no_truth,
+  vertical_structure,
   not_measured,
   survey_geometry,
 };
@@ -109,6 +110,7 @@ inline constexpr EnumName<Reason> reason_names[] = {
     {"not_measurable", Reason::not_measurable},
     {"non_finite", Reason::non_finite},
     {"no_truth", Reason::no_truth},
+    {"vertical_structure", Reason::vertical_structure},
     {"not_measured", Reason::not_measured},
     {"survey_geometry", Reason::survey_geometry},
 };

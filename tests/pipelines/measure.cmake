@@ -34,3 +34,12 @@ if(TWMOCK_SYSTEM_PYTHON)
   endif()
   add_dependencies(survey_py_seed twmock)
 endif()
+
+# A mock written as MaNGA DAP MAPS and as an nGIST run (observation.output_layout),
+# read back by the data models' rules with astropy and measured by twmock measure.
+if(TWMOCK_SYSTEM_PYTHON)
+  add_test(NAME survey_py_mock_layouts
+    COMMAND ${TWMOCK_SYSTEM_PYTHON} ${CMAKE_CURRENT_LIST_DIR}/survey_py/test_mock_layouts.py
+            --twmock $<TARGET_FILE:twmock> --work ${CMAKE_BINARY_DIR}/test-scratch/survey_py/mock_layouts)
+  set_tests_properties(survey_py_mock_layouts PROPERTIES SKIP_RETURN_CODE 77)
+endif()

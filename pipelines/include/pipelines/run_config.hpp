@@ -15,6 +15,7 @@
 #include "mock/view.hpp"
 #include "twcore/field_of_view.hpp"
 #include "twcore/pa_diagnostic.hpp"
+#include "twcore/survey_write.hpp"
 #include "twcore/tw_options.hpp"
 
 namespace pipelines {
@@ -50,6 +51,8 @@ struct OutputSection {
   bool profiles = false;  // write profiles.csv (convergence profiles)
   // Sky position of the galaxy centre: maps/*.fits get a celestial WCS.
   std::optional<double> ra_deg, dec_deg;
+  // observation.output_layout: twmock's FITS, or a survey's (twcore/survey_write.hpp).
+  twcore::WriteLayout layout = twcore::WriteLayout::twmock;
 };
 
 // `tw.pa_scan:` the empirical disk-PA diagnostic (paper Sect. 4.5.2) run on

@@ -26,6 +26,7 @@
 #include "twcore/error.hpp"
 #include "twcore/field_of_view.hpp"
 #include "twcore/fits_io.hpp"
+#include "twcore/survey_write.hpp"
 #include "twcore/pa_diagnostic.hpp"
 #include "twcore/tw_method.hpp"
 #include "twcore/tw_tables.hpp"
@@ -195,11 +196,11 @@ class PipelineExecutor : public TaskExecutor {
       t0 = Clock::now();
       std::filesystem::create_directories(settings_.out_dir / "maps");
       char name[32];
-      std::snprintf(name, sizeof name, "task_%06zu.fits", task.id);
+      std::snprintf(name, sizeof name, "task_%06zu", task.id);
       twcore::FitsWriteOptions fits;  // a celestial WCS when the sky centre is given (tasks.cpp checks both)
       if (c.output.ra_deg && c.output.dec_deg)
         fits.centre_sky = twcore::SkyCoord{*c.output.ra_deg, *c.output.dec_deg};
-      twcore::write_maps(maps, settings_.out_dir / "maps" / name, fits);
+      twcore::write_layout(maps, settings_.out_dir / "maps" / name, c.output.layout, fits);
       times["write_maps"] += seconds_since(t0);
     }
 

@@ -177,6 +177,7 @@ const Choices<mock::BinAverage> bin_average_choices = table_choices<mock::BinAve
 const Choices<mock::PoissonCounts> poisson_counts_choices = table_choices<mock::PoissonCounts>();
 const Choices<mock::ModelKind> model_kind_choices = table_choices<mock::ModelKind>();
 const Choices<mock::SnapshotFormat> format_choices = table_choices<mock::SnapshotFormat>();
+const Choices<twcore::WriteLayout> write_layout_choices = table_choices<twcore::WriteLayout>();
 
 class SchemaBuilder {
  public:
@@ -816,6 +817,12 @@ std::vector<Field> build_schema() {
   s.number(
       "observation.cube.v_max_kms", [](auto& c) -> auto& { return c.observation.cube.v_max_kms; }, positive,
       "km/s", "channels cover [-v_max, v_max]", proj);
+  s.choice(
+      "observation.output_layout", [](auto& c) -> auto& { return c.output.layout; }, write_layout_choices,
+      "layout of maps/*.fits: twmock's own, a MaNGA DAP MAPS file or nGIST's _table.fits + _KIN_maps.fits "
+      "(docs/OUTPUTS.md, \"Maps in survey layouts\"; the survey layouts need output.ra_deg, output.dec_deg and "
+      "noise with observation.noise.velocity_noise_kms > 0)",
+      out);  // an output key: it changes no number
 
   // tw: (twcore::TwOptions)
   {

@@ -392,6 +392,20 @@ def v_ngist_voronoi(ctx):
                   truth=False)
 
 
+def v_ngist_table_without_wcs(ctx):
+    # A _table.fits without its WCS HDU (HDU 3): --pa is placed through the
+    # WCS of the _KIN_maps.fits beside it (the same cube grid); without the
+    # maps it is an error naming --pa-grid.
+    run, field, phi, w = ngist(ctx, vel_offset=4.0, drop_wcs_hdu=True)
+    ref = ngist_reference(ctx, field, phi, w, MUSE_FLAGS + " --slit-width 6spx", 4.0)
+    r = ctx.measure(run, MUSE_FLAGS + sky_pa(field, phi))
+    ctx.recovered(r, ref)
+    ctx.check("celestial WCS from NGC0000_KIN_maps.fits" in r[1], "the WCS read from _KIN_maps.fits")
+    for leaf in ("NGC0000_KIN_maps.fits", "NGC0000_SPATIAL_BINNING_maps.fits"):
+        os.remove(os.path.join(run, leaf))
+    ctx.error(ctx.measure(run, MUSE_FLAGS + sky_pa(field, phi)), "--pa-grid")
+
+
 # ---- PHANGS-MUSE --------------------------------------------------------------
 
 def phangs(ctx, pa=150.0, rotation=-40.0, **kw):

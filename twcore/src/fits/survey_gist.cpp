@@ -62,6 +62,13 @@ fs::path existing(const fs::path& prefix, std::initializer_list<const char*> nam
   return {};
 }
 
+// A run of _table.fits and _KIN_maps.fits alone (twmock's gist layout, or
+// a run whose _kin.fits was not kept): the velocities come from the maps.
+bool without_kin_table(const fs::path& prefix) {
+  return existing(prefix, {"_kin.fits"}).empty() &&
+         !existing(prefix, {"_KIN_maps.fits", "_kin_maps.fits"}).empty();
+}
+
 RunFiles run_files(const fs::path& path) {
   std::error_code ec;
   RunFiles r;
@@ -82,14 +89,14 @@ RunFiles run_files(const fs::path& path) {
     for (const auto& s : suffixes) {
       if (ends_with(name, s)) r.prefix = found[0].parent_path() / name.substr(0, name.size() - s.size());
     }
-    r.images = tables.empty();
+    r.images = tables.empty() || without_kin_table(r.prefix);
     return r;
   }
   const std::string name = path.filename().string();
   for (const auto& s : suffixes) {
     if (ends_with(name, s)) {
       r.prefix = path.parent_path() / name.substr(0, name.size() - s.size());
-      r.images = s.find("maps") != std::string::npos;
+      r.images = s.find("maps") != std::string::npos || (s == "_table.fits" && without_kin_table(r.prefix));
       return r;
     }
   }
@@ -182,8 +189,33 @@ LayoutRead read_tables(const RunFiles& run) {
   int nhdu = 0, status = 0;
   fits_get_num_hdus(t.get(), &nhdu, &status);
   std::optional<CelestialWcs> wcs;
+  std::string wcs_source = table_path.filename().string() + " HDU #3";
   if (nhdu >= 3) wcs = read_celestial_wcs(t, 3, "#3 (the cube's WCS)");
   t.close();
+  // A table without its WCS HDU: the _KIN_maps.fits beside it carry the
+  // cube's WCS on the same grid (checked below).
+  const fs::path kin_maps = existing(run.prefix, {"_KIN_maps.fits", "_kin_maps.fits"});
+  if (!wcs && !kin_maps.empty()) {
+    probe_fits_file(kin_maps);
+    FitsHandle km = FitsHandle::open_read(kin_maps);
+    const int vhdu = hdu_number(km, "V", IMAGE_HDU);
+    if (vhdu != 0) {
+      status = 0;
+      long naxes[2] = {0, 0};
+      fits_movabs_hdu(km.get(), vhdu, nullptr, &status);
+      fits_get_img_size(km.get(), 2, naxes, &status);
+      km.check(status, "HDU V: reading NAXISn");
+      if (naxes[0] != grid.nx || naxes[1] != grid.ny) {
+        throw InputError(kin_maps.string() + ": V is " + std::to_string(naxes[0]) + "x" +
+                         std::to_string(naxes[1]) + " but the grid of " + table_path.filename().string() +
+                         " is " + std::to_string(grid.nx) + "x" + std::to_string(grid.ny) +
+                         ": not the same run");
+      }
+      wcs = read_celestial_wcs(km, vhdu, "V");
+      wcs_source = kin_maps.filename().string() + " (" + table_path.filename().string() + " has no WCS HDU)";
+    }
+    km.close();
+  }
 
   probe_fits_file(kin_path);
   FitsHandle k = FitsHandle::open_read(kin_path);
@@ -257,6 +289,7 @@ LayoutRead read_tables(const RunFiles& run) {
   }
   m.n_bins = static_cast<int>(used.size());
   r.spaxel_arcsec = *pix;
+  if (wcs) r.notes.push_back("celestial WCS from " + wcs_source);
   r.wcs = std::move(wcs);
   r.centre = grid.origin;
   r.centre_source = "GIST ORIGIN (X = Y = 0 in " + table_path.filename().string() + ")";
@@ -271,16 +304,18 @@ LayoutRead read_tables(const RunFiles& run) {
 LayoutRead read_images(const RunFiles& run, const SurveyReadOptions& options) {
   const fs::path kin = existing(run.prefix, {"_KIN_maps.fits", "_kin_maps.fits"});
   const fs::path sb = existing(run.prefix, {"_SPATIAL_BINNING_maps.fits", "_spatial_binning_maps.fits"});
-  if (kin.empty() || sb.empty()) {
-    throw InputError(run.prefix.string() +
-                     "_KIN_maps.fits / _SPATIAL_BINNING_maps.fits: missing: the GIST maps " +
-                     "need both (velocities, and the flux of the spatial binning)");
+  const fs::path table = existing(run.prefix, {"_table.fits"});
+  if (kin.empty() || (sb.empty() && table.empty())) {
+    throw InputError(
+        run.prefix.string() +
+        "_KIN_maps.fits with _SPATIAL_BINNING_maps.fits or _table.fits: missing: the GIST maps " +
+        "need the velocities and the flux of the spatial binning");
   }
   probe_fits_file(kin);
   FitsHandle f = FitsHandle::open_read(kin);
   FitsReadOptions fo;
   fo.option_names = options.fits.option_names;
-  // The flux comes from the spatial-binning file below; V stands in for it here.
+  // The flux comes from the spatial binning below; V stands in for it here.
   fo.velocity_ext.assign(1, 'V');  // assign(): GCC 12 warns falsely (-Wrestrict) on = "V"
   fo.flux_ext = fo.velocity_ext;
   fo.velocity_err_ext = has_hdu(f, "ERR_V", IMAGE_HDU) ? "ERR_V" : "FORM_ERR_V";
@@ -294,25 +329,11 @@ LayoutRead read_images(const RunFiles& run, const SurveyReadOptions& options) {
   MapSet& m = r.maps;
   r.wcs = read_celestial_wcs(f, planes.velocity_hdu, "V");
   f.close();
-  probe_fits_file(sb);
-  FitsHandle s = FitsHandle::open_read(sb);
-  const auto flux = read_image_plane(s, "FLUX", 0, m.nx(), m.ny());
-  std::vector<double> binid;
-  if (has_hdu(s, "BINID", IMAGE_HDU)) binid = read_image_plane(s, "BINID", 0, m.nx(), m.ny());
-  s.close();
-  if (m.mask.empty()) m.mask.assign(m.flux.size(), 1);
-  for (std::size_t k = 0; k < m.mask.size(); ++k) {
-    const bool in_bin = binid.empty() || (std::isfinite(binid[k]) && binid[k] >= 0.0);
-    if (!std::isfinite(flux[k]) || !in_bin) m.mask[k] = 0;
-    m.flux.data()[k] = m.mask[k] != 0 ? flux[k] : 0.0;
-    if (m.mask[k] == 0) m.velocity.data()[k] = 0.0;
-  }
-  m.flux_unit = "";
-  // The maps carry no X/Y: the centre is the table's ORIGIN when the table is beside them.
-  fs::path table = run.prefix;
-  table += "_table.fits";
-  std::error_code ec;
-  if (fs::is_regular_file(table, ec)) {
+  // The table's grid (the maps carry no X/Y): the centre is its ORIGIN, and
+  // without the spatial-binning maps its FLUX and BIN_ID are the spaxels'.
+  std::vector<double> flux, binid;
+  std::string flux_source;
+  if (!table.empty()) {
     probe_fits_file(table);
     FitsHandle t = FitsHandle::open_read(table);
     int thdu = hdu_number(t, "TABLE", BINARY_TBL);
@@ -320,7 +341,10 @@ LayoutRead read_images(const RunFiles& run, const SurveyReadOptions& options) {
     const auto x = require_column(t, thdu, "TABLE", "X");
     const auto y = require_column(t, thdu, "TABLE", "Y");
     const auto pix = primary_number(t, "PIXSIZE");
-    t.close();
+    if (sb.empty() && !(pix && *pix > 0.0)) {
+      throw InputError(table.string() +
+                       ": no PIXSIZE > 0 card in the primary header (the spaxel side, arcsec)");
+    }
     if (pix && *pix > 0.0) {
       const Grid g = table_grid(table.string(), x, y, *pix);
       if (g.nx != m.nx() || g.ny != m.ny()) {
@@ -331,11 +355,40 @@ LayoutRead read_images(const RunFiles& run, const SurveyReadOptions& options) {
       r.centre = g.origin;
       r.centre_source = "GIST ORIGIN (X = Y = 0 in " + table.filename().string() + ")";
       r.spaxel_arcsec = *pix;
+      if (sb.empty()) {
+        const auto tflux = require_column(t, thdu, "TABLE", "FLUX");
+        const auto tbin = require_column(t, thdu, "TABLE", "BIN_ID");
+        flux.assign(m.flux.size(), 0.0);
+        binid.assign(m.flux.size(), -1.0);
+        for (std::size_t row = 0; row < g.index.size(); ++row) {
+          flux[g.index[row]] = tflux[row];
+          binid[g.index[row]] = tbin[row];
+        }
+        flux_source = "FLUX and BIN_ID of " + table.filename().string();
+      }
     }
+    t.close();
   }
+  if (!sb.empty()) {
+    probe_fits_file(sb);
+    FitsHandle s = FitsHandle::open_read(sb);
+    flux = read_image_plane(s, "FLUX", 0, m.nx(), m.ny());
+    if (has_hdu(s, "BINID", IMAGE_HDU)) binid = read_image_plane(s, "BINID", 0, m.nx(), m.ny());
+    s.close();
+    flux_source = "FLUX of " + sb.filename().string();
+  }
+  if (m.mask.empty()) m.mask.assign(m.flux.size(), 1);
+  for (std::size_t k = 0; k < m.mask.size(); ++k) {
+    // BIN_ID < 0: outside the bins; its -0 next to bin 0 reads 0, but V is NaN there.
+    const bool in_bin = binid.empty() || (std::isfinite(binid[k]) && binid[k] >= 0.0);
+    if (!std::isfinite(flux[k]) || !in_bin) m.mask[k] = 0;
+    m.flux.data()[k] = m.mask[k] != 0 ? flux[k] : 0.0;
+    if (m.mask[k] == 0) m.velocity.data()[k] = 0.0;
+  }
+  m.flux_unit = "";
   r.frame = "relative to the redshift of the GIST configuration";
-  r.description = "GIST/nGIST maps " + kin.filename().string() + " (V, " + fo.velocity_err_ext +
-                  ") with FLUX of " + sb.filename().string() + "; NaN = outside the bins";
+  r.description = "GIST/nGIST maps " + kin.filename().string() + " (V, " + fo.velocity_err_ext + ") with " +
+                  flux_source + "; NaN = outside the bins";
   r.n_masked = count_masked(m);
   return r;
 }

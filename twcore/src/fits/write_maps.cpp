@@ -1,16 +1,12 @@
 // write_maps: one multi-extension FITS file per map set (docs/FORMATS.md),
 // written to a temporary name and renamed when complete.
-#include <unistd.h>
-
-#include <atomic>
-#include <chrono>
 #include <cmath>
 #include <cstdint>
 #include <filesystem>
 #include <string>
-#include <system_error>
 #include <vector>
 
+#include "fits/atomic_output.hpp"
 #include "fits/fits_cards.hpp"
 #include "fits/fits_handle.hpp"
 #include "twcore/error.hpp"
@@ -205,17 +201,6 @@ void write_all(const FitsHandle& f, const MapSet& m, const FitsWriteOptions& o) 
   }
 }
 
-std::filesystem::path temporary_name(const std::filesystem::path& path) {
-  static std::atomic<unsigned> counter{0};
-  const auto ticks = std::chrono::steady_clock::now().time_since_epoch().count();
-  // Built by appending: GCC 12 warns falsely (-Wrestrict) on "." + std::string&&.
-  std::string leaf(1, '.');
-  leaf += path.filename().string();
-  leaf += ".tmp-" + std::to_string(::getpid()) + "-" + std::to_string(counter++) + "-" +
-          std::to_string(ticks % 1000000);
-  return path.parent_path() / leaf;
-}
-
 }  // namespace
 
 void write_maps(const MapSet& maps, const std::filesystem::path& path, const FitsWriteOptions& options) {
@@ -230,32 +215,11 @@ void write_maps(const MapSet& maps, const std::filesystem::path& path, const Fit
                        std::to_string(c.dec_deg) + " deg: expected RA in [0, 360) and Dec in [-90, 90]");
     }
   }
-  if (path.filename().empty()) throw InputError(where + ": output path names no file");
-  const std::filesystem::path dir =
-      path.parent_path().empty() ? std::filesystem::path(".") : path.parent_path();
-  std::error_code ec;
-  if (!std::filesystem::is_directory(dir, ec)) {
-    throw InputError(where + ": output directory " + dir.string() + " does not exist");
-  }
-
-  const std::filesystem::path temp = temporary_name(path);
-  bool created = false;
-  try {
-    FitsHandle f = FitsHandle::create(temp, where);
-    created = true;
+  detail::write_atomically({path}, [&](const std::vector<std::filesystem::path>& temp) {
+    FitsHandle f = FitsHandle::create(temp[0], where);
     write_all(f, maps, options);
     f.close();
-    std::filesystem::rename(temp, path, ec);
-    if (ec) {
-      throw InputError(where + ": cannot rename the completed temporary " + temp.filename().string() +
-                       " onto it: " + ec.message());
-    }
-  } catch (...) {
-    // Nothing is left behind: the handle is already closed (it lived in the
-    // try block), so the partial temporary can be removed.
-    if (created) std::filesystem::remove(temp, ec);
-    throw;
-  }
+  });
 }
 
 }  // namespace twcore

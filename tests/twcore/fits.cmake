@@ -7,6 +7,7 @@ twmock_test(test_twcore_fits
           ${CMAKE_CURRENT_LIST_DIR}/test_fits_atomic.cpp
           ${CMAKE_CURRENT_LIST_DIR}/test_fits_wcs.cpp
           ${CMAKE_CURRENT_LIST_DIR}/test_fits_survey.cpp
+          ${CMAKE_CURRENT_LIST_DIR}/test_fits_layout_write.cpp
   LIBS twcore_fits twcore_tw PkgConfig::CFITSIO)
 
 # astropy check: a writer makes a sample file, scripts/check_fits_astropy.py

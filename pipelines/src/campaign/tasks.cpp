@@ -58,6 +58,10 @@ void check_output_layout(const RunConfig& c) {
     throw twcore::ConfigError(key +
                               ": its maps hold inverse variances 1/sigma^2, which a noise-free map has not: set "
                               "observation.noise.enabled: true and observation.noise.velocity_noise_kms > 0");
+  if (c.output.layout == twcore::WriteLayout::gist && c.observation.binning.target_sn > 0.0 &&
+      c.observation.binning.average == mock::BinAverage::flux)
+    throw twcore::ConfigError(key + ": holds one velocity per Voronoi bin, but observation.binning.average = "
+                                    "flux keeps each spaxel's: use both or velocity");
 }
 
 // The values of the keys that decide a task's fine-grid projection (the

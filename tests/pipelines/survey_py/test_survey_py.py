@@ -392,6 +392,56 @@ def v_ngist_voronoi(ctx):
                   truth=False)
 
 
+def v_ngist_voronoi_bias(ctx):
+    # Where a binned nGIST case's offset from Omega_b comes from: the reader,
+    # or the binning (docs/BINNING.md)? Large bins (5 x 5 spaxels, 1" beyond
+    # 1.2" of the nucleus) give a bias of several per cent. The survey files
+    # give the Omega_p of the same binned pixels in twmock's layout (REF_TOL:
+    # the reader adds nothing), and the same field unbinned in twmock's layout
+    # gives Omega_b (TRUTH_TOL): the whole offset is the bins'.
+    seed = ctx.seed(MUSE["spaxel"], MUSE["n"], MUSE["distance"], 30.0)
+    field, phi = sw.twmock_to_sky(seed, window=(81, 81), centre_offset=(3, -3))
+    bins = sw.voronoi_like_bins(field, 6.0, block=5)
+    run = os.path.join(ctx.work, "NGC0000")
+    shutil.rmtree(run, ignore_errors=True)
+    w = sw.write_ngist_run(run, "NGC0000", field, bins=bins, shuffle_seed=5)
+    flags = MUSE_FLAGS + " --slit-width 6spx"
+    binned = ngist_reference(ctx, field, phi, w, flags)
+    r = ctx.measure(run, MUSE_FLAGS + sky_pa(field, phi))
+    ctx.recovered(r, binned, truth=False)
+    unbinned = ctx.reference(field.flux, field.vel, field.valid & (field.flux > 0), field.centre, pa_disk_of(phi),
+                             field.spaxel, MUSE["distance"], flags, vel_err=np.full(field.shape, 5.0))
+    for m in ("tw_average", "tw_fit"):
+        if m in unbinned and m in binned:
+            om, ob = float(unbinned[m]["omega_p"]), float(binned[m]["omega_p"])
+            print("  %-10s unbinned %+.2f%%, binned %+.2f%% of Omega_b" % (m, 100 * (om / OMEGA_B - 1),
+                                                                          100 * (ob / OMEGA_B - 1)))
+            ctx.check(abs(om / OMEGA_B - 1) < TRUTH_TOL, "%s unbinned within %g of Omega_b" % (m, TRUTH_TOL))
+
+
+def v_ngist_minus_zero(ctx):
+    # Spaxels outside the bins store -(nearest bin) in an integer BIN_ID, so
+    # next to bin 0 they read 0 (voronoi.py save_table). Without _mask.fits
+    # the reader sees more rows in bin 0 than its NSPAX: the _KIN_maps.fits
+    # (NaN outside) tell them apart, else it is an error naming the files.
+    seed = ctx.seed(MUSE["spaxel"], MUSE["n"], MUSE["distance"], 90.0)
+    field, phi = sw.twmock_to_sky(seed, window=(81, 81), centre_offset=(3, -3))
+    outside = np.zeros(field.shape, bool)
+    outside[0, 1:6] = True  # bin 0 is spaxel (0, 0); (1, 0) is nearest to it
+    run = os.path.join(ctx.work, "NGC0000")
+    shutil.rmtree(run, ignore_errors=True)
+    w = sw.write_ngist_run(run, "NGC0000", field, outside=outside)
+    os.remove(os.path.join(run, "NGC0000_mask.fits"))
+    ref = ngist_reference(ctx, field, phi, w, MUSE_FLAGS + " --slit-width 6spx")
+    r = ctx.measure(run, MUSE_FLAGS + sky_pa(field, phi))
+    ctx.recovered(r, ref)
+    ctx.check("BIN_ID 0 holds 2 spaxels but NSPAX says 1" in r[1], "the -0 spaxel found and named")
+    ctx.check(r[3] and column(r[3], "n_masked") == np.count_nonzero(w["ids"] < 0), "masked as the reference")
+    for leaf in ("NGC0000_KIN_maps.fits", "NGC0000_SPATIAL_BINNING_maps.fits"):
+        os.remove(os.path.join(run, leaf))
+    ctx.error(ctx.measure(run, MUSE_FLAGS + sky_pa(field, phi)), "_mask.fits", "NSPAX")
+
+
 def v_ngist_table_without_wcs(ctx):
     # A _table.fits without its WCS HDU (HDU 3): --pa is placed through the
     # WCS of the _KIN_maps.fits beside it (the same cube grid); without the

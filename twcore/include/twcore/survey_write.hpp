@@ -36,9 +36,10 @@ std::vector<std::filesystem::path> layout_files(const std::filesystem::path& ste
 
 // Writes `maps` as layout_files(stem, layout), all of them or none (temporary
 // names renamed when all are complete). The survey layouts need
-// options.centre_sky (their WCS is celestial) and 1-sigma velocity and flux
-// errors at every valid spaxel (their inverse variances: the data models have
-// no value for an exact measurement); InputError naming what is missing otherwise.
+// options.centre_sky (their WCS is celestial) and a 1-sigma velocity error
+// (manga_dap: and flux error) > 0 at every valid spaxel (stored as inverse
+// variances: the data models have no value for an exact measurement); gist
+// needs one velocity per Voronoi bin. InputError naming what is missing otherwise.
 std::vector<std::filesystem::path> write_layout(const MapSet& maps, const std::filesystem::path& stem,
                                                 WriteLayout layout, const FitsWriteOptions& options = {});
 

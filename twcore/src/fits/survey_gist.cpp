@@ -180,6 +180,7 @@ LayoutRead read_tables(const RunFiles& run) {
   const auto x = require_column(t, thdu, "TABLE", "X");
   const auto y = require_column(t, thdu, "TABLE", "Y");
   const auto flux = require_column(t, thdu, "TABLE", "FLUX");
+  const auto nspax = read_column(t, thdu, "TABLE", "NSPAX");
   const auto pix = primary_number(t, "PIXSIZE");
   if (!pix || !(*pix > 0.0)) {
     throw InputError(table_path.string() +
@@ -248,9 +249,42 @@ LayoutRead read_tables(const RunFiles& run) {
     }
   }
 
+  // BIN_ID is an integer column, so a spaxel outside the bins next to bin 0
+  // (-0) reads as bin 0: more rows in bin 0 than its NSPAX says. The mask
+  // file, or the _KIN_maps.fits (NaN outside the bins), tells them apart;
+  // without either the run cannot be read right.
+  std::string zero_note;
+  if (mask_col.empty() && nspax) {
+    long long in_zero = 0;
+    double claimed = -1.0;
+    for (std::size_t row = 0; row < bin_id.size(); ++row) {
+      if (bin_id[row] != 0.0) continue;
+      ++in_zero;
+      claimed = (*nspax)[row];
+    }
+    if (claimed >= 0.0 && static_cast<double>(in_zero) > claimed) {
+      const std::string what = "BIN_ID 0 holds " + std::to_string(in_zero) + " spaxels but NSPAX says " +
+                               std::to_string(std::llround(claimed)) +
+                               ": spaxels outside the bins next to bin 0 (BIN_ID -0) read as bin 0";
+      if (kin_maps.empty()) {
+        throw InputError(table_path.string() + ": " + what + "; put the run's " +
+                         run.prefix.filename().string() + "_mask.fits or _KIN_maps.fits beside it to tell them apart");
+      }
+      probe_fits_file(kin_maps);
+      FitsHandle km = FitsHandle::open_read(kin_maps);
+      const auto vmap = read_image_plane(km, "V", 0, grid.nx, grid.ny);
+      km.close();
+      mask_col.assign(bin_id.size(), 0.0);
+      for (std::size_t row = 0; row < bin_id.size(); ++row)
+        if (bin_id[row] == 0.0 && !std::isfinite(vmap[grid.index[row]])) mask_col[row] = 1.0;
+      zero_note = what + "; told apart by NaN in V of " + kin_maps.filename().string();
+    }
+  }
+
   LayoutRead r;
   r.layout = MapLayout::gist;
   r.where = table_path.string();
+  if (!zero_note.empty()) r.notes.push_back(zero_note);
   MapSet& m = r.maps;
   const int nx = static_cast<int>(grid.nx), ny = static_cast<int>(grid.ny);
   m.flux = Image(nx, ny);

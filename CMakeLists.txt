@@ -71,9 +71,11 @@ if(TWMOCK_WITH_PYTHON AND (TWMOCK_SANITIZE OR TWMOCK_FUZZ))
   set(TWMOCK_WITH_PYTHON OFF)
 endif()
 if(TWMOCK_WITH_PYTHON)
-  # For Debian's /usr/bin/python3 (numpy, matplotlib, astropy), not the first python3 on PATH.
+  # The interpreter is -DPython_EXECUTABLE=... (pip install . passes its own,
+  # setup.py); by default Debian's /usr/bin/python3 (numpy, matplotlib,
+  # astropy), not the first python3 on PATH.
   if(NOT Python_EXECUTABLE AND EXISTS /usr/bin/python3)
-    set(Python_EXECUTABLE /usr/bin/python3)
+    set(Python_EXECUTABLE /usr/bin/python3 CACHE FILEPATH "The Python interpreter the module is built for")
   endif()
   find_package(Python 3 COMPONENTS Interpreter Development.Module)
   set(PYBIND11_FINDPYTHON ON)

@@ -32,7 +32,7 @@ r = np.hypot(x, y)
 flux = np.where(r < 9.0, sigma, np.nan).astype(np.float32)  # NaN beyond the field, float32
 vel = np.where(r < 9.0, vel, np.nan).astype(np.float32)
 
-maps = twmock.Maps.from_arrays(flux, vel, spaxel_arcsec=spaxel, distance_mpc=distance, incl_deg=incl, pa_disk_deg=90)
+maps = twmock.Maps.from_arrays(flux, vel, spaxel_arcsec=spaxel, distance_mpc=distance, incl=incl, pa_disk=90)
 res = twmock.measure(maps, methods=["tw_average", "tw_fit"], slits="all", bar_half_length_kpc=0)
 print(res)
 for m in res.methods:

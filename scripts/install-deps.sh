@@ -11,6 +11,10 @@ packages=(
   python3-numpy python3-matplotlib python3-astropy python3-h5py python3-pandas
   python3-scipy  # tests/bench/bench_vs_numpy.py (scripts/bench.sh --vs-numpy)
   pybind11-dev python3-pybind11 python3-dev python3-pytest  # the Python package (python/, docs/PYTHON.md)
+  python3-setuptools python3-wheel python3-venv  # pip install --no-build-isolation . (pyproject.toml)
+  python3-unyt  # tests/python/test_units.py: unyt arrays as arguments
+  python3-mypy  # tests/python/test_typing.py: the .pyi stubs
+  python3-nbclient python3-nbformat python3-ipykernel  # tests/python/test_notebook.py: examples/tutorial.ipynb
   tmux  # the terminal progress-line test
   chromium  # twmock report checked in a headless browser (ctest -L browser)
   clang libclang-rt-14-dev libomp-14-dev  # libFuzzer targets (scripts/fuzz.sh)

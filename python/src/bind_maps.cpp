@@ -131,10 +131,10 @@ Maps from_arrays(const py::array& flux, const py::array& vel, double spaxel_arcs
   g.centre_x_pix = centre_pix ? centre_pix->first : 0.5 * (nx - 1);
   g.centre_y_pix = centre_pix ? centre_pix->second : 0.5 * (ny - 1);
   if (incl_deg && !(std::isfinite(*incl_deg) && *incl_deg >= 0.0 && *incl_deg <= 90.0))
-    throw twcore::ConfigError("Maps.from_arrays: incl_deg = " + std::to_string(*incl_deg) +
+    throw twcore::ConfigError("Maps.from_arrays: incl = " + std::to_string(*incl_deg) +
                               ": must be in [0, 90]");
   if (!std::isfinite(pa_disk_deg))
-    throw twcore::ConfigError("Maps.from_arrays: pa_disk_deg: expected a finite angle");
+    throw twcore::ConfigError("Maps.from_arrays: pa_disk: expected a finite angle");
   if (!(std::isfinite(g.centre_x_pix) && std::isfinite(g.centre_y_pix)))
     throw twcore::ConfigError("Maps.from_arrays: centre_pix: expected two finite numbers");
   m.flux_unit = "user";
@@ -261,11 +261,11 @@ void bind_maps(py::module_& m) {
       .def_property_readonly("n_bins", [](const Maps& s) { return s.maps->n_bins; })
       .def_property_readonly("flux_unit", [](const Maps& s) { return s.maps->flux_unit; })
       .def_property(
-          "incl_deg", [](const Maps& s) { return s.maps->geometry.incl_deg; },
+          "incl", [](const Maps& s) { return s.maps->geometry.incl_deg; },
           [](Maps& s, std::optional<double> v) { s.maps->geometry.incl_deg = v; },
           "assumed inclination [deg]")
       .def_property(
-          "pa_disk_deg", [](const Maps& s) { return s.maps->geometry.pa_disk_deg; },
+          "pa_disk", [](const Maps& s) { return s.maps->geometry.pa_disk_deg; },
           [](Maps& s, double v) { s.maps->geometry.pa_disk_deg = v; },
           "assumed disk PA on the grid [deg] from +Y_grid towards +X_grid (90: major axis on X_grid)")
       .def_property(
@@ -379,15 +379,16 @@ void bind_maps(py::module_& m) {
       "_read_maps",
       [](const std::string& path, const py::kwargs& kw) {
         // Keyword arguments named as twcore::SurveyReadOptions (and its
-        // FitsReadOptions) name their fields; messages name them the same way.
+        // FitsReadOptions) name their fields, but for the angles, named as the
+        // config keys (incl, pa_disk; sky_pa: the sky PA of --pa).
         twcore::SurveyReadOptions o;
         const twcore::TwOptions tw = resolve_config({}, "twmock.read_maps").tw;
         o.vsys_tolerance_kms =
             std::min(std::fabs(tw.xc_vsys.vsys_min_kms), std::fabs(tw.xc_vsys.vsys_max_kms));
         twcore::FitsReadOptions& f = o.fits;
         const std::vector<std::string> names = {
-            "layout",           "line",           "mask_bits",      "incl_deg",
-            "sky_pa_deg",       "pa_disk_deg",    "centre_sky",     "centre_pix",
+            "layout",           "line",           "mask_bits",      "incl",
+            "sky_pa",           "pa_disk",        "centre_sky",     "centre_pix",
             "spaxel_arcsec",    "distance_mpc",   "vsys_kms",       "vsys_tolerance_kms",
             "flux_ext",         "velocity_ext",   "dispersion_ext", "flux_err_ext",
             "velocity_err_ext", "mask_ext",       "binid_ext",      "cube_ext",
@@ -404,11 +405,11 @@ void bind_maps(py::module_& m) {
             o.line = v.cast<std::string>();
           } else if (k == "mask_bits") {
             o.mask_bits = v.cast<std::vector<int>>();
-          } else if (k == "incl_deg") {
+          } else if (k == "incl") {
             o.incl_deg = v.cast<double>();
-          } else if (k == "sky_pa_deg") {
+          } else if (k == "sky_pa") {
             o.sky_pa_deg = v.cast<double>();
-          } else if (k == "pa_disk_deg") {
+          } else if (k == "pa_disk") {
             o.pa_disk_deg = v.cast<double>();
           } else if (k == "centre_sky") {
             const auto c = v.cast<std::pair<double, double>>();

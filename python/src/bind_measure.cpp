@@ -105,8 +105,8 @@ void bind_measure(py::module_& m) {
         const twcore::MapSet& ms = *maps.maps;
         if (!ms.geometry.incl_deg)
           throw twcore::ConfigError(
-              "twmock.measure: the maps have no inclination: set maps.incl_deg (or give "
-              "incl_deg to read_maps / Maps.from_arrays)");
+              "twmock.measure: the maps have no inclination: set maps.incl (or give "
+              "incl to read_maps / Maps.from_arrays)");
         if (!maps.observed) {
           // Maps not made by observe(): the seed as given, as `twmock measure`
           // uses it (a campaign task's seed is derived from it, plan_campaign).

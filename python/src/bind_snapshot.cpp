@@ -182,11 +182,6 @@ void bind_snapshot(py::module_& m) {
       .def_readwrite("omega_true", &Snapshot::omega_true, "true pattern speed [km/s/kpc], None when unknown")
       .def_readonly("source", &Snapshot::source)
       .def_readonly("notes", &Snapshot::notes)
-      .def("__repr__",
-           [](const Snapshot& s) {
-             return "<twmock.Snapshot of " + std::to_string(s.particles->size()) + " particles from " +
-                    s.source + ">";
-           })
       .def_static(
           "_from_arrays",
           [](const py::array& pos, const py::array& vel, const py::object& mass, const py::object& type) {

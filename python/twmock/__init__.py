@@ -24,11 +24,13 @@ import csv
 import io
 import json
 import os
+import warnings
 from collections.abc import Mapping
 
 import numpy as np
 
 from . import _twmock as _c
+from . import _display, _units
 from ._twmock import Maps, Snapshot
 
 __version__ = _c.__version__
@@ -55,8 +57,18 @@ _SECTIONS = {p.rsplit(".", k)[0] for p in _FIELDS for k in range(1, p.count(".")
 
 
 def config_keys(section=None):
-    """The config keys (path, type, unit, help) as the CLI knows them, all or
-    those under `section` ("observation.psf")."""
+    """The config keys as the command line knows them (docs/CONFIG.md).
+
+    Parameters
+    ----------
+    section : str, optional
+        Only the keys under this section ("observation.psf"); all by default.
+
+    Returns
+    -------
+    list of dict
+        One dict per key: path, type, unit, help.
+    """
     if section is None:
         return list(_SCHEMA)
     return [f for f in _SCHEMA if f["path"].startswith(section + ".")]
@@ -87,6 +99,16 @@ def _yaml(value):
     raise ValueError(f"cannot give a value of type {type(value).__name__} to a config key")
 
 
+def _in_key_unit(path, value):
+    """A value of config key `path` in the key's unit (the schema's): a
+    quantity is converted, a plain number is taken in that unit."""
+    if isinstance(value, (list, tuple)):
+        return [_in_key_unit(path, v) for v in value]
+    if path not in _FIELDS:
+        return value  # an unknown key: the loader names it, with its "did you mean"
+    return _units.to_unit(value, _FIELDS[path]["unit"], path)
+
+
 def _flatten(path, value, out):
     if path in _SECTIONS and isinstance(value, Mapping):
         for k, v in value.items():
@@ -98,7 +120,7 @@ def _flatten(path, value, out):
         )
     else:
         # Unknown keys (a typo inside a dict) are named by the loader, with its "did you mean".
-        out.append(f"{path}={_yaml(value)}")
+        out.append(f"{path}={_yaml(_in_key_unit(path, value))}")
 
 
 def _overrides(sections, kwargs, context):
@@ -117,6 +139,53 @@ def _overrides(sections, kwargs, context):
                 f"{context}: unknown keyword '{name}': not a key of {where}" + _c._did_you_mean(name, known)
             )
     return sets
+
+
+def _renamed(kwargs, renames, context):
+    """Old keyword spellings -> the config keys' names (incl, pa_disk, ...),
+    in place, each with a DeprecationWarning."""
+    for old, new in renames.items():
+        if old in kwargs:
+            if new in kwargs:
+                raise ValueError(f"{context}: both {new} and its old spelling {old} given")
+            warnings.warn(
+                f"{context}: {old} is now {new} (the config key's name); {old} will be removed",
+                DeprecationWarning,
+                stacklevel=3,
+            )
+            kwargs[new] = kwargs.pop(old)
+    return kwargs
+
+
+def _unit_property(cls, name, unit):
+    """The binding's property `name`, whose setter also takes a quantity."""
+    cxx = getattr(cls, name)
+
+    def fset(self, value):
+        cxx.fset(self, None if value is None else _units.to_unit(value, unit, f"{cls.__name__}.{name}"))
+
+    setattr(cls, name, property(cxx.fget, fset, doc=cxx.__doc__))
+
+
+def _deprecated_alias(cls, old, new):
+    """cls.old: the old spelling of cls.new, with a DeprecationWarning."""
+
+    def warn():
+        warnings.warn(
+            f"{cls.__name__}.{old} is now {cls.__name__}.{new} (the config key's name); {old} will be removed",
+            DeprecationWarning,
+            stacklevel=3,
+        )
+
+    def fget(self):
+        warn()
+        return getattr(self, new)
+
+    def fset(self, value):
+        warn()
+        setattr(self, new, value)
+
+    setattr(cls, old, property(fget, fset, doc=f"Deprecated: {new}."))
 
 
 def _check_threads(threads):
@@ -151,7 +220,18 @@ def _column(name, cells):
 
 def table_from_csv(text):
     """A twmock CSV table (results.csv, slits.csv, ...) as a numpy structured
-    array; numbers are the exact doubles written (shortest round-trip text)."""
+    array; numbers are the exact doubles written (shortest round-trip text).
+
+    Parameters
+    ----------
+    text : str
+        The CSV text, header first.
+
+    Returns
+    -------
+    numpy.ndarray
+        Structured array: int64, float64 (an empty cell: NaN) or str columns.
+    """
     rows = list(csv.reader(io.StringIO(text)))
     if not rows:
         return np.zeros(0)
@@ -207,13 +287,12 @@ class Measurement:
         self.pa_scan = _typed_table(raw["pa_scan"]) if raw["pa_scan"] is not None else None
         # methods including "twr": Omega_p(R), one row per radial bin (radial_tw.csv's columns)
         self.radial_tw = _typed_table(raw["radial_tw"]) if raw["radial_tw"] is not None else None
+        # The angles named as the config keys (incl, pa_disk, phi_bar), in deg.
+        self.incl, self.pa_disk, self.phi_bar = raw["incl_deg"], raw["pa_disk_deg"], raw["phi_bar_deg"]
         for k in (
             "xc_vsys",
             "footprint",
             "slit_width_arcsec",
-            "incl_deg",
-            "pa_disk_deg",
-            "phi_bar_deg",
             "phi_bar_source",
             "inner_extent_kpc",
             "inner_rule",
@@ -236,12 +315,43 @@ class Measurement:
         """(results, slits) as pandas DataFrames."""
         return _pandas(self.results), _pandas(self.slits)
 
+    def to_table(self, which="results"):
+        """One table as an astropy QTable, with units on every dimensional
+        column (docs/OUTPUTS.md lists them).
+
+        Parameters
+        ----------
+        which : {"results", "slits", "pa_scan", "radial_tw"}
+            The table: one row per method, per pseudo-slit, per trial PA
+            or per radial bin.
+
+        Returns
+        -------
+        astropy.table.QTable
+            Columns in km/s/kpc, kpc, km/s, deg, arcsec, Mpc as their
+            names say; text and counts without a unit.
+        """
+        tables = {"results": self.results, "slits": self.slits, "pa_scan": self.pa_scan, "radial_tw": self.radial_tw}
+        if which not in tables:
+            raise ValueError(f"Measurement.to_table: which = {which!r}: expected one of {', '.join(tables)}")
+        if tables[which] is None:
+            raise ValueError(f"Measurement.to_table: no {which} table in this measurement")
+        return _display.qtable(tables[which], meta={"incl": self.incl, "pa_disk": self.pa_disk})
+
+    def plot(self, axes=None):
+        """Omega_p per pseudo-slit with each method's value, and the slits'
+        <V> against <X> with the TW fit (matplotlib); returns the two axes."""
+        return _display.measurement_plot(self, axes)
+
     def __repr__(self):
-        parts = []
-        for row in self.results:
-            p = "-" if np.isnan(row["omega_p"]) else f"{row['omega_p']:.3f}"
-            parts.append(f"{row['method']}: {p} ({row['status']})")
-        return "<twmock.Measurement " + "; ".join(parts) + ">"
+        return _display.measurement_repr(self)
+
+    def _repr_html_(self):
+        return _display.measurement_html(self)
+
+
+for _old, _new in (("incl_deg", "incl"), ("pa_disk_deg", "pa_disk"), ("phi_bar_deg", "phi_bar")):
+    _deprecated_alias(Measurement, _old, _new)
 
 
 class RunResult:
@@ -275,27 +385,80 @@ class RunResult:
 
 
 def read_snapshot(path, *, threads=0, **snapshot):
-    """Read an N-body snapshot (HDF5, Gadget-2, ASCII; docs/SNAPSHOTS.md) and
-    put it in the disk frame, with the `snapshot:` keys: types, format,
-    units={length_kpc, velocity_kms, mass_msun, divide_by_h}, centre,
-    align_bar, omega_true."""
+    """Read an N-body snapshot and put it in the disk frame, as a campaign does.
+
+    Parameters
+    ----------
+    path : str or os.PathLike
+        HDF5 (Gadget-4, AREPO, GIZMO, SWIFT, EAGLE, TNG), Gadget-2 binary,
+        tipsy, NEMO, RAMSES or ASCII (docs/SNAPSHOTS.md).
+    threads : int, default 0
+        OpenMP threads (0: OpenMP's default).
+    **snapshot
+        The `snapshot:` config keys: types, format,
+        units={length_kpc, velocity_kms, mass_msun, divide_by_h}, centre,
+        align_bar, omega_true [km/s/kpc], centre_kpc, aperture_kpc [kpc], ...
+        Quantities are converted to the keys' units.
+
+    Returns
+    -------
+    Snapshot
+    """
     sets = [f"snapshot.path={_yaml(path)}"] + _overrides(["snapshot"], snapshot, "twmock.read_snapshot")
     return _c._read_snapshot(sets, _check_threads(threads))
 
 
 def make_galaxy(*, threads=0, **model):
-    """Sample the built-in barred galaxy (docs/MODEL.md) with the `model:`
-    keys (n_particles, seed, omega_bar_kms_kpc, spiral={...}, ...); its
-    omega_true is the model's pattern speed."""
+    """Sample the built-in barred galaxy (docs/MODEL.md), in the disk frame.
+
+    Parameters
+    ----------
+    threads : int, default 0
+        OpenMP threads (0: OpenMP's default).
+    **model
+        The `model:` config keys: n_particles, seed, omega_bar_kms_kpc
+        [km/s/kpc], scale_length_kpc [kpc], spiral={...}, ... Quantities are
+        converted to the keys' units.
+
+    Returns
+    -------
+    Snapshot
+        Its omega_true is the model's pattern speed.
+    """
     return _c._make_galaxy(_overrides(["model"], model, "twmock.make_galaxy"), _check_threads(threads))
 
 
 def _snapshot_from_arrays(pos, vel, mass, type=None):
-    """A Snapshot from numpy arrays: pos (N, 3) kpc, vel (N, 3) km/s, mass
-    (N,) or one number, Msun; any real dtype, any strides (read in place and
-    stored once as float, as a file reader stores them). The particles are
-    used as given: call to_disk_frame() (or centre(), align_bar()) to centre
-    them and put the bar along +x."""
+    """A Snapshot from arrays, used as given (no centring, no alignment).
+
+    Parameters
+    ----------
+    pos : array_like or quantity, shape (N, 3)
+        Positions [kpc]; any real dtype, any strides (read in place and
+        stored once as float32, as a file reader stores them).
+    vel : array_like or quantity, shape (N, 3)
+        Velocities [km/s].
+    mass : array_like or quantity, shape (N,), or one number
+        Masses [Msun].
+    type : array_like of int, shape (N,), or int, optional
+        Gadget particle types 0-5 (default 4, stars).
+
+    Returns
+    -------
+    Snapshot
+        Call to_disk_frame() (or centre(), align_bar()) to centre it and put
+        the bar along +x.
+
+    Raises
+    ------
+    ValueError
+        A shape, a non-finite value or a negative mass (naming the array and
+        the particle), or a quantity not convertible to the argument's unit.
+    """
+    ctx = "Snapshot.from_arrays: "
+    pos = _units.to_unit(pos, "kpc", ctx + "pos")
+    vel = _units.to_unit(vel, "km/s", ctx + "vel")
+    mass = _units.to_unit(mass, "Msun", ctx + "mass")
     return Snapshot._from_arrays(np.asanyarray(pos), np.asanyarray(vel), mass, type)
 
 
@@ -303,25 +466,88 @@ Snapshot.from_arrays = staticmethod(_snapshot_from_arrays)
 
 
 def observe(snapshot, *, threads=0, **keys):
-    """One mock IFS view of `snapshot` with the `view:` keys (phi_bar, incl,
-    pa_disk, dpa [deg]) and the `observation:` keys (psf={...},
-    noise={...}, binning={...}, recast, cube={...}, spaxel_arcsec, ...), as a
-    task of `twmock run` makes it. Returns Maps. Releases the GIL; `threads`
-    sets the OpenMP threads of the projection (0: OpenMP's default)."""
+    """One mock IFS view of `snapshot`, as a task of `twmock run` makes it.
+
+    Parameters
+    ----------
+    snapshot : Snapshot
+    threads : int, default 0
+        OpenMP threads of the projection (0: OpenMP's default). The GIL is
+        released for the whole view.
+    **keys
+        The `view:` keys (phi_bar, incl, pa_disk, dpa [deg]) and the
+        `observation:` keys (psf={"fwhm_arcsec": ...}, noise={...},
+        binning={...}, recast, cube={...}, spaxel_arcsec [arcsec],
+        distance_mpc [Mpc], ...). Quantities are converted to the keys' units.
+
+    Returns
+    -------
+    Maps
+
+    Raises
+    ------
+    ValueError
+        An unknown key, a value out of its bounds (the command line's
+        message) or a sweep (a list for a scalar key).
+    """
     if not isinstance(snapshot, Snapshot):
         raise ValueError("twmock.observe: expected a twmock.Snapshot (read_snapshot, make_galaxy, Snapshot.from_arrays)")
     sets = _overrides(["view", "observation"], keys, "twmock.observe")
     return _c._observe(snapshot, sets, _check_threads(threads))
 
 
+# read_maps' keywords with a dimension, and their units.
+_READ_MAPS_UNITS = {
+    "incl": "deg",
+    "sky_pa": "deg",
+    "pa_disk": "deg",
+    "spaxel_arcsec": "arcsec",
+    "distance_mpc": "Mpc",
+    "vsys_kms": "km/s",
+    "vsys_tolerance_kms": "km/s",
+}
+
+
 def read_maps(path, *, layout="auto", **options):
-    """Read a map set: a twmock mock, MaNGA DAP MAPS, GIST/nGIST, PHANGS-MUSE
-    or a layout `user` file (docs/REAL_DATA.md), with the geometry as
-    `twmock measure` takes it, named as twcore's SurveyReadOptions: incl_deg,
-    sky_pa_deg (receding half, N through E) or pa_disk_deg (on the grid),
-    centre_sky=(ra, dec), centre_pix=(x, y), spaxel_arcsec, distance_mpc,
-    vsys_kms, line, mask_bits, and for layout user flux_ext, velocity_ext,
-    ..., errors_are_ivar."""
+    """Read a map set as `twmock measure` reads it (docs/REAL_DATA.md).
+
+    Parameters
+    ----------
+    path : str or os.PathLike
+        A twmock mock, MaNGA DAP MAPS, GIST/nGIST, PHANGS-MUSE or a layout
+        `user` file.
+    layout : str, default "auto"
+        auto, twmock, manga-dap, gist, phangs or user.
+    **options
+        The geometry: incl [deg], sky_pa [deg] (the receding half, N through
+        E, as --pa) or pa_disk [deg] (on the grid, as --pa-grid),
+        centre_sky=(ra, dec) [deg], centre_pix=(x, y) [pixels, 0-based],
+        spaxel_arcsec [arcsec], distance_mpc [Mpc], vsys_kms [km/s]; line,
+        mask_bits; for layout user flux_ext, velocity_ext, dispersion_ext,
+        flux_err_ext, velocity_err_ext, mask_ext, binid_ext, cube_ext,
+        flux_plane, velocity_plane, errors_are_ivar. Quantities are
+        converted to those units; incl_deg, sky_pa_deg and pa_disk_deg are
+        the old spellings (DeprecationWarning).
+
+    Returns
+    -------
+    Maps
+        maps.survey says what was resolved and from where.
+
+    Raises
+    ------
+    OSError
+        A missing or damaged file, or not the layout it claims.
+    ValueError
+        An unknown or bad option.
+    """
+    ctx = "twmock.read_maps"
+    _renamed(options, {"incl_deg": "incl", "sky_pa_deg": "sky_pa", "pa_disk_deg": "pa_disk"}, ctx)
+    for k, v in options.items():
+        if k in _READ_MAPS_UNITS:
+            options[k] = _units.to_unit(v, _READ_MAPS_UNITS[k], f"{ctx}: {k}")
+        elif k == "centre_sky" and v is not None:
+            options[k] = tuple(_units.to_unit(c, "deg", f"{ctx}: centre_sky") for c in v)
     return _c._read_maps(os.fspath(path), layout=layout, **options)
 
 
@@ -331,33 +557,79 @@ def _maps_from_arrays(
     *,
     spaxel_arcsec,
     distance_mpc,
-    incl_deg=None,
-    pa_disk_deg=90.0,
+    incl=None,
+    pa_disk=None,
     centre_pix=None,
     sigma=None,
     flux_err=None,
     vel_err=None,
     mask=None,
     binid=None,
+    **old_names,
 ):
-    """Maps from numpy arrays of shape (ny, nx) (row = Y_grid, as astropy
-    shows a FITS image), any real dtype and strides. Non-finite flux or
-    velocity masks the spaxel, as does a non-zero `mask`. pa_disk_deg is the
-    disk PA on the grid from +Y_grid towards +X_grid (90: major axis along
-    the rows); centre_pix defaults to the middle of the grid."""
+    """Maps from arrays of shape (ny, nx): row = Y_grid, as astropy shows a
+    FITS image; any real dtype and strides.
+
+    Parameters
+    ----------
+    flux : array_like or quantity
+        Surface brightness, any one unit (TW divides it out); non-finite
+        masks the spaxel.
+    vel : array_like or quantity
+        Line-of-sight velocity [km/s]; non-finite masks the spaxel.
+    spaxel_arcsec : float or quantity
+        Spaxel side [arcsec].
+    distance_mpc : float or quantity
+        Distance [Mpc].
+    incl : float or quantity, optional
+        Inclination [deg]; measure() needs one.
+    pa_disk : float or quantity, optional
+        Disk PA on the grid [deg], from +Y_grid towards +X_grid; 90 (the
+        default) puts the major axis along the rows.
+    centre_pix : (float, float), optional
+        Galaxy centre (x, y) in 0-based pixels; the middle of the grid by
+        default.
+    sigma, vel_err : array_like or quantity, optional
+        Dispersion and velocity error [km/s].
+    flux_err : array_like or quantity, optional
+        Flux error, in the flux's unit.
+    mask : array_like, optional
+        Non-zero masks the spaxel.
+    binid : array_like of int, optional
+        Voronoi bin of each spaxel.
+
+    Returns
+    -------
+    Maps
+
+    Notes
+    -----
+    incl_deg and pa_disk_deg are the old spellings of incl and pa_disk
+    (DeprecationWarning).
+    """
+    ctx = "Maps.from_arrays"
+    given = {k: v for k, v in (("incl", incl), ("pa_disk", pa_disk)) if v is not None}
+    given = _renamed({**given, **old_names}, {"incl_deg": "incl", "pa_disk_deg": "pa_disk"}, ctx)
+    unknown = sorted(set(given) - {"incl", "pa_disk"})
+    if unknown:
+        raise TypeError(f"{ctx}() got an unexpected keyword argument '{unknown[0]}'")
+    incl = given.get("incl")
+    pa_disk = given.get("pa_disk", 90.0)
+    flux, flux_err = _units.strip_same_unit([flux, flux_err], ["flux", "flux_err"], ctx)
+    kms = {k: _units.to_unit(v, "km/s", f"{ctx}: {k}") for k, v in (("vel", vel), ("sigma", sigma), ("vel_err", vel_err))}
     arr = np.asanyarray
     opt = lambda a: None if a is None else arr(a)  # noqa: E731
     return Maps._from_arrays(
         arr(flux),
-        arr(vel),
-        float(spaxel_arcsec),
-        float(distance_mpc),
-        None if incl_deg is None else float(incl_deg),
-        float(pa_disk_deg),
+        arr(kms["vel"]),
+        float(_units.to_unit(spaxel_arcsec, "arcsec", f"{ctx}: spaxel_arcsec")),
+        float(_units.to_unit(distance_mpc, "Mpc", f"{ctx}: distance_mpc")),
+        None if incl is None else float(_units.to_unit(incl, "deg", f"{ctx}: incl")),
+        float(_units.to_unit(pa_disk, "deg", f"{ctx}: pa_disk")),
         None if centre_pix is None else (float(centre_pix[0]), float(centre_pix[1])),
-        opt(sigma),
+        opt(kms["sigma"]),
         opt(flux_err),
-        opt(vel_err),
+        opt(kms["vel_err"]),
         opt(mask),
         opt(binid),
     )
@@ -366,14 +638,65 @@ def _maps_from_arrays(
 Maps.from_arrays = staticmethod(_maps_from_arrays)
 
 
+Snapshot.__repr__ = _display.snapshot_repr
+Snapshot._repr_html_ = _display.snapshot_html
+Maps.__repr__ = _display.maps_repr
+Maps._repr_html_ = _display.maps_html
+
+
+def _maps_plot(self, ax=None, quantity="vel", slits=None):
+    """Draw one map plane (matplotlib imshow, arcsec from the centre).
+
+    Parameters
+    ----------
+    ax : matplotlib.axes.Axes, optional
+        Where to draw; the current axes by default.
+    quantity : {"vel", "flux", "sigma", "vel_err", "flux_err"}
+        The plane (flux as log10).
+    slits : Measurement, optional
+        Draw the pseudo-slits this measurement selected.
+
+    Returns
+    -------
+    matplotlib.axes.Axes
+    """
+    return _display.maps_plot(self, ax, quantity, slits)
+
+
+Maps.plot = _maps_plot
+_unit_property(Maps, "incl", "deg")
+_unit_property(Maps, "pa_disk", "deg")
+_unit_property(Snapshot, "omega_true", "km/s/kpc")
+_deprecated_alias(Maps, "incl_deg", "incl")
+_deprecated_alias(Maps, "pa_disk_deg", "pa_disk")
+
+
 def measure(maps, *, threads=0, **tw):
-    """The TW method on `maps` with the `tw:` keys (methods, slits,
-    slit_width_arcsec, footprint, half_length_kpc, xc_vsys={...},
-    uncertainty={...}, pa_scan={...}, ...). As `twmock measure`, methods not
-    given are tw_average and tw_fit (and mk when the maps carry an LOSVD
-    cube), a slit width not given is the whole number of spaxels nearest
-    1.2", a footprint not given aligned where spaxel rows tile the slits,
-    else exact. Returns a Measurement."""
+    """The TW method on `maps`, as `twmock measure` runs it.
+
+    Parameters
+    ----------
+    maps : Maps
+    threads : int, default 0
+        OpenMP threads (0: OpenMP's default).
+    **tw
+        The `tw:` keys (methods, slits, slit_width_arcsec [arcsec],
+        footprint, half_length_kpc [kpc], xc_vsys={...}, uncertainty={...},
+        pa_scan={...}, ...); quantities are converted to the keys' units. Not
+        given: methods tw_average and tw_fit (and mk with an LOSVD cube), the
+        slit width the whole number of spaxels nearest 1.2", the footprint
+        aligned where spaxel rows tile the slits, else exact.
+
+    Returns
+    -------
+    Measurement
+
+    Raises
+    ------
+    ArithmeticError
+        A measurement the method cannot define (e.g. maps without an
+        inclination, a field scaled by an Re the maps do not have).
+    """
     if not isinstance(maps, Maps):
         raise ValueError("twmock.measure: expected a twmock.Maps (observe, read_maps, Maps.from_arrays)")
     sets = _overrides(["tw"], tw, "twmock.measure")
@@ -395,10 +718,27 @@ def run(
     fft_wisdom=None,
     fft_measure=False,
 ):
-    """A campaign, exactly `twmock run`: `config` a YAML file or a dict of
-    sections ({"view": {"incl": [30, 60]}, ...}); overrides
-    {"view.incl": 60, ...} as --set; snapshots as --snapshot. Writes the run
-    directory `out` and returns a RunResult."""
+    """A campaign, exactly `twmock run` (its outputs in `out`, docs/OUTPUTS.md).
+
+    Parameters
+    ----------
+    config : str, os.PathLike or dict, optional
+        A YAML file, or a dict of sections ({"view": {"incl": [30, 60]}}).
+    out : str or os.PathLike, optional
+        The run directory.
+    overrides : dict, optional
+        Key paths to values ({"view.incl": 60}), as --set; quantities are
+        converted to the keys' units.
+    snapshots : path or list of paths
+        As --snapshot.
+    resume, quiet, threads, fft_wisdom, fft_measure
+        As the command's --resume, --quiet, --threads, --fft-wisdom,
+        --fft-measure.
+
+    Returns
+    -------
+    RunResult
+    """
     sets = []
     path = None
     if isinstance(config, Mapping):
@@ -414,7 +754,7 @@ def run(
         if isinstance(value, Mapping) and key in _SECTIONS:
             _flatten(key, value, sets)
         else:
-            sets.append(f"{key}={_yaml(value)}")
+            sets.append(f"{key}={_yaml(_in_key_unit(key, value))}")
     snaps = [snapshots] if isinstance(snapshots, (str, os.PathLike)) else list(snapshots)
     summary = _c._run(
         path,
@@ -435,17 +775,32 @@ def _children_top():
 
 
 def intrinsic(snapshots, *, out=None, **options):
-    """The simulation's own truth from its particles, exactly `twmock
-    intrinsic` (docs/INTRINSIC.md): pattern speed, bar angle, A2, bar
-    length, Re, corotation. `snapshots` one path, a glob, or a list in
-    increasing time; options as the command's (method, times_gyr,
-    time_unit_gyr, time_unit, bar_length, omega_region, annulus_width_kpc,
-    r_max_kpc, min_a2, phase_tolerance_deg, a2_fraction, asymmetric_drift
-    (default True: the corrected circular speed), all_modes)
-    plus the `snapshot:` read keys (types, format, units). Returns the
-    intrinsic.json summary as a dict; with `out`, writes its files too."""
+    """The simulation's own truth from its particles, exactly `twmock intrinsic`
+    (docs/INTRINSIC.md): pattern speed, bar angle, A2, bar length, Re,
+    corotation.
+
+    Parameters
+    ----------
+    snapshots : path, glob or list of paths
+        One snapshot, or a series in increasing time.
+    out : str or os.PathLike, optional
+        Also write the command's files there.
+    **options
+        As the command's: method, times_gyr [Gyr], time_unit_gyr [Gyr],
+        time_unit, bar_length, omega_region, annulus_width_kpc [kpc],
+        r_max_kpc [kpc], min_a2, phase_tolerance_deg [deg], a2_fraction,
+        asymmetric_drift (default True), all_modes; and the `snapshot:` read
+        keys types, format, units. Quantities are converted to the unit
+        their name ends with.
+
+    Returns
+    -------
+    dict
+        The intrinsic.json summary, with the readers' notes.
+    """
     snaps = [snapshots] if isinstance(snapshots, (str, os.PathLike)) else list(snapshots)
     read_keys = {k: options.pop(k) for k in list(options) if k in ("types", "format", "units")}
+    options = {k: _units.by_suffix(k, v, "twmock.intrinsic") for k, v in options.items()}
     read_sets = _overrides(["snapshot"], read_keys, "twmock.intrinsic")
     raw = _c._intrinsic([os.fspath(s) for s in snaps], read_sets, None if out is None else os.fspath(out), **options)
     summary = json.loads(raw["json"])

@@ -73,7 +73,7 @@ def from_view(m, **arrays):
     flux = arrays.pop("flux", m.flux)
     vel = arrays.pop("vel", m.vel)
     return twmock.Maps.from_arrays(
-        flux, vel, spaxel_arcsec=m.spaxel_arcsec, distance_mpc=m.distance_mpc, incl_deg=50, **arrays
+        flux, vel, spaxel_arcsec=m.spaxel_arcsec, distance_mpc=m.distance_mpc, incl=50, **arrays
     )
 
 
@@ -143,7 +143,7 @@ def test_slit_footprint_checked_against_the_maps_grid():
     n = 51
     flux = np.ones((n, n))
     vel = np.tile(np.linspace(-50.0, 50.0, n), (n, 1))
-    m = twmock.Maps.from_arrays(flux, vel, spaxel_arcsec=0.5, distance_mpc=50, incl_deg=45)
+    m = twmock.Maps.from_arrays(flux, vel, spaxel_arcsec=0.5, distance_mpc=50, incl=45)
     assert twmock.measure(m, slit_width_arcsec=1.5, footprint="aligned").footprint == "aligned"
     assert twmock.measure(m, slit_width_arcsec=0.75).footprint == "exact"
     with pytest.raises(ValueError, match=r"tw.footprint = aligned: slit width 0.75 arcsec \(1.5 spaxels\)"):

@@ -267,7 +267,7 @@ def test_intrinsic_keys_equal_twmock_run(twmock_bin, tmp_path, galaxy):
 
 def test_intrinsic_key_on_maps_without_particles_refused(galaxy):
     maps = twmock.Maps.from_arrays(
-        np.ones((8, 8)), np.zeros((8, 8)), spaxel_arcsec=1.0, distance_mpc=20.0, incl_deg=45.0, pa_disk_deg=90.0
+        np.ones((8, 8)), np.zeros((8, 8)), spaxel_arcsec=1.0, distance_mpc=20.0, incl=45.0, pa_disk=90.0
     )
     with pytest.raises(ValueError, match="intrinsic.*needs the simulation's particles"):
         twmock.measure(maps, bar_half_length_kpc="intrinsic")

@@ -22,6 +22,7 @@ import os
 import shutil
 import subprocess
 import sys
+import time
 from pathlib import Path
 
 SETS = {
@@ -29,6 +30,7 @@ SETS = {
     "view.phi_bar": 30,
     "view.incl": 50,
     "observation.psf.fwhm_arcsec": 1.5,
+    "tw.methods": "[tw_average, tw_fit]",
 }
 COLUMNS = ["method", "n_slits", "omega_p", "omega_err", "xc", "vsys", "status", "reason"]
 
@@ -38,7 +40,7 @@ USER_SCRIPT = """
 import json, sys, twmock
 gal = twmock.make_galaxy(n_particles=100000)
 maps = twmock.observe(gal, phi_bar=30, incl=50, psf={"fwhm_arcsec": 1.5})
-m = twmock.measure(maps)
+m = twmock.measure(maps, methods=["tw_average", "tw_fit"])
 cols = json.loads(sys.argv[1])
 def cell(v):
     if isinstance(v, str):
@@ -51,8 +53,9 @@ print(json.dumps({"file": twmock.__file__, "rows": [[cell(m[k][c]) for c in cols
 
 
 def run(cmd, **kw):
-    print("+", " ".join(str(c) for c in cmd), flush=True)
+    t0 = time.monotonic()
     r = subprocess.run([str(c) for c in cmd], text=True, capture_output=True, **kw)
+    print(f"+ {' '.join(str(c) for c in cmd)}  [{time.monotonic() - t0:.1f} s]", flush=True)
     if r.returncode != 0:
         sys.exit(f"FAILED ({r.returncode}): {' '.join(str(c) for c in cmd)}\n{r.stdout}\n{r.stderr}")
     return r.stdout

@@ -96,7 +96,9 @@ def main():
     run(args)
     with open(work / "cli" / "results.csv", encoding="utf-8") as f:
         want = [[r[c] for c in COLUMNS] for r in csv.DictReader(f)]
-    assert got["rows"] == want, f"pip-installed twmock {got['rows']} != twmock run {want}"
+    # measure() adds tw_fit_odr beside tw_fit, which a campaign's results.csv leaves out
+    mine = [r for r in got["rows"] if r[0] in {w[0] for w in want}]
+    assert mine == want, f"pip-installed twmock {mine} != twmock run {want}"
     assert len(want) >= 2 and all(r[2] != "" for r in want), want  # numbers were compared, not blanks
 
     files = [line.strip() for line in run([pip, "show", "-f", "twmock"], env=env).splitlines()]

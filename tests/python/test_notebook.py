@@ -27,5 +27,6 @@ def test_tutorial_runs(tmp_path):
     rows = re.findall(r"^incl\s+(\d+)\s+(tw_average|tw_fit)\s+([0-9.]+) \+- ([0-9.]+)", text, re.M)
     assert len(rows) == 6, text
     for _, _, omega, err in rows:
-        # The model's 36.3 km/s/kpc; 1e5 particles measure it to a few percent (docs/VALIDATION.md).
-        assert abs(float(omega) - 36.3) < 0.15 * 36.3, rows
+        # The model's 36.3 km/s/kpc: 1e5 particles give omega_err ~ 0.5 (1.4%);
+        # 5% is over 3 sigma, and a unit or sign slip misses by far more.
+        assert abs(float(omega) - 36.3) < 0.05 * 36.3, rows

@@ -1,6 +1,7 @@
 """The stubs (python/twmock/__init__.pyi, py.typed) type-check the
-examples with mypy (Debian: python3-mypy), and mypy does read them: a
-call the stubs forbid is reported."""
+examples and the tutorial's code with mypy (Debian: python3-mypy), and
+mypy does read them: a call the stubs forbid is reported. Public
+functions have numpydoc docstrings."""
 
 import os
 import subprocess
@@ -14,13 +15,17 @@ ROOT = os.path.dirname(os.path.dirname(os.path.dirname(os.path.abspath(__file__)
 PACKAGE_DIR = os.path.dirname(os.path.dirname(twmock.__file__))  # build/python, with the .pyi beside the .py
 
 
-def mypy(*paths, tmp_path):
+@pytest.fixture(scope="module")
+def mypy(tmp_path_factory):
     pytest.importorskip("mypy")
-    env = dict(os.environ, MYPYPATH=PACKAGE_DIR)
-    return subprocess.run(
-        [sys.executable, "-m", "mypy", "--ignore-missing-imports", "--no-error-summary", "--cache-dir", str(tmp_path / "mypy"), *paths],
-        capture_output=True, text=True, env=env, cwd=tmp_path,
-    )
+    cache = tmp_path_factory.mktemp("mypy_cache")  # one cache: the second run reuses numpy's analysis
+
+    def run(*paths):
+        env = dict(os.environ, MYPYPATH=PACKAGE_DIR)
+        cmd = [sys.executable, "-m", "mypy", "--ignore-missing-imports", "--no-error-summary", "--cache-dir", str(cache)]
+        return subprocess.run([*cmd, *paths], capture_output=True, text=True, env=env, cwd=cache)
+
+    return run
 
 
 def test_stubs_are_installed_beside_the_package():
@@ -28,16 +33,22 @@ def test_stubs_are_installed_beside_the_package():
     assert os.path.exists(os.path.join(pkg, "py.typed")) and os.path.exists(os.path.join(pkg, "__init__.pyi"))
 
 
-def test_examples_type_check(tmp_path):
+def test_examples_and_tutorial_type_check(mypy, tmp_path):
+    nbformat = pytest.importorskip("nbformat")
     examples = [os.path.join(ROOT, "examples", f) for f in sorted(os.listdir(os.path.join(ROOT, "examples"))) if f.endswith(".py")]
-    r = mypy(*examples, tmp_path=tmp_path)
+    nb = nbformat.read(os.path.join(ROOT, "examples", "tutorial.ipynb"), as_version=4)
+    code = "\n".join(
+        line for c in nb.cells if c.cell_type == "code" for line in c.source.splitlines() + [""] if not line.startswith("%")
+    )
+    (tmp_path / "tutorial.py").write_text(code)
+    r = mypy(*examples, str(tmp_path / "tutorial.py"))
     assert r.returncode == 0, r.stdout + r.stderr
 
 
-def test_mypy_reads_the_stubs(tmp_path):
+def test_mypy_reads_the_stubs(mypy, tmp_path):
     bad = tmp_path / "bad.py"
     bad.write_text("import twmock\nm = twmock.measure('not maps')\nx: str = twmock.make_galaxy().omega_true\n")
-    r = mypy(str(bad), tmp_path=tmp_path)
+    r = mypy(str(bad))
     assert r.returncode == 1, r.stdout + r.stderr
     assert 'Argument 1 to "measure" has incompatible type "str"; expected "Maps"' in r.stdout, r.stdout
     assert 'Incompatible types in assignment (expression has type "Optional[float]"' in r.stdout, r.stdout

@@ -46,10 +46,6 @@ SUFFIXES = {
 }
 
 
-def has_unit(value):
-    return hasattr(value, "unit") or hasattr(value, "units")
-
-
 def _kind(value):
     if hasattr(value, "unit") and hasattr(value, "to_value"):
         return "astropy"
@@ -98,7 +94,7 @@ def by_suffix(name, value, context):
     for suffix, unit in SUFFIXES.items():
         if name.endswith(suffix):
             return to_unit(value, unit, f"{context}: {name}")
-    if has_unit(value) and _kind(value) is not None:
+    if _kind(value) is not None:
         raise ValueError(f"{context}: {name}: takes a plain value, not a quantity in {_unit_text(value)}")
     return value
 
@@ -115,8 +111,6 @@ def strip_same_unit(values, names, context):
     for v in values:
         if v is None or _kind(v) is None:
             out.append(v)
-        elif _kind(v) == "pynbody":
-            out.append(np.asarray(v))
-        else:
-            out.append(np.asarray(v.value if hasattr(v, "value") else v.v))
+        else:  # astropy's and unyt's .value; a pynbody array is its numbers
+            out.append(np.asarray(v.value if hasattr(v, "value") else v))
     return out

@@ -120,9 +120,11 @@ def snapshot_summary(s):
 
 def snapshot_repr(s):
     d = dict(snapshot_summary(s))
+    if len(s) == 0:
+        return f"<twmock.Snapshot 0 particles, from {s.source}>"
     return (
-        f"<twmock.Snapshot {d.get('particles')} particles, {d.get('mass', '-')}, R90 {d.get('R 90% / max', '-').split(' /')[0]} kpc,"
-        f" types {d.get('types', '-')}, omega_true {d.get('omega_true', '-')}, from {s.source}>"
+        f"<twmock.Snapshot {d['particles']} particles, {d['mass']}, R 90% / max {d['R 90% / max']},"
+        f" types {d['types']}, omega_true {d['omega_true']}, from {s.source}>"
     )
 
 

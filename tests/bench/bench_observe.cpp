@@ -8,13 +8,17 @@
 #include <cstdio>
 #include <ctime>
 #include <functional>
+#include <memory>
 #include <random>
 #include <string>
 #include <vector>
 
 #include "mock/cube.hpp"
 #include "mock/observe.hpp"
+#include "mock/photometry.hpp"
 #include "mock/rebin.hpp"
+#include "pipelines/particle_resampling.hpp"
+#include "twcore/tw_method.hpp"
 
 using namespace mock;
 
@@ -119,6 +123,50 @@ int main() {
     omp_set_num_threads(threads);
     std::printf("full view: observe() NGP, 2 arcsec, %d thread(s):   %s\n", threads,
                 timing([&] { observe(p, view, opt, conv, proj); }, 9).c_str());
+  }
+  {
+    // A campaign's view, observed (noise on, as campaigns default) and
+    // measured, without and with the default error bars (issue 28): the
+    // particle jackknife (linear, or re-observed) and the map noise, and
+    // the thin-disk check, which is a consistency check, not an error bar.
+    ObservationOptions noisy = opt;
+    noisy.noise.enabled = true;
+    const auto shared = std::make_shared<const ParticleSet>(p);
+    pipelines::ParticleResampler resampler;
+    struct Case {
+      const char* name;
+      int groups, n_monte_carlo;
+      bool thin_disk;
+      twcore::ParticleResampling resampling;
+    };
+    const Case cases[] = {
+        {"no error bars, no thin-disk check", 0, 0, false, twcore::ParticleResampling::linear},
+        {"no error bars (thin-disk check on)", 0, 0, true, twcore::ParticleResampling::linear},
+        {"default error bars (linear) + thin-disk", 16, 20, true, twcore::ParticleResampling::linear},
+        {"default error bars, no thin-disk check", 16, 20, false, twcore::ParticleResampling::linear},
+        {"reobserve error bars + thin-disk", 16, 20, true, twcore::ParticleResampling::reobserve},
+    };
+    for (const int threads : {1, 2}) {
+      omp_set_num_threads(threads);
+      for (const Case& c : cases) {
+        twcore::TwOptions tw;
+        tw.phi_bar_deg = view.phi_bar_deg;
+        tw.uncertainty.particle_groups = c.groups;
+        tw.uncertainty.n_monte_carlo = c.n_monte_carlo;
+        tw.uncertainty.thin_disk_check = c.thin_disk;
+        tw.uncertainty.resampling = c.resampling;
+        const pipelines::TaskObservation task{&view, &grid, &noisy, &estimate, nullptr, nullptr};
+        const std::string t = timing(
+            [&] {
+              twcore::MapSet maps = observe(p, view, noisy, estimate, proj);
+              apply_photometry(maps, noisy.noise);
+              const auto rs = resampler.resamplings(shared, task, tw.uncertainty, tw.methods);
+              (void)twcore::measure_tw(maps, tw, rs);
+            },
+            9);
+        std::printf("view + TW, %-40s %d thread(s): %s\n", c.name, threads, t.c_str());
+      }
+    }
   }
   opt.cube.enabled = true;
   for (const int threads : {1, 2}) {

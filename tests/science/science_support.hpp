@@ -101,8 +101,8 @@ inline std::optional<double> measure(const mock::ParticleSet& p, const mock::Vie
 }
 
 // measure_tw with the default error bar of a campaign task (the executor's
-// particle jackknife, tw.uncertainty.particle_groups groups, replicas
-// re-observed as the view was) and, with n_bootstrap > 0, the particle
+// particle jackknife, tw.uncertainty.particle_groups groups, its replicas
+// linear or re-observed as tw.uncertainty.resampling says) and, with n_bootstrap > 0, the particle
 // bootstrap too.
 inline twcore::TwResult measure_with_particle_errors(const mock::ParticleSet& p, const mock::ViewParams& v,
                                                      const twcore::TwOptions& t,
@@ -113,9 +113,18 @@ inline twcore::TwResult measure_with_particle_errors(const mock::ParticleSet& p,
   const pipelines::TaskObservation task{&v, &grid, &o, &convolver(), nullptr};
   pipelines::ParticleResampler resampler;
   std::vector<twcore::Resampling> r;
-  r.push_back({twcore::ErrorMethod::particle_jackknife, [&](const twcore::TwOptions& core) {
-                 return resampler.jackknife(p, task, t.uncertainty.particle_groups, core);
-               }});
+  if (pipelines::linear_jackknife(t.uncertainty, t.methods)) {  // tw.uncertainty.resampling: linear
+    twcore::Resampling linear;
+    linear.sums = [&](std::span<const twcore::Slit> slits, double bar_end_kpc) {
+      return resampler.jackknife_sums(p, task, t.uncertainty.particle_groups, t.uncertainty.seed, slits,
+                                      bar_end_kpc);
+    };
+    r.push_back(std::move(linear));
+  } else {
+    r.push_back({twcore::ErrorMethod::particle_jackknife, [&](const twcore::TwOptions& core) {
+                   return resampler.jackknife(p, task, t.uncertainty.particle_groups, core);
+                 }});
+  }
   if (n_bootstrap > 0)
     r.push_back({twcore::ErrorMethod::particle_bootstrap, [&](const twcore::TwOptions& core) {
                    return resampler.bootstrap(p, task, n_bootstrap, core);

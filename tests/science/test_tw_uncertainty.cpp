@@ -2,6 +2,7 @@
 // 14): coverage of the default error bar over independent realisations
 // of the built-in galaxy, and the two-inner-slit case against the particle
 // bootstrap.
+#include <algorithm>
 #include <catch2/catch.hpp>
 #include <cmath>
 
@@ -122,5 +123,68 @@ TEST_CASE("two inner slits: omega_err is the particle noise, not the forced agre
     CHECK(*m->omega_err == boot);
     // TW averaging: the two slits agree to rounding, which is no error bar.
     if (method == "tw_average") CHECK(m->omega_err_scatter.value_or(0.0) < 1e-6 * *m->omega_p);
+  }
+}
+
+// Linear resampling (issue 28; docs/TW_METHOD.md, "Linear resampling"): the
+// default jackknife takes each replica's slit sums with the nominal view's
+// slits, mask, inner slits and Xc held; the re-observed jackknife
+// (tw.uncertainty.resampling: reobserve) measures every replica in full.
+// On the 72 cases of the coverage check, per view and method, the linear
+// omega_err must be within 5% of the re-observed one in the median and
+// within 15% at worst (the issue's acceptance), and the coverage of each
+// must differ by less than the standard error of a fraction over 72 cases,
+// sqrt(p (1 - p) / 72).
+TEST_CASE("linear resampling: the error bars of the re-observed jackknife",
+          "[.][science][coverage][linear]") {
+  struct Coverage {
+    int n = 0, in1 = 0, in2 = 0;
+    void add(double dev, double err) {
+      ++n;
+      in1 += dev < err;
+      in2 += dev < 2.0 * err;
+    }
+    double f(int in) const { return double(in) / n; }
+  };
+  for (const std::string method : {"tw_average", "tw_fit"}) {
+    std::vector<double> rel;
+    Coverage lin, reo;
+    for (const unsigned long long seed : {1ull, 2ull, 3ull, 4ull, 5ull, 6ull}) {
+      SampleKey k;
+      k.seed = seed;
+      for (const auto& [phi, incl] : coverage_views()) {
+        twcore::TwOptions t = paper_tw(phi);
+        const twcore::TwResult a = measure_with_particle_errors(particles(k), view(phi, incl), t);
+        t.uncertainty.resampling = twcore::ParticleResampling::reobserve;
+        const twcore::TwResult b = measure_with_particle_errors(particles(k), view(phi, incl), t);
+        const twcore::MethodResult* ma = a.method(method);
+        const twcore::MethodResult* mb = b.method(method);
+        REQUIRE(ma);
+        REQUIRE(mb);
+        REQUIRE(ma->omega_err);
+        REQUIRE(mb->omega_err);
+        CHECK(*ma->omega_p == *mb->omega_p);  // the nominal measurement is the same
+        CHECK(ma->status == mb->status);
+        const double dev = std::fabs(*ma->omega_p - omega_b);
+        lin.add(dev, *ma->omega_err);
+        reo.add(dev, *mb->omega_err);
+        rel.push_back(std::fabs(*ma->omega_err / *mb->omega_err - 1.0));
+        report("linear %s seed %llu phi %.0f i %.0f: omega_err %.4f (linear) / %.4f (reobserve), ratio %.4f",
+               method.c_str(), seed, phi, incl, *ma->omega_err, *mb->omega_err,
+               *ma->omega_err / *mb->omega_err);
+      }
+    }
+    const double med = median(rel), worst = *std::max_element(rel.begin(), rel.end());
+    const double p1 = reo.f(reo.in1), p2 = reo.f(reo.in2);
+    const double se1 = std::sqrt(p1 * (1.0 - p1) / reo.n), se2 = std::sqrt(p2 * (1.0 - p2) / reo.n);
+    report(
+        "linear %s: %d views, |omega_err ratio - 1| median %.4f, max %.4f; coverage 1 sigma %.3f (linear) / "
+        "%.3f (reobserve, SE %.3f), 2 sigma %.3f / %.3f (SE %.3f)",
+        method.c_str(), reo.n, med, worst, lin.f(lin.in1), p1, se1, lin.f(lin.in2), p2, se2);
+    CHECK(reo.n == 72);
+    CHECK(med < 0.05);
+    CHECK(worst < 0.15);
+    CHECK(std::fabs(lin.f(lin.in1) - p1) <= se1);
+    CHECK(std::fabs(lin.f(lin.in2) - p2) <= se2);
   }
 }

@@ -37,6 +37,17 @@ struct FineMaps {
 // Owns the integer deposit grids, reused from view to view (allocating and
 // faulting in a fresh 10 MB grid per view costs as much as the deposit).
 // One Projector per calling thread: project() itself runs OpenMP threads.
+// Each group's particle count and largest |m| and |v| (hence its
+// fixed-point scales): they do not depend on the view, so a caller
+// depositing many views of one grouping counts once (count_groups).
+struct GroupCounts {
+  int n_groups = 0;
+  std::vector<std::size_t> count;
+  std::vector<float> max_m, max_v;
+};
+// Throws InputError for a group number >= n_groups or a size mismatch.
+GroupCounts count_groups(const ParticleSet& particles, std::span<const std::uint8_t> group, int n_groups);
+
 class Projector {
  public:
   void project(const ParticleSet& particles, const ViewParams& view, const FineGrid& grid,
@@ -52,6 +63,10 @@ class Projector {
   void project_groups(const ParticleSet& particles, std::span<const std::uint8_t> group, int n_groups,
                       const ViewParams& view, const FineGrid& grid, DepositScheme scheme, bool with_v2,
                       std::vector<FineMaps>& out);
+  // The same with the groups' counts made before by count_groups(particles, group, n_groups).
+  void project_groups(const ParticleSet& particles, std::span<const std::uint8_t> group,
+                      const GroupCounts& counts, const ViewParams& view, const FineGrid& grid,
+                      DepositScheme scheme, bool with_v2, std::vector<FineMaps>& out);
 
   // The OpenMP threads of a deposit (mock/threads.hpp: 0 = OpenMP's
   // default). Fewer with fewer particles (one per 1e5), and at most 16, as

@@ -149,7 +149,7 @@ long long deposit_range(const ParticleSet& p, std::size_t begin, std::size_t end
 }
 
 using RangeFn = long long (*)(const ParticleSet&, std::size_t, std::size_t, const Deposit&, std::int64_t*,
-                             long long*);
+                              long long*);
 
 template <bool Grouped>
 RangeFn select_range(DepositScheme scheme, bool with_v2) {
@@ -285,25 +285,20 @@ void Projector::project(const ParticleSet& particles, const ViewParams& view, co
   out.n_deposited = static_cast<long long>(np) - dropped;
 }
 
-void Projector::project_groups(const ParticleSet& particles, std::span<const std::uint8_t> group, int n_groups,
-                               const ViewParams& view, const FineGrid& grid, DepositScheme scheme, bool with_v2,
-                               std::vector<FineMaps>& out) {
+GroupCounts count_groups(const ParticleSet& particles, std::span<const std::uint8_t> group, int n_groups) {
   check_sizes(particles);
   const std::size_t np = particles.size();
-  const int n = grid.n_fine();
   if (group.size() != np)
     throw twcore::InputError("grouped deposit: " + std::to_string(group.size()) + " group numbers for " +
                              std::to_string(np) + " particles");
   if (n_groups < 1 || n_groups > 256)
     throw twcore::ConfigError("grouped deposit: " + std::to_string(n_groups) + " groups (expected 1-256)");
-  if (scheme == DepositScheme::cic && n < 2)
-    throw twcore::ConfigError("CIC deposit needs a fine grid of >= 2 pixels");
   const auto ng = static_cast<std::size_t>(n_groups);
-
-  // Each group's count and maxima, hence its scales: the same as project()
-  // of the group's particles alone (maxima are exact, sums are integers).
-  std::vector<std::size_t> count(ng, 0);
-  std::vector<float> max_m(ng, 0.0f), max_v(ng, 0.0f);
+  GroupCounts c;
+  c.n_groups = n_groups;
+  c.count.assign(ng, 0);
+  c.max_m.assign(ng, 0.0f);
+  c.max_v.assign(ng, 0.0f);
   const float *pm = particles.mass.data(), *pvx = particles.vx.data(), *pvy = particles.vy.data(),
               *pvz = particles.vz.data();
   for (std::size_t i = 0; i < np; ++i) {
@@ -311,16 +306,43 @@ void Projector::project_groups(const ParticleSet& particles, std::span<const std
     if (g >= ng)
       throw twcore::InputError("grouped deposit: particle " + std::to_string(i) + " is in group " +
                                std::to_string(g) + " of " + std::to_string(n_groups));
-    const float a = std::fabs(pvx[i]), b = std::fabs(pvy[i]), c = std::fabs(pvz[i]), m = std::fabs(pm[i]);
+    const float a = std::fabs(pvx[i]), b = std::fabs(pvy[i]), cz = std::fabs(pvz[i]), m = std::fabs(pm[i]);
     const float ab = a > b ? a : b;
-    const float abc = ab > c ? ab : c;
-    ++count[g];
-    max_v[g] = max_v[g] > abc ? max_v[g] : abc;
-    max_m[g] = max_m[g] > m ? max_m[g] : m;
+    const float abc = ab > cz ? ab : cz;
+    ++c.count[g];
+    c.max_v[g] = c.max_v[g] > abc ? c.max_v[g] : abc;
+    c.max_m[g] = c.max_m[g] > m ? c.max_m[g] : m;
   }
+  return c;
+}
+
+void Projector::project_groups(const ParticleSet& particles, std::span<const std::uint8_t> group,
+                               int n_groups, const ViewParams& view, const FineGrid& grid,
+                               DepositScheme scheme, bool with_v2, std::vector<FineMaps>& out) {
+  project_groups(particles, group, count_groups(particles, group, n_groups), view, grid, scheme, with_v2,
+                 out);
+}
+
+void Projector::project_groups(const ParticleSet& particles, std::span<const std::uint8_t> group,
+                               const GroupCounts& counts, const ViewParams& view, const FineGrid& grid,
+                               DepositScheme scheme, bool with_v2, std::vector<FineMaps>& out) {
+  check_sizes(particles);
+  const std::size_t np = particles.size();
+  const int n = grid.n_fine();
+  const auto ng = static_cast<std::size_t>(counts.n_groups);
+  if (group.size() != np || counts.count.size() != ng || ng < 1)
+    throw twcore::InputError("grouped deposit: group counts made for other particles (" +
+                             std::to_string(group.size()) + " group numbers, " + std::to_string(np) +
+                             " particles)");
+  if (scheme == DepositScheme::cic && n < 2)
+    throw twcore::ConfigError("CIC deposit needs a fine grid of >= 2 pixels");
+  const std::vector<std::size_t>& count = counts.count;
+  // Each group's scales: the same as project() of the group's particles
+  // alone (maxima are exact, sums are integers).
   std::vector<double> scales(3 * ng);
   for (std::size_t g = 0; g < ng; ++g)
-    set_scales(count[g], max_m[g], max_v[g], scales[3 * g], scales[3 * g + 1], scales[3 * g + 2]);
+    set_scales(count[g], counts.max_m[g], counts.max_v[g], scales[3 * g], scales[3 * g + 1],
+               scales[3 * g + 2]);
 
   Deposit d{detail::ViewTransform(view, grid), n, 0, 0.0, 0.0, 0.0};
   d.trash = static_cast<std::size_t>(n) * static_cast<std::size_t>(n);

@@ -23,10 +23,11 @@
 // noise the jackknife multiplies by K - 1); with error maps the noise enters
 // through the Monte Carlo over FLUX_ERR / VEL_ERR, added in quadrature.
 #include <cstdint>
+#include <functional>
 #include <memory>
+#include <span>
 #include <vector>
 
-#include "twcore/field_of_view.hpp"
 #include "mock/fine_grid.hpp"
 #include "mock/observation_options.hpp"
 #include "mock/observe.hpp"
@@ -35,6 +36,7 @@
 #include "mock/psf_convolver.hpp"
 #include "mock/view.hpp"
 #include "mock/voronoi.hpp"
+#include "twcore/field_of_view.hpp"
 #include "twcore/tw_method.hpp"
 
 namespace pipelines {
@@ -45,9 +47,13 @@ struct TaskObservation {
   const mock::FineGrid* grid = nullptr;
   const mock::ObservationOptions* observation = nullptr;
   mock::PsfConvolver* convolver = nullptr;
-  const mock::VoronoiResult* bins = nullptr;  // the task's Voronoi bins (binned tasks only)
+  const mock::VoronoiResult* bins = nullptr;   // the task's Voronoi bins (binned tasks only)
   const twcore::FieldOfView* field = nullptr;  // the instrument's field (masked as the task's maps)
 };
+
+// Whether the jackknife's replicas are linear (Resampling::sums) for these
+// options: tw.uncertainty.resampling linear and no radial TW among the methods.
+bool linear_jackknife(const twcore::UncertaintyOptions& u, std::span<const twcore::TwMethod> methods);
 
 // Draw `draw` of the bootstrap: particle i drawn c_i times keeps its
 // coordinates with mass c_i m_i (the maps are linear in mass, so this is the
@@ -69,6 +75,17 @@ class ParticleResampler {
   std::vector<twcore::TwResult> jackknife(const std::shared_ptr<const mock::ParticleSet>& particles,
                                           const TaskObservation& task, int groups,
                                           const twcore::TwOptions& core);
+  // The jackknife's replicas as their sums over `slits` (and over the slits
+  // cut at bar_end_kpc when > 0), for twcore::Resampling::sums: the same
+  // replica maps, not measured (linear resampling, docs/TW_METHOD.md).
+  std::vector<twcore::ReplicaSums> jackknife_sums(const mock::ParticleSet& particles,
+                                                  const TaskObservation& task, int groups,
+                                                  unsigned long long seed,
+                                                  std::span<const twcore::Slit> slits, double bar_end_kpc);
+  std::vector<twcore::ReplicaSums> jackknife_sums(const std::shared_ptr<const mock::ParticleSet>& particles,
+                                                  const TaskObservation& task, int groups,
+                                                  unsigned long long seed,
+                                                  std::span<const twcore::Slit> slits, double bar_end_kpc);
   // The bootstrap (draws >= 2), each draw on the task's own fine grid.
   std::vector<twcore::TwResult> bootstrap(const mock::ParticleSet& particles, const TaskObservation& task,
                                           int draws, const twcore::TwOptions& core);
@@ -83,8 +100,12 @@ class ParticleResampler {
   // n_particle_bootstrap, thin_disk_check), as twcore::measure_tw takes them: the executor's
   // task and the Python module's measure alike. The seconds they take are
   // added to *seconds if given. `task` and this resampler must outlive them.
+  // With tw.uncertainty.resampling linear (and no twr among `methods`) the
+  // jackknife is a linear one (linear_jackknife).
   std::vector<twcore::Resampling> resamplings(const std::shared_ptr<const mock::ParticleSet>& particles,
-                                              const TaskObservation& task, const twcore::UncertaintyOptions& u,
+                                              const TaskObservation& task,
+                                              const twcore::UncertaintyOptions& u,
+                                              std::span<const twcore::TwMethod> methods,
                                               double* seconds = nullptr);
 
   // A replica's maps from its spaxel sums (public for tests).
@@ -92,16 +113,25 @@ class ParticleResampler {
                                      long long n_particles);
 
  private:
-  void assign_groups(std::size_t n, unsigned long long seed, int groups);
-  std::vector<twcore::TwResult> jackknife_groups(const mock::ParticleSet& particles, const TaskObservation& task,
-                                                 int groups, const twcore::TwOptions& core);
+  void assign_groups(const mock::ParticleSet& particles, unsigned long long seed, int groups);
+  void use_groups(const std::shared_ptr<const mock::ParticleSet>& particles, unsigned long long seed,
+                  int groups);
+  // Every replica's maps in turn: one grouped deposit, one PSF transform per group.
+  void for_each_replica(const mock::ParticleSet& particles, const TaskObservation& task, int groups,
+                        const std::function<void(const twcore::MapSet&)>& f);
+  std::vector<twcore::TwResult> measured(const mock::ParticleSet& particles, const TaskObservation& task,
+                                         int groups, const twcore::TwOptions& core);
+  std::vector<twcore::ReplicaSums> summed(const mock::ParticleSet& particles, const TaskObservation& task,
+                                          int groups, std::span<const twcore::Slit> slits,
+                                          double bar_end_kpc);
   mock::SpaxelSums project(const mock::ParticleSet& particles, const TaskObservation& task,
                            const mock::FineGrid& grid);
 
   mock::Projector projector_;
   mock::FineMaps fine_;
   std::vector<mock::FineMaps> group_fine_;  // per group, reused from task to task
-  std::vector<std::uint8_t> group_;         // the jackknife group of each particle of group_source_ (assign_groups)
+  std::vector<std::uint8_t> group_;  // the jackknife group of each particle of group_source_ (assign_groups)
+  mock::GroupCounts group_counts_;   // their counts and maxima
   std::shared_ptr<const mock::ParticleSet> group_source_;
   unsigned long long group_seed_ = 0;
   int group_count_ = 0;

@@ -65,7 +65,8 @@ TaskMeasurement measure_task(const twcore::MapSet& maps, const std::string& no_f
     // re-observed on this view's grid, in the resampler's own buffers.
     std::vector<twcore::Resampling> resamplings;
     if (source.particles)
-      resamplings = resampler.resamplings(source.particles, source.observation, tw.uncertainty, &resampling_s);
+      resamplings = resampler.resamplings(source.particles, source.observation, tw.uncertainty, tw.methods,
+                                          &resampling_s);
     out.tw = twcore::measure_tw(maps, tw, resamplings);
     if (has_field_of_view(c)) apply_fov_verdict(fov_verdict(*out.tw, c, re_kpc), *out.tw);
     // Why a truth the keys ask for is missing: said on every row, the status kept.

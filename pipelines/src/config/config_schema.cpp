@@ -171,6 +171,7 @@ const Choices<twcore::SlitFootprint> footprint_choices = table_choices<twcore::S
 const Choices<twcore::XcVsysMode> xc_vsys_choices = table_choices<twcore::XcVsysMode>();
 const Choices<twcore::RadialRegularisation> radial_reg_choices =
     table_choices<twcore::RadialRegularisation>();
+const Choices<twcore::ParticleResampling> resampling_choices = table_choices<twcore::ParticleResampling>();
 const Choices<twcore::ErrorMethod> error_choices =
     table_choices<twcore::ErrorMethod>(twcore::omega_err_choices);
 const Choices<mock::BinAverage> bin_average_choices = table_choices<mock::BinAverage>();
@@ -1030,6 +1031,12 @@ std::vector<Field> build_schema() {
       "tw.uncertainty.particle_groups", [](auto& c) -> auto& { return c.tw.uncertainty.particle_groups; },
       twcore::UncertaintyOptions::particle_groups_bounds,
       "particle jackknife groups re-observed per task; 0 = off", ana);
+  s.choice(
+      "tw.uncertainty.resampling", [](auto& c) -> auto& { return c.tw.uncertainty.resampling; },
+      resampling_choices,
+      "particle jackknife replicas: linear (their slit sums, nonlinear steps held, map noise to first order) "
+      "or reobserve (each replica re-observed and re-measured, map noise by draws)",
+      ana);
   s.integer<int>(
       "tw.uncertainty.n_particle_bootstrap",
       [](auto& c) -> auto& { return c.tw.uncertainty.n_particle_bootstrap; },

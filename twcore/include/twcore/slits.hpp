@@ -90,6 +90,7 @@ struct SlitSums {
   double e_ffxx = 0.0;  // sum w^2 sF^2 X^2
   double e_ffv = 0.0;   // sum w^2 sF^2 V
   double e_ffvv = 0.0;  // sum w^2 sF^2 V^2
+  double e_ffxv = 0.0;  // sum w^2 sF^2 X V (the covariance of B and A)
   double e_vv = 0.0;    // sum w^2 F^2 sV^2
 
   // Variances of B - Xc S and A - Vsys S.

@@ -148,6 +148,9 @@ struct TwResult {
   std::optional<double> inner_extent_kpc;
   std::string inner_rule;          // how inner slits were chosen
   bool error_maps = false;         // the maps carried FLUX_ERR or VEL_ERR
+  // omega_err_monte_carlo is the map noise propagated to first order through
+  // the slits' sums (linear resampling), not the spread of draws.
+  bool map_noise_linear = false;
   std::optional<double> slit_rms;  // rms of the used slits' Omega_p about their mean
   std::optional<RadialTwResult> radial_tw;  // methods containing twr: Omega_p(R) (radial_tw.hpp)
 
@@ -172,10 +175,24 @@ struct TwResult {
 // thin_disk). TW holds exactly for it whatever the disk's thickness and
 // vertical motions, so the difference to it is the bias those bring in
 // (MethodResult::omega_p_thin_disk; flagged beyond the noise error bar).
+//
+// Linear resampling: instead of `replicas`, `sums` returns every replica's
+// sums over the nominal measurement's slits (the whole slits, and, when
+// bar_end_kpc > 0, the slits cut at that half-length), e.g. from the
+// replica's maps without measuring them. The nonlinear steps of the nominal
+// measurement are then held in the replicas (slit layout and mask, inner
+// and used slits, Xc; Vsys refitted at that Xc in closed form), and the map
+// noise is propagated to first order through the same sums instead of the
+// Monte Carlo's draws (unless PA, centre or inclination errors are drawn).
+struct ReplicaSums {
+  std::vector<SlitSums> full;
+  std::vector<SlitSums> bar_end;  // empty when bar_end_kpc == 0
+};
 struct Resampling {
   ErrorMethod kind = ErrorMethod::particle_jackknife;
   std::function<std::vector<TwResult>(const TwOptions& core)> replicas;
   bool thin_disk = false;
+  std::function<std::vector<ReplicaSums>(std::span<const Slit> slits, double bar_end_kpc)> sums = nullptr;
 };
 
 // Measures maps with options (validated, path "tw"), with the caller's

@@ -59,6 +59,18 @@ inline constexpr ErrorMethod omega_err_choices[] = {
     ErrorMethod::slit_bootstrap,    ErrorMethod::monte_carlo, ErrorMethod::particle_jackknife,
     ErrorMethod::particle_bootstrap};
 
+// How the caller's particle jackknife makes its replicas (pipelines;
+// docs/TW_METHOD.md, "Linear resampling"): linear, each replica's slit sums
+// from its maps with the nominal measurement's nonlinear steps held and the
+// map noise propagated to first order (Resampling::sums); reobserve, each
+// replica re-observed and re-measured, the map noise by Monte Carlo draws.
+enum class ParticleResampling { linear, reobserve };
+inline constexpr EnumName<ParticleResampling> particle_resampling_names[] = {
+    {"linear", ParticleResampling::linear}, {"reobserve", ParticleResampling::reobserve}};
+constexpr std::span<const EnumName<ParticleResampling>> enum_names(ParticleResampling) {
+  return particle_resampling_names;
+}
+
 enum class SlitFootprint { aligned, irregular, exact };
 inline constexpr EnumName<SlitFootprint> slit_footprint_names[] = {{"aligned", SlitFootprint::aligned},
                                                                    {"irregular", SlitFootprint::irregular},
@@ -109,6 +121,7 @@ struct UncertaintyOptions {
   // measurements (apply_resamples).
   int particle_groups = 16;          // jackknife groups (0 = off)
   int n_particle_bootstrap = 0;      // bootstrap draws (0 = off)
+  ParticleResampling resampling = ParticleResampling::linear;  // how the jackknife's replicas are made
   bool thin_disk_check = true;       // also a razor-thin re-observation (Resampling::thin_disk)
   // A measured systematic shift of Omega_p (profile drift, thin-disk check)
   // beyond this fraction flags the row; a smaller significant one widens

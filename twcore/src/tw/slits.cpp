@@ -446,6 +446,7 @@ SlitSums slit_sums(const Slit& slit, const MapSet& maps, double half_length_kpc)
       sums.e_ffxx += e * x * x;
       sums.e_ffv += e * vi;
       sums.e_ffvv += e * vi * vi;
+      sums.e_ffxv += e * x * vi;
     }
     if (ev != nullptr) sums.e_vv += wf * wf * ev[cell.index] * ev[cell.index];
   }

@@ -8,6 +8,7 @@
 #include <cstdio>
 #include <map>
 
+#include "tw/tw_linear.hpp"
 #include "tw/tw_stages.hpp"
 #include "twcore/bar_region.hpp"
 #include "twcore/error.hpp"
@@ -367,7 +368,15 @@ TwResult measure(const MapSet& maps, const TwOptions& options, bool extras,
       mc.twr.bins_kpc = res.radial_tw->edges_kpc;
       mc.twr.lambda = res.radial_tw->lambda;
     }
+    // Linear resampling: the map noise to first order through the slits'
+    // sums (tw_linear.hpp), the draws only for PA, centre or inclination errors.
+    const auto& u = options.uncertainty;
+    const bool linear = std::any_of(resamplings.begin(), resamplings.end(),
+                                    [](const Resampling& r) { return static_cast<bool>(r.sums); }) &&
+                        !(u.sigma_pa_deg > 0.0 || u.sigma_centre_arcsec > 0.0 || u.sigma_incl_deg > 0.0);
+    if (linear) mc.uncertainty.n_monte_carlo = 0;
     uncertainties(maps, mc, res);
+    if (linear && u.n_monte_carlo > 0) linear_map_noise(options, ws, res);
     TwOptions core = options;
     core.uncertainty.n_bootstrap = 0;
     core.uncertainty.n_monte_carlo = 0;
@@ -377,9 +386,11 @@ TwResult measure(const MapSet& maps, const TwOptions& options, bool extras,
       core.twr.lambda = res.radial_tw->lambda;
     }
     bool first = true;
+    const double bar_end_kpc = options.bar_half_length_kpc > 0.0 ? 1.2 * options.bar_half_length_kpc : 0.0;
     for (const Resampling& r : resamplings) {
-      if (!r.replicas) continue;
-      const std::vector<TwResult> draws = r.replicas(core);
+      if (!r.replicas && !r.sums) continue;
+      const std::vector<TwResult> draws =
+          r.sums ? linear_replicas(core, ws, res, r.sums(ws.slits, bar_end_kpc)) : r.replicas(core);
       if (r.thin_disk) {
         apply_thin_disk(draws, res);
         continue;

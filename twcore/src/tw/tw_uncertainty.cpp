@@ -347,7 +347,7 @@ void adopt_errors(const TwOptions& options, TwResult& res) {
       if (wanted == ErrorMethod::automatic && particles && res.error_maps &&
           value(ErrorMethod::monte_carlo)) {
         e = std::hypot(e, *value(ErrorMethod::monte_carlo));
-        m.omega_err_method += "+monte_carlo";
+        m.omega_err_method += res.map_noise_linear ? "+propagated" : "+monte_carlo";
       }
       m.omega_err = e;
       m.omega_err_noise = e;

@@ -135,8 +135,7 @@ TEST_CASE("two inner slits: omega_err is the particle noise, not the forced agre
 // within 15% at worst (the issue's acceptance), and the coverage of each
 // must differ by less than the standard error of a fraction over 72 cases,
 // sqrt(p (1 - p) / 72).
-TEST_CASE("linear resampling: the error bars of the re-observed jackknife",
-          "[.][science][coverage][linear]") {
+TEST_CASE("linear resampling: the error bars of the re-observed jackknife", "[.][science][coverage][linear]") {
   struct Coverage {
     int n = 0, in1 = 0, in2 = 0;
     void add(double dev, double err) {
@@ -146,19 +145,20 @@ TEST_CASE("linear resampling: the error bars of the re-observed jackknife",
     }
     double f(int in) const { return double(in) / n; }
   };
-  for (const std::string method : {"tw_average", "tw_fit"}) {
-    std::vector<double> rel;
-    Coverage lin, reo;
-    for (const unsigned long long seed : {1ull, 2ull, 3ull, 4ull, 5ull, 6ull}) {
-      SampleKey k;
-      k.seed = seed;
-      for (const auto& [phi, incl] : coverage_views()) {
-        twcore::TwOptions t = paper_tw(phi);
-        const twcore::TwResult a = measure_with_particle_errors(particles(k), view(phi, incl), t);
-        t.uncertainty.resampling = twcore::ParticleResampling::reobserve;
-        const twcore::TwResult b = measure_with_particle_errors(particles(k), view(phi, incl), t);
-        const twcore::MethodResult* ma = a.method(method);
-        const twcore::MethodResult* mb = b.method(method);
+  const std::vector<std::string> methods = {"tw_average", "tw_fit"};
+  std::vector<std::vector<double>> rel(methods.size());
+  std::vector<Coverage> lin(methods.size()), reo(methods.size());
+  for (const unsigned long long seed : {1ull, 2ull, 3ull, 4ull, 5ull, 6ull}) {
+    SampleKey k;
+    k.seed = seed;
+    for (const auto& [phi, incl] : coverage_views()) {
+      twcore::TwOptions t = paper_tw(phi);
+      const twcore::TwResult a = measure_with_particle_errors(particles(k), view(phi, incl), t);
+      t.uncertainty.resampling = twcore::ParticleResampling::reobserve;
+      const twcore::TwResult b = measure_with_particle_errors(particles(k), view(phi, incl), t);
+      for (std::size_t j = 0; j < methods.size(); ++j) {
+        const twcore::MethodResult* ma = a.method(methods[j]);
+        const twcore::MethodResult* mb = b.method(methods[j]);
         REQUIRE(ma);
         REQUIRE(mb);
         REQUIRE(ma->omega_err);
@@ -166,25 +166,29 @@ TEST_CASE("linear resampling: the error bars of the re-observed jackknife",
         CHECK(*ma->omega_p == *mb->omega_p);  // the nominal measurement is the same
         CHECK(ma->status == mb->status);
         const double dev = std::fabs(*ma->omega_p - omega_b);
-        lin.add(dev, *ma->omega_err);
-        reo.add(dev, *mb->omega_err);
-        rel.push_back(std::fabs(*ma->omega_err / *mb->omega_err - 1.0));
+        lin[j].add(dev, *ma->omega_err);
+        reo[j].add(dev, *mb->omega_err);
+        rel[j].push_back(std::fabs(*ma->omega_err / *mb->omega_err - 1.0));
         report("linear %s seed %llu phi %.0f i %.0f: omega_err %.4f (linear) / %.4f (reobserve), ratio %.4f",
-               method.c_str(), seed, phi, incl, *ma->omega_err, *mb->omega_err,
+               methods[j].c_str(), seed, phi, incl, *ma->omega_err, *mb->omega_err,
                *ma->omega_err / *mb->omega_err);
       }
     }
-    const double med = median(rel), worst = *std::max_element(rel.begin(), rel.end());
-    const double p1 = reo.f(reo.in1), p2 = reo.f(reo.in2);
-    const double se1 = std::sqrt(p1 * (1.0 - p1) / reo.n), se2 = std::sqrt(p2 * (1.0 - p2) / reo.n);
+  }
+  for (std::size_t j = 0; j < methods.size(); ++j) {
+    const double med = median(rel[j]), worst = *std::max_element(rel[j].begin(), rel[j].end());
+    const Coverage& r = reo[j];
+    const Coverage& l = lin[j];
+    const double p1 = r.f(r.in1), p2 = r.f(r.in2);
+    const double se1 = std::sqrt(p1 * (1.0 - p1) / r.n), se2 = std::sqrt(p2 * (1.0 - p2) / r.n);
     report(
         "linear %s: %d views, |omega_err ratio - 1| median %.4f, max %.4f; coverage 1 sigma %.3f (linear) / "
         "%.3f (reobserve, SE %.3f), 2 sigma %.3f / %.3f (SE %.3f)",
-        method.c_str(), reo.n, med, worst, lin.f(lin.in1), p1, se1, lin.f(lin.in2), p2, se2);
-    CHECK(reo.n == 72);
+        methods[j].c_str(), r.n, med, worst, l.f(l.in1), p1, se1, l.f(l.in2), p2, se2);
+    CHECK(r.n == 72);
     CHECK(med < 0.05);
     CHECK(worst < 0.15);
-    CHECK(std::fabs(lin.f(lin.in1) - p1) <= se1);
-    CHECK(std::fabs(lin.f(lin.in2) - p2) <= se2);
+    CHECK(std::fabs(l.f(l.in1) - p1) <= se1);
+    CHECK(std::fabs(l.f(l.in2) - p2) <= se2);
   }
 }

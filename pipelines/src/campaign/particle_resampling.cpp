@@ -2,7 +2,6 @@
 
 #include <algorithm>
 #include <chrono>
-#include <cmath>
 
 #include "mock/photometry.hpp"
 #include "mock/recast.hpp"
@@ -85,35 +84,21 @@ twcore::MapSet ParticleResampler::replica_maps(const TaskObservation& task, cons
   return maps;
 }
 
-void ParticleResampler::assign_groups(const mock::ParticleSet& particles, unsigned long long seed,
-                                      int groups) {
+void ParticleResampler::assign_groups(const mock::ParticleSet& particles, unsigned long long seed, int groups) {
   // Group of particle i: splitmix64(splitmix64(seed) ^ i) % groups, a hash
   // of (seed, i): random, not spatial; the hash of the seed taken once.
-  // The groups' counts and maxima (the deposit's fixed-point scales,
-  // mock::count_groups) in the same pass.
   const std::size_t n = particles.size();
   group_.resize(n);
   const std::uint64_t h = splitmix64(seed);
   const auto k = static_cast<std::uint64_t>(groups);
-  const bool power_of_two = (k & (k - 1)) == 0;  // x % 2^j == x & (2^j - 1): no division per particle
-  mock::GroupCounts& c = group_counts_;
-  c.n_groups = groups;
-  c.count.assign(static_cast<std::size_t>(groups), 0);
-  c.max_m.assign(static_cast<std::size_t>(groups), 0.0f);
-  c.max_v.assign(static_cast<std::size_t>(groups), 0.0f);
-  const float *pm = particles.mass.data(), *pvx = particles.vx.data(), *pvy = particles.vy.data(),
-              *pvz = particles.vz.data();
-  for (std::size_t i = 0; i < n; ++i) {
-    const std::uint64_t r = splitmix64(h ^ static_cast<std::uint64_t>(i));
-    const auto g = static_cast<std::uint8_t>(power_of_two ? r & (k - 1) : r % k);
-    group_[i] = g;
-    const float a = std::fabs(pvx[i]), b = std::fabs(pvy[i]), cz = std::fabs(pvz[i]), m = std::fabs(pm[i]);
-    const float ab = a > b ? a : b;
-    const float abc = ab > cz ? ab : cz;
-    ++c.count[g];
-    c.max_v[g] = c.max_v[g] > abc ? c.max_v[g] : abc;
-    c.max_m[g] = c.max_m[g] > m ? c.max_m[g] : m;
+  if ((k & (k - 1)) == 0) {  // x % 2^j == x & (2^j - 1): no division per particle
+    for (std::size_t i = 0; i < n; ++i)
+      group_[i] = static_cast<std::uint8_t>(splitmix64(h ^ static_cast<std::uint64_t>(i)) & (k - 1));
+  } else {
+    for (std::size_t i = 0; i < n; ++i)
+      group_[i] = static_cast<std::uint8_t>(splitmix64(h ^ static_cast<std::uint64_t>(i)) % k);
   }
+  group_counts_ = mock::count_groups(particles, group_, groups);  // the deposit's scales, for every view
 }
 
 void ParticleResampler::use_groups(const std::shared_ptr<const mock::ParticleSet>& particles,

@@ -13,3 +13,9 @@ add_dependencies(test_pipelines_intrinsic twmock)
 twmock_test(test_pipelines_make_galaxy_series
   SOURCES ${CMAKE_CURRENT_LIST_DIR}/test_make_galaxy_series.cpp)
 add_dependencies(test_pipelines_make_galaxy_series twmock)
+twmock_test(test_pipelines_shard
+  SOURCES ${CMAKE_CURRENT_LIST_DIR}/test_shard_cli.cpp)
+add_dependencies(test_pipelines_shard twmock)
+twmock_test(test_pipelines_plan
+  SOURCES ${CMAKE_CURRENT_LIST_DIR}/test_plan_cli.cpp)
+add_dependencies(test_pipelines_plan twmock)

@@ -90,6 +90,16 @@ using ExecutorFactory = std::function<std::unique_ptr<TaskExecutor>()>;
 // buffers, and 1e5 overflowed libgomp's stack.
 int max_thread_count();
 
+// `twmock run --shard K/N`: the K-th (from 1) of N slices of a plan's
+// groups, each a contiguous run of groups, the same for every run of the plan.
+struct Shard {
+  std::size_t k = 1, n = 1;
+  // The groups [first, last) of this shard in a plan of n_groups.
+  std::size_t first(std::size_t n_groups) const { return (k - 1) * n_groups / n; }
+  std::size_t last(std::size_t n_groups) const { return k * n_groups / n; }
+  std::string text() const { return std::to_string(k) + "/" + std::to_string(n); }
+};
+
 struct RunOptions {
   std::filesystem::path out_dir;
   bool resume = false;
@@ -100,6 +110,9 @@ struct RunOptions {
   // it exists, written after. Runs sharing it give byte-identical outputs.
   // A resume prefers the wisdom stored in out_dir (.twmock-fft-wisdom).
   std::filesystem::path fft_wisdom_file;
+  // Run only this slice of the groups into out_dir: its journal and
+  // .twmock-shard, for `twmock merge` (docs/OUTPUTS.md, "Shards").
+  std::optional<Shard> shard;
   // For tests of --resume: stop (as if killed) after this many groups are journaled.
   std::optional<std::size_t> stop_after_groups;
   // For manifest.json.
@@ -132,5 +145,18 @@ const std::vector<std::string>& pa_scan_columns();
 // MpiSession with more than one rank) rank 0 hands out groups and runs
 // groups on a second thread between hand-outs; the other ranks run groups.
 RunSummary run_campaign(const CampaignPlan& plan, const ExecutorFactory& factory, const RunOptions& options);
+
+// `twmock merge OUT DIR...`: checks that `shards` are the finished shards
+// 1/N ... N/N of one campaign (one config hash, one plan kind, the same
+// snapshots, the same FFT plans), each once, then writes in out_dir the
+// files a single run writes (their rows from the shards' journals, their
+// maps and intrinsic analyses copied). ConfigError naming the shard, or the
+// shard missing, otherwise.
+struct MergeOptions {
+  std::filesystem::path out_dir;
+  std::vector<std::filesystem::path> shards;
+  std::string version = "unknown", git_hash = "unknown", command_line;
+};
+RunSummary merge_shards(const MergeOptions& options);
 
 }  // namespace pipelines

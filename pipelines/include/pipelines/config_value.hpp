@@ -42,4 +42,9 @@ double config_rounded(double value);
 // Quotes a string for JSON.
 std::string json_quote(const std::string& s);
 
+// "16G", "512MiB", "2.5GB", "1000000": bytes (K, M, G, T and KiB, ... are
+// powers of 1024, as in SLURM's --mem; kB, MB, GB, TB powers of 1000).
+// ConfigError naming `where` and the text otherwise.
+double parse_size(const std::string& text, const std::string& where);
+
 }  // namespace pipelines

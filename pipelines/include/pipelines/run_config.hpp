@@ -52,6 +52,13 @@ struct OutputSection {
   std::optional<double> ra_deg, dec_deg;
 };
 
+// `run:` how a campaign runs (not what it computes: outside the config hash).
+struct RunSection {
+  // run.max_memory: twmock run refuses a campaign whose estimated peak
+  // memory per rank (twmock plan) exceeds it; none: only the available memory.
+  std::optional<double> max_memory_bytes;
+};
+
 // `tw.pa_scan:` the empirical disk-PA diagnostic (paper Sect. 4.5.2) run on
 // every task over trial dPA, written to pa_scan.csv.
 struct PaScanSection {
@@ -80,6 +87,7 @@ struct RunConfig {
   // Keys the config file or --set gave: an instrument preset leaves them as given.
   std::set<std::string> explicit_keys;
   OutputSection output;
+  RunSection run;
   // tw.bar_half_length_kpc: intrinsic[:criterion] -> the criterion
   // (mock::bar_length_criteria()); empty = the number in tw.
   std::string bar_length_intrinsic;

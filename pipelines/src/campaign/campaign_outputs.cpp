@@ -288,15 +288,32 @@ void complete_group(const GroupRows& rows, Journal& journal, CompletedGroups& do
   done.add(rows.group, entry);
 }
 
-std::vector<std::string> write_outputs(const CampaignPlan& plan, const CompletedGroups& done,
-                                       const RunOptions& options, const OutputContext& context,
-                                       RunSummary& summary) {
-  const auto& dir = options.out_dir;
+std::vector<OutputTable> output_tables(const CampaignPlan& plan, const std::vector<std::string>& slit_columns,
+                                       const std::vector<std::string>& profile_columns) {
   auto with_parameters = [&](const std::vector<std::string>& columns) {
     std::vector<std::string> cols = task_parameter_columns(plan);
     cols.insert(cols.end(), columns.begin(), columns.end());
     return cols;
   };
+  std::vector<OutputTable> tables = {{"results.csv", result_columns(plan), &GroupRows::results},
+                                     {"slits.csv", with_parameters(slit_columns), &GroupRows::slits}};
+  if (plan.config.base.output.profiles)
+    tables.push_back({"profiles.csv", with_parameters(profile_columns), &GroupRows::profiles});
+  if (writes_pa_scan(plan)) tables.push_back({"pa_scan.csv", with_parameters(pa_scan_columns()), &GroupRows::pa_scan});
+  if (writes_radial_tw(plan))
+    tables.push_back({"radial_tw.csv", with_parameters(twcore::radial_tw_columns()), &GroupRows::radial_tw});
+  return tables;
+}
+
+std::string resolved_config_text(const CampaignPlan& plan, const std::string& version, const std::string& git_hash) {
+  return "# twmock " + version + " (git " + git_hash + "): the resolved config of this run, defaults included\n" +
+         plan.config.resolved_yaml();
+}
+
+std::vector<std::string> write_outputs(const CampaignPlan& plan, const CompletedGroups& done,
+                                       const RunOptions& options, const OutputContext& context,
+                                       RunSummary& summary) {
+  const auto& dir = options.out_dir;
   // Every table streamed, one group's rows read back at a time.
   struct Table {
     std::unique_ptr<twcore::CsvWriter> writer;
@@ -304,16 +321,8 @@ std::vector<std::string> write_outputs(const CampaignPlan& plan, const Completed
     const char* name;
   };
   std::vector<Table> tables;
-  auto open = [&](const char* name, std::vector<std::string> columns, auto member) {
-    tables.push_back({std::make_unique<twcore::CsvWriter>(dir / name, std::move(columns)), member, name});
-  };
-  open("results.csv", result_columns(plan), &GroupRows::results);
-  open("slits.csv", with_parameters(context.slit_columns), &GroupRows::slits);
-  if (plan.config.base.output.profiles)
-    open("profiles.csv", with_parameters(context.profile_columns), &GroupRows::profiles);
-  if (writes_pa_scan(plan)) open("pa_scan.csv", with_parameters(pa_scan_columns()), &GroupRows::pa_scan);
-  if (writes_radial_tw(plan))
-    open("radial_tw.csv", with_parameters(twcore::radial_tw_columns()), &GroupRows::radial_tw);
+  for (OutputTable& t : output_tables(plan, context.slit_columns, context.profile_columns))
+    tables.push_back({std::make_unique<twcore::CsvWriter>(dir / t.name, std::move(t.columns)), t.rows, t.name});
   summary.stage_seconds.clear();
   for (std::size_t g = 0; g < done.size(); ++g) {
     const GroupRows rows = done.rows(g);
@@ -331,9 +340,7 @@ std::vector<std::string> write_outputs(const CampaignPlan& plan, const Completed
   for (const auto& t : plan.tasks) intrinsic = intrinsic || t.config.uses_intrinsic();
   if (intrinsic) outputs.push_back("intrinsic/");
   twcore::write_text_atomically(dir / "resolved_config.yaml",
-                                "# twmock " + options.version + " (git " + options.git_hash +
-                                    "): the resolved config of this run, defaults included\n" +
-                                    plan.config.resolved_yaml());
+                                resolved_config_text(plan, options.version, options.git_hash));
   outputs.push_back("resolved_config.yaml");
 
   summary.wall_seconds =

@@ -24,7 +24,12 @@ int max_thread_count() {
 
 RunSummary run_campaign(const CampaignPlan& plan, const ExecutorFactory& factory, const RunOptions& options) {
 #ifdef TWMOCK_WITH_MPI
-  if (mpi_world().size > 1) return detail::run_campaign_mpi(plan, factory, options);
+  if (mpi_world().size > 1) {
+    if (options.shard)
+      throw twcore::ConfigError("--shard " + options.shard->text() +
+                                ": a shard runs in one process (its threads); under mpirun run the whole campaign");
+    return detail::run_campaign_mpi(plan, factory, options);
+  }
 #endif
   RunSummary summary;
   summary.n_tasks = plan.tasks.size();
@@ -41,9 +46,13 @@ RunSummary run_campaign(const CampaignPlan& plan, const ExecutorFactory& factory
   detail::CompletedGroups& done = run.done;
   summary.n_recovered = detail::tasks_in(plan, done);
 
+  const std::size_t first = options.shard ? options.shard->first(done.size()) : 0,
+                    last = options.shard ? options.shard->last(done.size()) : done.size();
   std::vector<std::size_t> pending;
-  for (std::size_t g = 0; g < done.size(); ++g)
+  for (std::size_t g = first; g < last; ++g)
     if (!done.has(g)) pending.push_back(g);
+  const std::size_t n_tasks = detail::tasks_of(plan, first, last);
+  summary.n_tasks = n_tasks;
 
   // OMP_NUM_THREADS is bounded as --threads is.
   const int max_threads = std::min(mock::resolve_threads(options.threads), max_thread_count());
@@ -53,7 +62,7 @@ RunSummary run_campaign(const CampaignPlan& plan, const ExecutorFactory& factory
   const bool across_groups = max_threads > 1 && pending.size() >= static_cast<std::size_t>(max_threads);
   const int outer = across_groups ? max_threads : 1;
 
-  Progress progress(plan.tasks.size(), options.quiet, stderr, options.progress_interval_s);
+  Progress progress(n_tasks, options.quiet, stderr, options.progress_interval_s);
   progress.set_initial(summary.n_recovered);
   std::size_t n_done = summary.n_recovered;
   std::size_t n_journaled = 0;
@@ -112,16 +121,17 @@ RunSummary run_campaign(const CampaignPlan& plan, const ExecutorFactory& factory
       omp_set_max_active_levels(saved_levels);
     }
     if (error) std::rethrow_exception(error);
-    if (stop && detail::tasks_in(plan, done) < plan.tasks.size()) {
+    if (stop && detail::tasks_in(plan, done) < n_tasks) {
       summary.stopped = true;
       return summary;
     }
     progress.finish();
-    run.dir->commit(detail::write_outputs(plan, done, options, context, summary));
+    run.dir->commit(options.shard ? detail::write_shard(plan, *options.shard, options)
+                                  : detail::write_outputs(plan, done, options, context, summary));
   } catch (...) {
     // Nothing half-made is left: the journal is kept only when it holds
     // groups a --resume can use, and the message says so.
-    const std::string note = run.dir->abandon(detail::tasks_in(plan, done), plan.tasks.size());
+    const std::string note = run.dir->abandon(detail::tasks_in(plan, done), n_tasks);
     if (note.empty()) throw;
     detail::rethrow_annotated("", "; " + note);
   }

@@ -209,7 +209,71 @@ std::size_t check_header(LineReader& reader, const std::string& expected, const 
   return head.size();
 }
 
+// Reads entries up to the first incomplete or unsound one, giving each to
+// `take`: a kill cuts only the last one short. Returns the bytes of the
+// entries taken; `damaged` says why an unsound entry stopped it, `cut_short`
+// whether the last one was incomplete.
+std::uintmax_t read_entries(LineReader& reader, const Journal::Validator& validate, const std::filesystem::path& path,
+                            std::string& damaged, bool& cut_short, const std::function<void(GroupRows&&)>& take) {
+  std::uintmax_t kept = 0;
+  std::string line, entry;
+  bool complete = false;
+  while (reader.next(line, complete)) {
+    if (!complete) break;  // no newline: a partial line
+    entry.append(line).push_back('\n');
+    if (line.compare(0, 4, "end ") != 0) continue;
+    GroupRows rows;
+    std::string why;
+    if (!deserialize_group(entry, rows)) {
+      why = "its checksum or format does not match";
+    } else if (validate) {
+      why = validate(rows);
+    }
+    if (!why.empty()) {
+      const std::string first = entry.substr(0, entry.find('\n'));
+      damaged = path.string() + ": the entry '" + first.substr(0, 40) + "' is damaged (" + why + ")";
+      return kept;
+    }
+    kept += entry.size();
+    take(std::move(rows));
+    entry.clear();
+  }
+  cut_short = !entry.empty() || !line.empty();
+  return kept;
+}
+
 }  // namespace
+
+std::vector<JournalInput> read_journal(const std::filesystem::path& dir, std::uint64_t config_hash,
+                                       const Journal::Validator& validate,
+                                       const std::function<void(GroupRows&&)>& take) {
+  const std::filesystem::path path = Journal::path_in(dir);
+  const Fd fd{open_journal(path, O_RDONLY)};
+  LineReader reader(fd.fd);
+  // The header names its inputs; the hash must be this plan's.
+  std::string line;
+  bool complete = false;
+  std::vector<JournalInput> inputs;
+  const std::string first = std::string(magic) + " " + std::to_string(config_hash);
+  if (!reader.next(line, complete) || !complete || line != first)
+    throw twcore::ConfigError(path.string() + ": written by a run of another config, shard or twmock version");
+  std::uint64_t n = 0;
+  if (!reader.next(line, complete) || !complete || line.compare(0, 7, "inputs ") != 0 ||
+      !parse_count(std::string_view(line).substr(7), n) || n > 100000)
+    throw twcore::ConfigError(path.string() + ": the journal's header is damaged");
+  for (std::uint64_t k = 0; k < n; ++k) {
+    std::vector<std::string> cells;
+    if (reader.next(line, complete) && complete && line.compare(0, 6, "input\t") == 0) cells = split_cells(line.substr(6));
+    if (cells.size() != 2) throw twcore::ConfigError(path.string() + ": the journal's header is damaged");
+    inputs.push_back({cells[0], cells[1]});
+  }
+  std::string damaged;
+  bool cut_short = false;
+  read_entries(reader, validate, path, damaged, cut_short, take);
+  if (damaged.empty() && cut_short) damaged = path.string() + ": its last entry is cut short";
+  if (!damaged.empty()) throw twcore::ConfigError(damaged);
+  return inputs;
+}
 
 std::string serialize_group(const GroupRows& rows) {
   std::string s;
@@ -294,31 +358,10 @@ Journal::Journal(const std::filesystem::path& dir, std::uint64_t config_hash, bo
     const Fd fd{open_journal(path_, O_RDONLY)};
     LineReader reader(fd.fd);
     keep = check_header(reader, expected, inputs, path_, dir);
-    // Entries: a complete, sound entry is kept; the first that is not ends
-    // the journal (a kill cuts only the last one short).
-    std::string line, entry;
-    bool complete = false;
-    while (reader.next(line, complete)) {
-      if (!complete) break;  // no newline: a partial line
-      entry.append(line).push_back('\n');
-      if (line.compare(0, 4, "end ") != 0) continue;
-      GroupRows rows;
-      std::string why;
-      if (!deserialize_group(entry, rows)) {
-        why = "its checksum or format does not match";
-      } else if (validate) {
-        why = validate(rows);
-      }
-      if (!why.empty()) {
-        const std::string first = entry.substr(0, entry.find('\n'));
-        damaged_ = path_.string() + ": the entry '" + first.substr(0, 40) + "' is damaged (" + why +
-                   "): it and any entries after it are run again";
-        break;
-      }
-      keep += entry.size();
-      recovered_.push_back(std::move(rows));
-      entry.clear();
-    }
+    bool cut_short = false;  // a kill's partial entry: run again without a warning
+    keep += read_entries(reader, validate, path_, damaged_, cut_short,
+                         [&](GroupRows&& rows) { recovered_.push_back(std::move(rows)); });
+    if (!damaged_.empty()) damaged_ += ": it and any entries after it are run again";
   }
   fd_ = open_journal(path_, O_WRONLY | O_CREAT);
   if (::ftruncate(fd_, static_cast<off_t>(keep)) != 0 || ::lseek(fd_, 0, SEEK_END) < 0)

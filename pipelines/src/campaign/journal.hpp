@@ -39,6 +39,7 @@ bool deserialize_group(const std::string& text, GroupRows& rows);
 struct JournalInput {
   std::string name;
   std::string fingerprint;
+  bool operator==(const JournalInput&) const = default;
 };
 
 class Journal {
@@ -73,5 +74,13 @@ class Journal {
   std::vector<GroupRows> recovered_;
   std::string damaged_;
 };
+
+// Reads a finished journal without changing it (twmock merge): checks its
+// header's hash, gives every entry (checked by `validate`) to `take`, and
+// returns the inputs its header names. ConfigError for another hash, a
+// damaged header or entry, or a last entry cut short.
+std::vector<JournalInput> read_journal(const std::filesystem::path& dir, std::uint64_t config_hash,
+                                       const Journal::Validator& validate,
+                                       const std::function<void(GroupRows&&)>& take);
 
 }  // namespace pipelines

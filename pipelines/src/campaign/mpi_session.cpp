@@ -34,6 +34,18 @@ MpiWorld mpi_world() {
   return w;
 }
 
+double mpi_max(double value) {
+#ifdef TWMOCK_WITH_MPI
+  if (mpi_world().size > 1) {
+    double out = value;
+    if (MPI_Allreduce(&value, &out, 1, MPI_DOUBLE, MPI_MAX, MPI_COMM_WORLD) != MPI_SUCCESS)
+      throw twcore::Error("MPI_Allreduce failed");
+    return out;
+  }
+#endif
+  return value;
+}
+
 MpiSession::MpiSession(bool force) {
 #ifdef TWMOCK_WITH_MPI
   if (!force && !launched_by_mpirun()) return;

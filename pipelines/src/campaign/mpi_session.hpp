@@ -15,6 +15,9 @@ struct MpiWorld {
 // Rank and size of MPI_COMM_WORLD when MPI is initialised, else {0, 1, false}.
 MpiWorld mpi_world();
 
+// The largest of `value` over the ranks (`value` itself without MPI).
+double mpi_max(double value);
+
 // True if the environment says we run under an MPI launcher.
 bool launched_by_mpirun();
 

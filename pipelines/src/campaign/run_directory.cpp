@@ -55,7 +55,8 @@ std::string errno_text() { return std::strerror(errno); }
 const std::vector<std::string>& RunDirectory::output_names() {
   static const std::vector<std::string> names = {
       "results.csv",   "slits.csv", "profiles.csv",    "pa_scan.csv",      "resolved_config.yaml",
-      "manifest.json", "maps",      ".twmock-journal", ".twmock-complete", ".twmock-fft-wisdom"};
+      "manifest.json", "maps",      ".twmock-journal", ".twmock-complete", ".twmock-fft-wisdom",
+      ".twmock-shard"};
   return names;
 }
 
@@ -83,11 +84,15 @@ RunDirectory::RunDirectory(const fs::path& dir, bool resume, bool maps)
     const int e = errno;
     ::close(fd_);
     fd_ = -1;
+    if (created_) fs::remove(dir, ec);
     if (e == EWOULDBLOCK)
       throw twcore::InputError(d +
                                ": another twmock run is writing this directory (it is locked): wait for it "
                                "to finish or choose another --out");
-    throw twcore::InputError(d + ": cannot lock the output directory: " + std::strerror(e));
+    // Without the lock two runs could interleave their files: refuse.
+    throw twcore::InputError(d + ": cannot lock the output directory: " + std::strerror(e) +
+                             ": twmock locks it (flock) so that no second run writes into it at once; choose an "
+                             "--out on a filesystem with locks (a local disk, NFS with lockd)");
   }
   try {
     check_contents(resume);
@@ -119,7 +124,7 @@ void RunDirectory::check_contents(bool resume) {
     if (!fs::exists(ls)) continue;
     if (name == ".twmock-journal" || name == ".twmock-complete") {
       ours = true;
-    } else if (name != ".twmock-fft-wisdom" && name != "maps") {
+    } else if (name != ".twmock-fft-wisdom" && name != "maps" && name != ".twmock-shard") {
       theirs = true;
       if (foreign.empty()) foreign = name;
     }
@@ -135,8 +140,11 @@ void RunDirectory::check_contents(bool resume) {
 
 void RunDirectory::begin() {
   std::error_code ec;
-  fs::remove(marker_path(dir_), ec);
-  if (ec) throw twcore::InputError(marker_path(dir_).string() + ": cannot remove: " + ec.message());
+  // The marker, and a shard's description: rewritten when the run is done.
+  for (const fs::path& p : {marker_path(dir_), dir_ / ".twmock-shard"}) {
+    fs::remove(p, ec);
+    if (ec) throw twcore::InputError(p.string() + ": cannot remove: " + ec.message());
+  }
   if (maps_) {
     fs::create_directory(dir_ / "maps", ec);
     if (ec) throw twcore::InputError((dir_ / "maps").string() + ": cannot create: " + ec.message());

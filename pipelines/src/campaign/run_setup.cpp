@@ -105,7 +105,7 @@ OpenRun open_run(const CampaignPlan& plan, const RunOptions& options, const Task
   run.dir = std::make_unique<RunDirectory>(options.out_dir, options.resume, plan.config.base.output.maps);
   const std::size_t n_slit = probe.slit_columns().size(), n_profile = probe.profile_columns().size();
   run.journal = std::make_unique<Journal>(
-      options.out_dir, plan.config_hash, options.resume, input_identities(plan),
+      options.out_dir, journal_hash(plan, options.shard), options.resume, input_identities(plan),
       [&](const GroupRows& rows) { return check_recovered(plan, rows, n_slit, n_profile); });
   // Even with --quiet: rows are being recomputed because stored ones were damaged.
   if (!run.journal->damaged().empty())

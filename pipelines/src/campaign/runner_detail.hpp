@@ -25,6 +25,18 @@ struct OutputContext {
   int n_threads = 1;
 };
 
+// A CSV table of the outputs: its file name, its columns, and the rows of a
+// group that go in it. The ones this plan writes, in order.
+struct OutputTable {
+  const char* name;
+  std::vector<std::string> columns;
+  std::vector<std::vector<std::string>> GroupRows::*rows;
+};
+std::vector<OutputTable> output_tables(const CampaignPlan& plan, const std::vector<std::string>& slit_columns,
+                                       const std::vector<std::string>& profile_columns);
+// The text of resolved_config.yaml.
+std::string resolved_config_text(const CampaignPlan& plan, const std::string& version, const std::string& git_hash);
+
 // Writes results.csv, slits.csv, profiles.csv (if asked), resolved_config.yaml
 // and manifest.json, each atomically; `done` must hold every group. Returns
 // the names written (for the completion marker).
@@ -83,6 +95,17 @@ std::string utc_now_iso8601();
 // this process (rank 0 for a campaign), for the report's provenance.
 std::string machine_text();
 std::size_t tasks_in(const CampaignPlan& plan, const CompletedGroups& done);
+// The tasks of groups [first, last).
+std::size_t tasks_of(const CampaignPlan& plan, std::size_t first, std::size_t last);
+
+// The hash in the journal's header: the config's, and for a shard its K/N
+// too, so that a --resume with another --shard is refused.
+std::uint64_t journal_hash(const CampaignPlan& plan, const std::optional<Shard>& shard);
+// A finished shard's files: resolved_config.yaml and .twmock-shard (its
+// config hash, K/N, plan kind and groups; the rows are in its journal).
+// Returns the names written (for the completion marker).
+std::vector<std::string> write_shard(const CampaignPlan& plan, const Shard& shard, const RunOptions& options);
+std::filesystem::path shard_path(const std::filesystem::path& dir);
 
 // Journals a completed group and keeps its rows in `done` (one serialization).
 void complete_group(const GroupRows& rows, Journal& journal, CompletedGroups& done);

@@ -124,7 +124,13 @@ void check_campaign_memory(const CampaignPlan& plan, double available_bytes) {
 CampaignPlan plan_campaign(const CampaignConfig& config) {
   CampaignPlan plan;
   plan.config = config;
-  plan.config_hash = fnv1a64(config.resolved_yaml());
+  {
+    // run.* says how the campaign runs, not what it computes: a --resume or
+    // a merge may change it.
+    CampaignConfig hashed = config;
+    hashed.base.run = {};
+    plan.config_hash = fnv1a64(hashed.resolved_yaml());
+  }
   const std::size_t n = config.task_count();
   const std::size_t n_axes = config.axes.size();
   plan.tasks.reserve(n);

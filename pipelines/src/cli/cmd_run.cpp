@@ -12,6 +12,7 @@
 #include "cli/commands.hpp"
 #include "cli/result_table.hpp"
 #include "cli/interrupt.hpp"
+#include "cli/plan_print.hpp"
 #include "cli/report_page.hpp"
 #include "pipelines/campaign.hpp"
 #include "pipelines/config_loader.hpp"
@@ -37,8 +38,23 @@ struct RunArgs {
   std::string fft_wisdom;
   bool fft_measure = false;
   bool fft_estimate = false;
+  bool dry_run = false;
+  bool json = false;
+  std::string max_memory;  // --max-memory SIZE ("" = run.max_memory)
+  std::string shard;       // --shard K/N
   std::string command_line;
 };
+
+// "K/N" with 1 <= K <= N.
+std::optional<Shard> parse_shard(const std::string& text) {
+  if (text.empty()) return std::nullopt;
+  Shard s;
+  char slash = 0, extra = 0;
+  if (std::sscanf(text.c_str(), "%zu%c%zu%c", &s.k, &slash, &s.n, &extra) != 3 || slash != '/' || s.k < 1 ||
+      s.k > s.n || s.n > 1000000 || text.find_first_not_of("0123456789/") != std::string::npos)
+    throw twcore::ConfigError("--shard " + text + ": expected K/N with 1 <= K <= N <= 1000000 (e.g. --shard 2/8)");
+  return s;
+}
 
 // One CSV line -> cells (RFC 4180 quoting).
 std::vector<std::string> split_csv(const std::string& line) {
@@ -147,6 +163,29 @@ void run(const RunArgs& args) {
   overrides.sets = args.sets;
   const CampaignConfig config = load_campaign_config(std::filesystem::path(args.config), overrides);
   const CampaignPlan plan = plan_campaign(config);
+  const std::optional<Shard> shard = parse_shard(args.shard);
+  const std::optional<double> max_memory =
+      args.max_memory.empty() ? config.base.run.max_memory_bytes
+                              : std::optional<double>(parse_size(args.max_memory, "--max-memory"));
+  if (args.dry_run || max_memory) {
+    // The estimate of twmock plan, before the output directory is touched.
+    if (args.dry_run && world.rank != 0) return;
+    ExecutorSettings es;
+    es.version = TWMOCK_VERSION;
+    es.git_hash = TWMOCK_GIT_HASH;
+    const CampaignEstimate e = estimate_campaign(plan, es, {world.size, args.threads});
+    if (args.dry_run) {
+      print_estimate(stdout, args.config, e, args.json);
+      return;
+    }
+    const double peak = mpi_max(e.peak_memory_bytes);  // every rank takes the same decision
+    if (peak > *max_memory)
+      throw twcore::ConfigError(
+          config.source + ": the estimated peak memory per rank is " + megabytes(peak) + " (twmock plan " +
+          args.config + " shows it), more than " +
+          (args.max_memory.empty() ? "run.max_memory" : "--max-memory") + " = " + megabytes(*max_memory) +
+          ": raise the limit, run fewer threads per rank (--threads), or fewer particles");
+  }
 
   RunOptions options;
   options.out_dir = args.out.empty() ? config.base.output.dir : args.out;
@@ -158,6 +197,7 @@ void run(const RunArgs& args) {
   options.version = TWMOCK_VERSION;
   options.git_hash = TWMOCK_GIT_HASH;
   options.command_line = args.command_line;
+  options.shard = shard;
   if (world.rank == 0) set_interrupt_directory(options.out_dir);
   ExecutorSettings settings;
   settings.out_dir = options.out_dir;
@@ -167,6 +207,14 @@ void run(const RunArgs& args) {
   settings.git_hash = TWMOCK_GIT_HASH;
   const RunSummary summary = run_campaign(plan, make_pipeline_executor_factory(settings), options);
   if (world.rank != 0) return;
+  if (shard) {
+    if (!args.quiet)
+      std::printf("twmock run: shard %s, %zu tasks (%zu resumed) in %.1f s -> %s (twmock merge OUT and the %zu shard "
+                  "directories, when all are done)\n",
+                  shard->text().c_str(), summary.n_tasks, summary.n_recovered, summary.wall_seconds,
+                  options.out_dir.c_str(), shard->n);
+    return;
+  }
   if (!args.quiet) {
     std::printf("twmock run: %zu tasks (%zu resumed) in %.1f s -> %s\n", summary.n_tasks, summary.n_recovered,
                 summary.wall_seconds, options.out_dir.c_str());
@@ -193,7 +241,16 @@ void add_run_command(CLI::App& app) {
                   "--set 'view.incl={from: 15, to: 75, step: 15}', --set 'tw.methods=[tw_average]'");
   cmd->add_flag("--resume", args->resume, "continue an interrupted run in --out DIR (same config)");
   cmd->add_flag("--quiet", args->quiet, "no progress line and no summary");
-  cmd->add_flag("--report", args->report, "write DIR/report.html at the end, as twmock report DIR does");
+  auto* report = cmd->add_flag("--report", args->report, "write DIR/report.html at the end, as twmock report DIR does");
+  cmd->add_flag("--dry-run", args->dry_run,
+                "print what twmock plan prints (tasks, memory, disk, time) and exit, writing nothing");
+  cmd->add_flag("--json", args->json, "with --dry-run: one JSON object, as twmock plan --json");
+  cmd->add_option("--max-memory", args->max_memory,
+                  "refuse to start, before any work, when the estimated peak memory per rank (twmock plan) exceeds "
+                  "SIZE (16G, 512MiB, 2.5GB; overrides run.max_memory)");
+  cmd->add_option("--shard", args->shard,
+                  "run only the K-th of N slices of the tasks (K/N, e.g. 2/8) into --out: a shard for twmock merge")
+      ->excludes(report);
   cmd->add_option("--progress-interval", args->progress_interval_s,
                   "seconds between progress lines when stderr is not a terminal (a log)")
       ->capture_default_str()
@@ -240,6 +297,8 @@ void add_run_command(CLI::App& app) {
     if (args->fft_measure) args->command_line += " --fft-measure";
     if (!args->fft_wisdom.empty()) args->command_line += " --fft-wisdom " + args->fft_wisdom;
     if (args->fft_estimate) args->command_line += " --fft-estimate";
+    if (!args->shard.empty()) args->command_line += " --shard " + args->shard;
+    if (!args->max_memory.empty()) args->command_line += " --max-memory " + args->max_memory;
     run(*args);
   });
 }

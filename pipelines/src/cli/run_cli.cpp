@@ -22,6 +22,8 @@ int run_cli(int argc, char** argv) {
   add_intrinsic_command(app);
   add_make_galaxy_command(app);
   add_measure_command(app);
+  add_merge_command(app);
+  add_plan_command(app);
   add_report_command(app);
   add_run_command(app);
   try {

@@ -1088,6 +1088,31 @@ std::vector<Field> build_schema() {
   s.optional_number(
       "output.dec_deg", [](auto& c) -> auto& { return c.output.dec_deg; }, Bounds{-90.0, 90.0}, "deg",
       "Dec of the galaxy centre (with output.ra_deg); null = none", out);
+
+  // run:
+  {
+    Field f = SchemaBuilder::base("run.max_memory", "size (16G, 512MiB, 2.5GB, bytes) or null", "",
+                                  "twmock run refuses, before any work, a campaign whose estimated peak memory per "
+                                  "rank (twmock plan) exceeds it; --max-memory overrides; null = no limit",
+                                  out);
+    f.is_sweep_sequence = [](const YAML::Node&) { return false; };  // one limit per run, never swept
+    f.read = [](const YAML::Node& n, const std::string& w) {
+      if (n.IsNull()) return ConfigValue::make_null();
+      if (!n.IsScalar()) throw ConfigError(w + ": expected a size such as 16G, got " + describe(n));
+      return ConfigValue::make_number(parse_size(n.Scalar(), w));
+    };
+    f.set = [](RunConfig& c, const ConfigValue& v) {
+      if (v.kind == ConfigValue::Kind::null) {
+        c.run.max_memory_bytes.reset();
+      } else {
+        c.run.max_memory_bytes = number_of(v);
+      }
+    };
+    f.emit = [](const RunConfig& c) {
+      return c.run.max_memory_bytes ? ConfigValue::make_number(*c.run.max_memory_bytes) : ConfigValue::make_null();
+    };
+    s.add(std::move(f));
+  }
   return s.fields;
 }
 

@@ -112,7 +112,7 @@ TEST_CASE("--max-memory and run.max_memory refuse a campaign before any work, na
   std::ofstream(dir / "c.yaml") << "model: {n_particles: 60000, seed: 3}\n"
                                    "view: {phi_bar: [30, 60], incl: 50}\n"
                                    "observation: {fov_kpc: 12, spaxel_arcsec: 1.0, psf: {fwhm_arcsec: 2}}\n"
-                                   "tw: {methods: [tw_average]}\n";
+                                   "tw: {methods: [tw_average], slit_width_arcsec: 1.0}\n";
   const std::string run = twmock() + " run " + (dir / "c.yaml").string() + " --quiet --out " + (dir / "out").string();
   std::string err;
   CHECK(shell(run + " --max-memory 10M", dir, &err) == 1);

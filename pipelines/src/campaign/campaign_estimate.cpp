@@ -7,6 +7,7 @@
 
 #include <algorithm>
 #include <chrono>
+#include <cstdio>
 #include <cmath>
 #include <fstream>
 #include <set>
@@ -131,7 +132,6 @@ CampaignEstimate estimate_campaign(const CampaignPlan& plan, const ExecutorSetti
   std::map<std::string, double> row_bytes;  // per table, over the sample
   const std::vector<detail::OutputTable> tables =
       detail::output_tables(plan, executor->slit_columns(), executor->profile_columns());
-  const double maps_before = bytes_under(scratch.path / "maps");
   for (const std::size_t g : picked) {
     const auto t0 = Clock::now();
     const GroupRows rows = detail::run_group_named(plan, *executor, g);
@@ -166,8 +166,18 @@ CampaignEstimate estimate_campaign(const CampaignPlan& plan, const ExecutorSetti
   e.file_bytes["manifest.json"] =
       1500.0 + static_cast<double>(json.size() + 2 * std::count(json.begin(), json.end(), '\n'));
   e.file_bytes[".twmock-complete"] = 20.0 + 30.0 * static_cast<double>(tables.size() + 2);
-  if (plan.config.base.output.maps)
-    e.file_bytes["maps/"] = (bytes_under(scratch.path / "maps") - maps_before) * per_task * tasks;
+  if (plan.config.base.output.maps) {
+    double maps = 0.0;  // the sampled tasks' maps (the warm-up's may be one of them)
+    for (const std::size_t g : picked)
+      for (std::size_t t = plan.groups[g].first; t < plan.groups[g].last; ++t) {
+        char name[32];
+        std::snprintf(name, sizeof name, "task_%06zu.fits", t);
+        std::error_code ec;
+        const auto size = fs::file_size(scratch.path / "maps" / name, ec);
+        if (!ec) maps += static_cast<double>(size);
+      }
+    e.file_bytes["maps/"] = maps * per_task * tasks;
+  }
   if (const double intrinsic = bytes_under(scratch.path / "intrinsic"); intrinsic > 0.0)
     e.file_bytes["intrinsic/"] = intrinsic * static_cast<double>(sources.size());
   for (const auto& [name, bytes] : e.file_bytes) e.output_bytes += bytes;

@@ -41,6 +41,7 @@ struct ShardInfo {
   std::string config_hash, kind;
   Shard shard;
   std::size_t first = 0, last = 0;
+  std::string config_file;  // as the shard's run was given it (manifest.json's config_file)
 };
 
 // A file of a shard directory as text, never through a symbolic link.
@@ -71,6 +72,7 @@ ShardInfo read_shard_info(const fs::path& dir) {
   ok = ok && (in >> key >> info.shard.k >> info.shard.n) && key == "shard";
   ok = ok && (in >> key >> info.kind) && key == "kind";
   ok = ok && (in >> key >> info.first >> info.last) && key == "groups";
+  ok = ok && (in >> key) && key == "config_file" && in.get() == ' ' && std::getline(in, info.config_file);
   if (!ok || info.shard.n == 0 || info.shard.k == 0 || info.shard.k > info.shard.n)
     throw twcore::ConfigError(path.string() + ": damaged: expected twmock's shard description");
   return info;
@@ -116,7 +118,7 @@ std::vector<std::string> write_shard(const CampaignPlan& plan, const Shard& shar
                                 std::string(shard_magic) + "\nconfig_hash " + hex(plan.config_hash) + "\nshard " +
                                     std::to_string(shard.k) + " " + std::to_string(shard.n) + "\nkind " +
                                     plan_kind + "\ngroups " + std::to_string(shard.first(g)) + " " +
-                                    std::to_string(shard.last(g)) + "\n");
+                                    std::to_string(shard.last(g)) + "\nconfig_file " + plan.config.source + "\n");
   return {"resolved_config.yaml", ".twmock-shard"};
 }
 
@@ -157,7 +159,9 @@ RunSummary merge_shards(const MergeOptions& options) {
     if (detail::read_shard_file(s.dir / "resolved_config.yaml", "expected the shard's resolved config") != config_text)
       throw twcore::ConfigError((s.dir / "resolved_config.yaml").string() + " differs from " + config_file.string() +
                                 ": the shards were run with other twmock versions or configs");
-  const CampaignPlan plan = plan_campaign(load_campaign_config(config_file, {}));
+  CampaignConfig config = load_campaign_config(config_file, {});
+  config.source = a.config_file;  // the run's, not the shard's copy
+  const CampaignPlan plan = plan_campaign(config);
   if (detail::hex(plan.config_hash) != a.config_hash)
     throw twcore::ConfigError(config_file.string() + ": does not give the shards' config hash " + a.config_hash +
                               " (" + detail::hex(plan.config_hash) + "): written by another twmock version?");

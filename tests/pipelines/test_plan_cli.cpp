@@ -84,7 +84,8 @@ TEST_CASE("twmock plan's estimate of disk, memory and time agrees with a run of 
   CHECK(json_number(plan, "tasks") == 18);
   CHECK(json_number(plan, "groups") == 18);
   // --dry-run prints the same keys and writes nothing.
-  REQUIRE(shell(twmock() + " run " + cfg + " --dry-run --json --threads 1 --out " + (dir / "dry").string(), dir) == 0);
+  REQUIRE(shell(twmock() + " run " + cfg + " --dry-run --json --threads 1 --out " + (dir / "dry").string(),
+                dir) == 0);
   CHECK(json_number(slurp(dir / "stdout.txt"), "output_bytes") > 0.0);
   CHECK_FALSE(fs::exists(dir / "dry"));
 
@@ -113,10 +114,12 @@ TEST_CASE("--max-memory and run.max_memory refuse a campaign before any work, na
                                    "view: {phi_bar: [30, 60], incl: 50}\n"
                                    "observation: {fov_kpc: 12, spaxel_arcsec: 1.0, psf: {fwhm_arcsec: 2}}\n"
                                    "tw: {methods: [tw_average], slit_width_arcsec: 1.0}\n";
-  const std::string run = twmock() + " run " + (dir / "c.yaml").string() + " --quiet --out " + (dir / "out").string();
+  const std::string run =
+      twmock() + " run " + (dir / "c.yaml").string() + " --quiet --out " + (dir / "out").string();
   std::string err;
   CHECK(shell(run + " --max-memory 10M", dir, &err) == 1);
-  CHECK_THAT(err, Contains("the estimated peak memory per rank is ") && Contains("more than --max-memory = 10.5 MB"));
+  CHECK_THAT(err, Contains("the estimated peak memory per rank is ") &&
+                      Contains("more than --max-memory = 10.5 MB"));
   CHECK_FALSE(fs::exists(dir / "out"));
   CHECK(shell(run + " --set run.max_memory=1MB", dir, &err) == 1);
   CHECK_THAT(err, Contains("more than run.max_memory = 1 MB"));
@@ -127,7 +130,7 @@ TEST_CASE("--max-memory and run.max_memory refuse a campaign before any work, na
   CHECK_THAT(err, Contains("run.max_memory = '-3G': expected a size"));
   // A limit above the estimate runs, and gives the files of a run without one.
   REQUIRE(shell(run + " --max-memory 64G", dir) == 0);
-  REQUIRE(shell(twmock() + " run " + (dir / "c.yaml").string() + " --quiet --out " + (dir / "plain").string(), dir) ==
-          0);
+  REQUIRE(shell(twmock() + " run " + (dir / "c.yaml").string() + " --quiet --out " + (dir / "plain").string(),
+                dir) == 0);
   CHECK(slurp(dir / "out" / "results.csv") == slurp(dir / "plain" / "results.csv"));
 }

@@ -31,21 +31,23 @@ TEST_CASE("three shards merge into the files of a single run; a missing or forei
 
   const std::string s1 = (dir / "s1").string(), s2 = (dir / "s2").string(), s3 = (dir / "s3").string();
   std::string err;
-  REQUIRE(shell(twmock() + " merge " + (dir / "merged").string() + " " + s3 + " " + s1 + " " + s2, dir, &err) == 0);
+  REQUIRE(shell(twmock() + " merge " + (dir / "merged").string() + " " + s3 + " " + s1 + " " + s2, dir,
+                &err) == 0);
   twmock_test::check_same_outputs(dir / "single", dir / "merged");
 
   // Refused, naming what is wrong, and nothing written.
   CHECK(shell(twmock() + " merge " + (dir / "m2").string() + " " + s1 + " " + s3, dir, &err) == 1);
   CHECK_THAT(err, Contains("shard 2/3 missing"));
-  CHECK(shell(twmock() + " merge " + (dir / "m2").string() + " " + s1 + " " + s2 + " " + s2 + " " + s3, dir, &err) ==
-        1);
+  CHECK(shell(twmock() + " merge " + (dir / "m2").string() + " " + s1 + " " + s2 + " " + s2 + " " + s3, dir,
+              &err) == 1);
   CHECK_THAT(err, Contains(s2 + " (shard 2/3) is given twice"));
   REQUIRE(shell(run + " --set view.incl=50 --shard 2/3 --out " + (dir / "other").string(), dir) == 0);
-  CHECK(shell(twmock() + " merge " + (dir / "m2").string() + " " + s1 + " " + (dir / "other").string() + " " + s3,
+  CHECK(shell(twmock() + " merge " + (dir / "m2").string() + " " + s1 + " " + (dir / "other").string() + " " +
+                  s3,
               dir, &err) == 1);
   CHECK_THAT(err, Contains((dir / "other").string() + " (shard 2/3) is a shard of another campaign"));
-  CHECK(shell(twmock() + " merge " + (dir / "m2").string() + " " + s1 + " " + (dir / "single").string(), dir, &err) ==
-        1);
+  CHECK(shell(twmock() + " merge " + (dir / "m2").string() + " " + s1 + " " + (dir / "single").string(), dir,
+              &err) == 1);
   CHECK_THAT(err, Contains((dir / "single" / ".twmock-shard").string() + ": missing"));
   CHECK_FALSE(fs::exists(dir / "m2"));
 

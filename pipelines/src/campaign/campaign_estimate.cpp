@@ -7,8 +7,8 @@
 
 #include <algorithm>
 #include <chrono>
-#include <cstdio>
 #include <cmath>
+#include <cstdio>
 #include <fstream>
 #include <set>
 #include <thread>
@@ -116,15 +116,25 @@ CampaignEstimate estimate_campaign(const CampaignPlan& plan, const ExecutorSetti
   const ExecutorFactory factory = make_pipeline_executor_factory(sample_settings);
   std::unique_ptr<TaskExecutor> executor = factory();
   detail::check_inputs(plan, *executor);
+  // Rounds of 3 groups at 1/6, 3/6, 5/6 of the plan, then shifted (1/12,
+  // ...), until the sample has taken min_sample_seconds (a few load spikes of
+  // a shared machine average out) or has max_sample_groups.
+  const std::size_t per_round = std::min<std::size_t>(3, e.groups);
+  auto round_groups = [&](std::size_t r) {
+    static const double offsets[] = {0.5, 0.25, 0.75, 0.125};
+    std::vector<std::size_t> out;
+    for (std::size_t j = 0; j < per_round; ++j)
+      out.push_back(
+          std::min(e.groups - 1, static_cast<std::size_t>((j + offsets[r]) * e.groups / per_round)));
+    return out;
+  };
   std::set<std::size_t> picked;
-  const std::size_t k = std::min(std::max<std::size_t>(options.sample_groups, 1), e.groups);
-  for (std::size_t j = 0; j < k; ++j) picked.insert((2 * j + 1) * e.groups / (2 * k));
   using Clock = std::chrono::steady_clock;
   const mock::ScopedThreads one(1);
   double warm_seconds = 0.0;
   {
     const auto t0 = Clock::now();
-    detail::run_group_named(plan, *executor, *picked.begin());
+    detail::run_group_named(plan, *executor, round_groups(0).front());
     warm_seconds = std::chrono::duration<double>(Clock::now() - t0).count();
   }
   e.load_seconds = 0.0;
@@ -132,15 +142,19 @@ CampaignEstimate estimate_campaign(const CampaignPlan& plan, const ExecutorSetti
   std::map<std::string, double> row_bytes;  // per table, over the sample
   const std::vector<detail::OutputTable> tables =
       detail::output_tables(plan, executor->slit_columns(), executor->profile_columns());
-  for (const std::size_t g : picked) {
-    const auto t0 = Clock::now();
-    const GroupRows rows = detail::run_group_named(plan, *executor, g);
-    sample_seconds += std::chrono::duration<double>(Clock::now() - t0).count();
-    sample_tasks += static_cast<double>(plan.groups[g].size());
-    entry_bytes += static_cast<double>(serialize_group(rows).size());
-    for (const auto& t : tables)
-      for (const auto& r : rows.*t.rows) row_bytes[t.name] += csv_line_bytes(r);
-  }
+  for (std::size_t round = 0; round < 4 && (round == 0 || (sample_seconds < options.min_sample_seconds &&
+                                                           picked.size() < options.max_sample_groups));
+       ++round)
+    for (const std::size_t g : round_groups(round)) {
+      if (!picked.insert(g).second) continue;
+      const auto t0 = Clock::now();
+      const GroupRows rows = detail::run_group_named(plan, *executor, g);
+      sample_seconds += std::chrono::duration<double>(Clock::now() - t0).count();
+      sample_tasks += static_cast<double>(plan.groups[g].size());
+      entry_bytes += static_cast<double>(serialize_group(rows).size());
+      for (const auto& t : tables)
+        for (const auto& r : rows.*t.rows) row_bytes[t.name] += csv_line_bytes(r);
+    }
   e.sampled_groups = picked.size();
   e.group_seconds = sample_seconds / static_cast<double>(picked.size());
   // Loading scales with the particles of each source; the warm-up's excess
@@ -153,10 +167,12 @@ CampaignEstimate estimate_campaign(const CampaignPlan& plan, const ExecutorSetti
   // per group, the maps per task, the intrinsic analyses per source, the
   // small files.
   const double per_task = 1.0 / sample_tasks, tasks = static_cast<double>(e.tasks);
-  for (const auto& t : tables) e.file_bytes[t.name] = csv_line_bytes(t.columns) + row_bytes[t.name] * per_task * tasks;
+  for (const auto& t : tables)
+    e.file_bytes[t.name] = csv_line_bytes(t.columns) + row_bytes[t.name] * per_task * tasks;
   const double mean_entry = entry_bytes / static_cast<double>(picked.size());
   double journal_header = 40.0;
-  for (const auto& in : detail::input_identities(plan)) journal_header += 10.0 + static_cast<double>(in.name.size() + in.fingerprint.size());
+  for (const auto& in : detail::input_identities(plan))
+    journal_header += 10.0 + static_cast<double>(in.name.size() + in.fingerprint.size());
   e.file_bytes[".twmock-journal"] = journal_header + mean_entry * static_cast<double>(e.groups);
   e.file_bytes["resolved_config.yaml"] =
       static_cast<double>(detail::resolved_config_text(plan, settings.version, settings.git_hash).size());
@@ -189,13 +205,14 @@ CampaignEstimate estimate_campaign(const CampaignPlan& plan, const ExecutorSetti
   // first is in use, and on rank 0 the rows (journal text in 4 MB blocks)
   // and the CSV writers' 1 MB buffers.
   const int threads = std::min(mock::resolve_threads(options.threads), max_thread_count());
-  const bool across = threads > 1 && e.groups >= static_cast<std::size_t>(threads) * static_cast<std::size_t>(e.ranks);
+  const bool across =
+      threads > 1 && e.groups >= static_cast<std::size_t>(threads) * static_cast<std::size_t>(e.ranks);
   e.threads = across ? threads : 1;
   e.per_thread_bytes = 128.0 * e.fine_grid_pixels + (e.jackknife_groups > 0 ? e.particles : 0.0);
   e.rows_bytes = mean_entry * static_cast<double>(e.groups) + 4.0 * 0x1p20;
   const double second_source = counts.size() > 1 ? 29.0 * counts[1] : 0.0;
-  e.peak_memory_bytes = e.sample_peak_bytes + (e.threads - 1) * e.per_thread_bytes + second_source + e.rows_bytes +
-                        static_cast<double>(tables.size()) * 0x1p20;
+  e.peak_memory_bytes = e.sample_peak_bytes + (e.threads - 1) * e.per_thread_bytes + second_source +
+                        e.rows_bytes + static_cast<double>(tables.size()) * 0x1p20;
 
   // Time: the load (every rank loads its own copy, at once), then the groups
   // over the cores, then the outputs (~200 MB/s of CSV formatting and writes).

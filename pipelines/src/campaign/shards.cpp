@@ -49,8 +49,8 @@ std::string read_shard_file(const fs::path& path, const std::string& what) {
   std::error_code ec;
   const fs::file_status st = fs::symlink_status(path, ec);
   if (!fs::is_regular_file(st))
-    throw twcore::ConfigError(path.string() + ": " +
-                              (fs::exists(st) ? "not a regular file" : "missing") + ": " + what);
+    throw twcore::ConfigError(path.string() + ": " + (fs::exists(st) ? "not a regular file" : "missing") +
+                              ": " + what);
   std::ifstream in(path, std::ios::binary);
   std::ostringstream s;
   s << in.rdbuf();
@@ -91,7 +91,8 @@ std::vector<std::string> wisdom_lines(const fs::path& dir) {
 
 // Copies `from` to `to` through a temporary beside it, renamed when complete.
 void copy_atomically(const fs::path& from, const fs::path& to) {
-  const fs::path tmp = to.parent_path() / ("." + to.filename().string() + ".tmp-" + std::to_string(::getpid()));
+  const fs::path tmp =
+      to.parent_path() / ("." + to.filename().string() + ".tmp-" + std::to_string(::getpid()));
   fs::copy_file(from, tmp, fs::copy_options::overwrite_existing);
   fs::rename(tmp, to);
 }
@@ -110,15 +111,17 @@ std::uint64_t journal_hash(const CampaignPlan& plan, const std::optional<Shard>&
 
 fs::path shard_path(const fs::path& dir) { return dir / ".twmock-shard"; }
 
-std::vector<std::string> write_shard(const CampaignPlan& plan, const Shard& shard, const RunOptions& options) {
+std::vector<std::string> write_shard(const CampaignPlan& plan, const Shard& shard,
+                                     const RunOptions& options) {
   const std::size_t g = plan.groups.size();
   twcore::write_text_atomically(options.out_dir / "resolved_config.yaml",
                                 resolved_config_text(plan, options.version, options.git_hash));
   twcore::write_text_atomically(shard_path(options.out_dir),
-                                std::string(shard_magic) + "\nconfig_hash " + hex(plan.config_hash) + "\nshard " +
-                                    std::to_string(shard.k) + " " + std::to_string(shard.n) + "\nkind " +
-                                    plan_kind + "\ngroups " + std::to_string(shard.first(g)) + " " +
-                                    std::to_string(shard.last(g)) + "\nconfig_file " + plan.config.source + "\n");
+                                std::string(shard_magic) + "\nconfig_hash " + hex(plan.config_hash) +
+                                    "\nshard " + std::to_string(shard.k) + " " + std::to_string(shard.n) +
+                                    "\nkind " + plan_kind + "\ngroups " + std::to_string(shard.first(g)) +
+                                    " " + std::to_string(shard.last(g)) + "\nconfig_file " +
+                                    plan.config.source + "\n");
   return {"resolved_config.yaml", ".twmock-shard"};
 }
 
@@ -136,8 +139,8 @@ RunSummary merge_shards(const MergeOptions& options) {
   for (const ShardInfo& s : shards) {
     const std::string which = s.dir.string() + " (shard " + s.shard.text() + ")";
     if (s.config_hash != a.config_hash)
-      throw twcore::ConfigError(which + " is a shard of another campaign: config hash " + s.config_hash + ", " +
-                                a.dir.string() + "'s is " + a.config_hash);
+      throw twcore::ConfigError(which + " is a shard of another campaign: config hash " + s.config_hash +
+                                ", " + a.dir.string() + "'s is " + a.config_hash);
     if (s.kind != a.kind || s.shard.n != a.shard.n)
       throw twcore::ConfigError(which + " does not split the campaign as " + a.dir.string() + " (shard " +
                                 a.shard.text() + ", " + a.kind + ") does");
@@ -149,28 +152,34 @@ RunSummary merge_shards(const MergeOptions& options) {
   for (std::size_t k = 1; k <= a.shard.n; ++k)
     if (!by_k.count(k)) missing += (missing.empty() ? "" : ", ") + Shard{k, a.shard.n}.text();
   if (!missing.empty())
-    throw twcore::ConfigError("twmock merge: shard " + missing + " missing (given " + std::to_string(shards.size()) +
-                              " of " + std::to_string(a.shard.n) + ": run twmock run --shard for the rest)");
+    throw twcore::ConfigError("twmock merge: shard " + missing + " missing (given " +
+                              std::to_string(shards.size()) + " of " + std::to_string(a.shard.n) +
+                              ": run twmock run --shard for the rest)");
 
   // The plan, from the config the shards resolved (the same text in each).
   const fs::path config_file = a.dir / "resolved_config.yaml";
-  const std::string config_text = detail::read_shard_file(config_file, "expected the shard's resolved config");
+  const std::string config_text =
+      detail::read_shard_file(config_file, "expected the shard's resolved config");
   for (const ShardInfo& s : shards)
-    if (detail::read_shard_file(s.dir / "resolved_config.yaml", "expected the shard's resolved config") != config_text)
-      throw twcore::ConfigError((s.dir / "resolved_config.yaml").string() + " differs from " + config_file.string() +
+    if (detail::read_shard_file(s.dir / "resolved_config.yaml", "expected the shard's resolved config") !=
+        config_text)
+      throw twcore::ConfigError((s.dir / "resolved_config.yaml").string() + " differs from " +
+                                config_file.string() +
                                 ": the shards were run with other twmock versions or configs");
   CampaignConfig config = load_campaign_config(config_file, {});
   config.source = a.config_file;  // the run's, not the shard's copy
   const CampaignPlan plan = plan_campaign(config);
   if (detail::hex(plan.config_hash) != a.config_hash)
-    throw twcore::ConfigError(config_file.string() + ": does not give the shards' config hash " + a.config_hash +
-                              " (" + detail::hex(plan.config_hash) + "): written by another twmock version?");
+    throw twcore::ConfigError(config_file.string() + ": does not give the shards' config hash " +
+                              a.config_hash + " (" + detail::hex(plan.config_hash) +
+                              "): written by another twmock version?");
   const std::vector<std::string> wisdom = detail::wisdom_lines(a.dir);
   for (const ShardInfo& s : shards)
     if (detail::wisdom_lines(s.dir) != wisdom)
-      throw twcore::ConfigError(s.dir.string() + " used other FFT plans than " + a.dir.string() +
-                                " (.twmock-fft-wisdom): their numbers would differ in the last digits; run every "
-                                "shard with the same --fft-wisdom, or none");
+      throw twcore::ConfigError(
+          s.dir.string() + " used other FFT plans than " + a.dir.string() +
+          " (.twmock-fft-wisdom): their numbers would differ in the last digits; run every "
+          "shard with the same --fft-wisdom, or none");
 
   // The rows: each shard's journal holds exactly its groups.
   ExecutorSettings settings;
@@ -181,21 +190,23 @@ RunSummary merge_shards(const MergeOptions& options) {
   for (const auto& [k, s] : by_k) {
     const std::size_t first = s->shard.first(plan.groups.size()), last = s->shard.last(plan.groups.size());
     if (s->first != first || s->last != last)
-      throw twcore::ConfigError(detail::shard_path(s->dir).string() + ": groups " + std::to_string(s->first) + "-" +
-                                std::to_string(s->last) + ", not the " + std::to_string(first) + "-" +
+      throw twcore::ConfigError(detail::shard_path(s->dir).string() + ": groups " + std::to_string(s->first) +
+                                "-" + std::to_string(s->last) + ", not the " + std::to_string(first) + "-" +
                                 std::to_string(last) + " of shard " + s->shard.text());
     const auto validate = [&](const GroupRows& rows) -> std::string {
-      if (rows.group < first || rows.group >= last) return "group " + std::to_string(rows.group) + " of another shard";
+      if (rows.group < first || rows.group >= last)
+        return "group " + std::to_string(rows.group) + " of another shard";
       if (done.has(rows.group)) return "group " + std::to_string(rows.group) + " twice";
       return detail::check_recovered(plan, rows, n_slit, n_profile);
     };
-    const std::vector<JournalInput> read = read_journal(
-        s->dir, detail::journal_hash(plan, s->shard), validate,
-        [&](GroupRows&& rows) { done.add(rows.group, serialize_group(rows)); });
+    const std::vector<JournalInput> read =
+        read_journal(s->dir, detail::journal_hash(plan, s->shard), validate,
+                     [&](GroupRows&& rows) { done.add(rows.group, serialize_group(rows)); });
     if (k == by_k.begin()->first) {
       inputs = read;
     } else if (read != inputs) {
-      throw twcore::ConfigError(s->dir.string() + " read other snapshots than " + by_k.begin()->second->dir.string() +
+      throw twcore::ConfigError(s->dir.string() + " read other snapshots than " +
+                                by_k.begin()->second->dir.string() +
                                 " (or the same path changed between them; their journals' inputs differ)");
     }
     for (std::size_t g = first; g < last; ++g)
@@ -216,6 +227,8 @@ RunSummary merge_shards(const MergeOptions& options) {
   context.start = std::chrono::steady_clock::now();
   context.slit_columns = probe->slit_columns();
   context.profile_columns = probe->profile_columns();
+  std::error_code ec;
+  const bool existed = fs::exists(fs::symlink_status(options.out_dir, ec));
   detail::RunDirectory dir(options.out_dir, false, plan.config.base.output.maps);
   RunSummary summary;
   summary.n_tasks = plan.tasks.size();
@@ -226,16 +239,19 @@ RunSummary merge_shards(const MergeOptions& options) {
       std::string entry = serialize_group(done.rows(g));
       journal.append(entry);
     }
-    if (!wisdom.empty()) detail::copy_atomically(detail::run_state_path(a.dir), detail::run_state_path(options.out_dir));
+    if (!wisdom.empty())
+      detail::copy_atomically(detail::run_state_path(a.dir), detail::run_state_path(options.out_dir));
     // Maps of each shard's tasks, and the intrinsic analyses (one directory
     // per source, the same in every shard that computed it).
     for (const auto& [k, s] : by_k) {
-      std::error_code ec;
-      const fs::path maps = s->dir / "maps";
-      if (plan.config.base.output.maps && fs::is_directory(fs::symlink_status(maps, ec)))
-        for (const auto& f : fs::directory_iterator(maps))
-          if (f.is_regular_file() && f.path().extension() == ".fits" && f.path().filename().string()[0] != '.')
-            detail::copy_atomically(f.path(), options.out_dir / "maps" / f.path().filename());
+      // Only the shard's own tasks: its directory may hold an older run's maps.
+      if (plan.config.base.output.maps)
+        for (std::size_t g = s->first; g < s->last; ++g)
+          for (std::size_t t = plan.groups[g].first; t < plan.groups[g].last; ++t) {
+            char name[32];
+            std::snprintf(name, sizeof name, "task_%06zu.fits", t);
+            detail::copy_atomically(s->dir / "maps" / name, options.out_dir / "maps" / name);
+          }
       const fs::path intrinsic = s->dir / "intrinsic";
       if (fs::is_directory(fs::symlink_status(intrinsic, ec)))
         fs::copy(intrinsic, options.out_dir / "intrinsic",
@@ -243,7 +259,10 @@ RunSummary merge_shards(const MergeOptions& options) {
     }
     dir.commit(detail::write_outputs(plan, done, run, context, summary));
   } catch (...) {
+    // Nothing half-merged is left: the directory goes if the merge made it
+    // (with the maps it copied), else what abandon() removes.
     dir.abandon(0, plan.tasks.size());
+    if (!existed) fs::remove_all(options.out_dir, ec);
     throw;
   }
   return summary;

@@ -78,7 +78,8 @@ double task_row_bytes(const Task& t, std::size_t n_param_cells) {
   // (twcore slit_layout), or the pairs or offsets asked for.
   double n_slits = std::min(std::ceil(fov_arcsec / c.tw.slit_width_arcsec) + 2.0, 2.0e5);
   if (c.tw.n_slit_pairs > 0) n_slits = 2.0 * c.tw.n_slit_pairs;
-  if (c.tw.slits == twcore::SlitSelection::list) n_slits = 2.0 * static_cast<double>(c.tw.slit_offsets_arcsec.size());
+  if (c.tw.slits == twcore::SlitSelection::list)
+    n_slits = 2.0 * static_cast<double>(c.tw.slit_offsets_arcsec.size());
   const double p = static_cast<double>(n_param_cells);
   double cells = static_cast<double>(c.tw.methods.size()) * (p + 14.0) + n_slits * (p + 26.0);
   if (c.output.profiles) cells += n_slits * c.tw.convergence.n_lengths * (p + 7.0);

@@ -15,11 +15,12 @@ void add_merge_command(CLI::App& app) {
   auto out = std::make_shared<std::string>();
   auto dirs = std::make_shared<std::vector<std::string>>();
   auto quiet = std::make_shared<bool>(false);
-  auto* cmd = app.add_subcommand(
-      "merge",
-      "Merge the shards of one campaign (twmock run --shard K/N, each into its own directory) into OUT: checks "
-      "that they share one config, snapshots and FFT plans and that none is missing or given twice, then writes "
-      "the files a single twmock run writes, byte for byte.");
+  auto* cmd = app.add_subcommand("merge",
+                                 "Merge the shards of one campaign (twmock run --shard K/N, each into its "
+                                 "own directory) into OUT: checks "
+                                 "that they share one config, snapshots and FFT plans and that none is "
+                                 "missing or given twice, then writes "
+                                 "the files a single twmock run writes, byte for byte.");
   cmd->add_option("out", *out, "output directory of the merged campaign")->required();
   cmd->add_option("shards", *dirs, "the shard directories, in any order")->required();
   cmd->add_flag("--quiet", *quiet, "no summary line");
@@ -33,7 +34,8 @@ void add_merge_command(CLI::App& app) {
     for (const auto& d : *dirs) options.command_line += " " + d;
     const RunSummary summary = merge_shards(options);
     if (!*quiet)
-      std::printf("twmock merge: %zu tasks from %zu shards -> %s\n", summary.n_tasks, dirs->size(), out->c_str());
+      std::printf("twmock merge: %zu tasks from %zu shards -> %s\n", summary.n_tasks, dirs->size(),
+                  out->c_str());
   });
 }
 

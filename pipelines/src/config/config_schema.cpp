@@ -463,10 +463,11 @@ Field bar_length_field(Stage ana) {
 // preset sets ordinary keys (instrument_presets.hpp); the field is a mask.
 void add_instrument_fields(SchemaBuilder& s, Stage proj, Stage ana) {
   {
-    Field f = SchemaBuilder::base("observation.instrument", "string: a preset name or none", "",
-                                  "instrument or survey preset of the paper's Tables 1-2 (docs/INSTRUMENTS.md); "
-                                  "keys given in the config override it",
-                                  proj);
+    Field f =
+        SchemaBuilder::base("observation.instrument", "string: a preset name or none", "",
+                            "instrument or survey preset of the paper's Tables 1-2 (docs/INSTRUMENTS.md); "
+                            "keys given in the config override it",
+                            proj);
     f.read = [](const YAML::Node& n, const std::string& w) {
       const std::string name = n.IsNull() ? std::string("none") : parse_string(n, w);
       if (name == "none" || name.empty()) return ConfigValue::make_string("none");
@@ -501,10 +502,12 @@ void add_instrument_fields(SchemaBuilder& s, Stage proj, Stage ana) {
       non_negative, "arcsec", "rectangle: the other side", ana);
   s.number(
       "observation.fov.angle_deg", [](auto& c) -> auto& { return c.fov.field.angle_deg; },
-      Bounds{-360.0, 360.0}, "deg", "counterclockwise from X_grid: a hexagon's vertex, a rectangle's width", ana);
+      Bounds{-360.0, 360.0}, "deg", "counterclockwise from X_grid: a hexagon's vertex, a rectangle's width",
+      ana);
   s.optional_number(
       "observation.fov.size_re", [](auto& c) -> auto& { return c.fov.size_re; }, positive, "Re",
-      "scale the field so that its half-width (circle, hexagon: radius) is size_re Re (snapshot.re_kpc)", ana);
+      "scale the field so that its half-width (circle, hexagon: radius) is size_re Re (snapshot.re_kpc)",
+      ana);
   s.number(
       "observation.fov.edge_tolerance", [](auto& c) -> auto& { return c.fov.edge_tolerance; },
       Bounds{0.0, 1.0, true, true}, "",
@@ -567,8 +570,8 @@ std::vector<Field> build_schema() {
       "snapshot.units.velocity_kms", [](auto& c) -> auto& { return c.snapshot.read.units.velocity_kms; },
       positive, "km/s", "one code velocity unit; null = from the file (Gadget: 1 km/s)", src);
   s.optional_number(
-      "snapshot.units.mass_msun", [](auto& c) -> auto& { return c.snapshot.read.units.mass_msun; },
-      positive, "Msun", "one code mass unit; null = from the file (Gadget: 1e10 Msun/h)", src);
+      "snapshot.units.mass_msun", [](auto& c) -> auto& { return c.snapshot.read.units.mass_msun; }, positive,
+      "Msun", "one code mass unit; null = from the file (Gadget: 1e10 Msun/h)", src);
   s.boolean(
       "snapshot.units.divide_by_h", [](auto& c) -> auto& { return c.snapshot.read.divide_by_h; },
       "divide lengths and masses by the file's HubbleParam h", src);
@@ -909,11 +912,12 @@ std::vector<Field> build_schema() {
       twcore::TwOptions::n_slit_pairs_bounds, "slit pairs; 0 = as many as fit in the field of view", ana);
   s.add(bar_length_field(ana));
   {
-    Field f = SchemaBuilder::base("tw.bar_ellipticity", "number in [0, 1] or intrinsic", "",
-                                  "1 - b/a of the bar for the inner-slit extent (default: the paper's epsilon, "
-                                  "4.2); 1 = a thin bar; intrinsic = the isophotes' first ellipticity maximum "
-                                  "(docs/INTRINSIC.md)",
-                                  ana);
+    Field f =
+        SchemaBuilder::base("tw.bar_ellipticity", "number in [0, 1] or intrinsic", "",
+                            "1 - b/a of the bar for the inner-slit extent (default: the paper's epsilon, "
+                            "4.2); 1 = a thin bar; intrinsic = the isophotes' first ellipticity maximum "
+                            "(docs/INTRINSIC.md)",
+                            ana);
     f.range_sweep = true;
     f.read = [](const YAML::Node& n, const std::string& w) {
       return is_intrinsic(n)
@@ -1023,7 +1027,8 @@ std::vector<Field> build_schema() {
   s.number(
       "tw.uncertainty.flag_tolerance", [](auto& c) -> auto& { return c.tw.uncertainty.flag_tolerance; },
       twcore::UncertaintyOptions::flag_tolerance_bounds, "",
-      "a measured systematic shift of Omega_p (profile drift, thin-disk check) beyond this fraction flags the "
+      "a measured systematic shift of Omega_p (profile drift, thin-disk check) beyond this fraction flags "
+      "the "
       "row; a smaller one widens omega_err and is a note",
       ana);
   s.integer<int>(
@@ -1091,10 +1096,11 @@ std::vector<Field> build_schema() {
 
   // run:
   {
-    Field f = SchemaBuilder::base("run.max_memory", "size (16G, 512MiB, 2.5GB, bytes) or null", "",
-                                  "twmock run refuses, before any work, a campaign whose estimated peak memory per "
-                                  "rank (twmock plan) exceeds it; --max-memory overrides; null = no limit",
-                                  out);
+    Field f =
+        SchemaBuilder::base("run.max_memory", "size (16G, 512MiB, 2.5GB, bytes) or null", "",
+                            "twmock run refuses, before any work, a campaign whose estimated peak memory per "
+                            "rank (twmock plan) exceeds it; --max-memory overrides; null = no limit",
+                            out);
     f.is_sweep_sequence = [](const YAML::Node&) { return false; };  // one limit per run, never swept
     f.read = [](const YAML::Node& n, const std::string& w) {
       if (n.IsNull()) return ConfigValue::make_null();
@@ -1109,7 +1115,8 @@ std::vector<Field> build_schema() {
       }
     };
     f.emit = [](const RunConfig& c) {
-      return c.run.max_memory_bytes ? ConfigValue::make_number(*c.run.max_memory_bytes) : ConfigValue::make_null();
+      return c.run.max_memory_bytes ? ConfigValue::make_number(*c.run.max_memory_bytes)
+                                    : ConfigValue::make_null();
     };
     s.add(std::move(f));
   }

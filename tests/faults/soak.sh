@@ -57,10 +57,10 @@ same_as_ref() {
   [ "$(cd ref && find . -type f | wc -l)" -eq "$(cd "$d" && find . -type f | wc -l)" ]
 }
 
-# Kill moments: uniform in (0, the uninterrupted run's time), drawn from SEED
-# (awk's srand), each in a new run resumed from the last.
-RANDOM=$seed
-moments=$(awk -v s="$seed" -v k="$kills" -v t="$ref_seconds" 'BEGIN { srand(s); for (i = 0; i < k; i++) printf "%.3f ", 0.05 + rand() * t }')
+# Kill moments: each run (the first, then each --resume) is killed after a
+# time uniform in (0.05, 0.05 + the uninterrupted run's time / KILLS) s,
+# drawn from SEED (awk's srand), so that the kills spread over the whole run.
+moments=$(awk -v s="$seed" -v k="$kills" -v t="$ref_seconds" 'BEGIN { srand(s); for (i = 0; i < k; i++) printf "%.3f ", 0.05 + rand() * t / k }')
 killed=0
 first=1
 for m in $moments; do
@@ -76,7 +76,7 @@ done
 if [ $first -eq 1 ]; then "$exe" "${args[@]}" --out soak; else "$exe" "${args[@]}" --resume --out soak; fi
 echo "      $killed SIGKILLs at $moments s"
 check "killed $killed times at seeded moments and resumed: the files of the uninterrupted run" same_as_ref soak
-[ "$killed" -ge 1 ] || bad "no kill landed before the run finished"
+[ "$killed" -eq "$kills" ] || bad "only $killed of the $kills kills landed before the run finished"
 
 # An output directory on another filesystem than TMPDIR (renames stay in
 # the output directory: temporaries are written beside their final names).

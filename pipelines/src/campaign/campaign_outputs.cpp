@@ -90,17 +90,16 @@ std::vector<std::string> task_parameter_columns(const CampaignPlan& plan) {
 const std::vector<std::string>& pa_scan_columns() { return twcore::pa_scan_columns(); }
 
 const std::vector<std::string>& convergence_profile_columns() {
-  static const std::vector<std::string> cols = {"pair", "side", "offset_arcsec",  "profile_half_length_kpc",
-                                                "num",  "den",  "profile_omega_p"};
+  static const std::vector<std::string> cols = {"pair",      "side",      "offset_arcsec", "profile_half_length_kpc",
+                                                "num",       "den",       "profile_omega_p"};
   return cols;
 }
 
 namespace {
 // A ProfileRow's cells, in the order of convergence_profile_columns().
 std::vector<std::string> profile_cells(const ProfileRow& p) {
-  return {std::to_string(p.slit.pair),   std::to_string(p.slit.side), cell(p.slit.offset_arcsec),
-          cell(p.point.half_length_kpc), cell(p.point.num),           cell(p.point.den),
-          cell(p.point.omega_p)};
+  return {std::to_string(p.slit.pair), std::to_string(p.slit.side), cell(p.slit.offset_arcsec),
+          cell(p.point.half_length_kpc), cell(p.point.num), cell(p.point.den), cell(p.point.omega_p)};
 }
 }  // namespace
 
@@ -119,30 +118,10 @@ static bool writes_pa_scan(const CampaignPlan& plan) {
 
 std::vector<std::string> result_columns(const CampaignPlan& plan) {
   std::vector<std::string> cols = task_parameter_columns(plan);
-  for (const char* c : {"n_bins",
-                        "recast",
-                        "footprint",
-                        "method",
-                        "n_slits",
-                        "n_pairs",
-                        "omega_p",
-                        "omega_err",
-                        "omega_err_method",
-                        "omega_err_noise",
-                        "omega_p_thin_disk",
-                        "omega_true",
-                        "omega_true_source",
-                        "rel_error",
-                        "xc",
-                        "vsys",
-                        "xc_vsys_mode",
-                        "converge_dist_kpc",
-                        "converge_dist_re",
-                        "bar_half_length_kpc",
-                        "status",
-                        "reason",
-                        "notes",
-                        "reason_codes",
+  for (const char* c : {"n_bins", "recast", "footprint", "method", "n_slits", "n_pairs", "omega_p", "omega_err",
+                        "omega_err_method", "omega_err_noise", "omega_p_thin_disk", "omega_true",
+                        "omega_true_source", "rel_error", "xc", "vsys", "xc_vsys_mode", "converge_dist_kpc",
+                        "converge_dist_re", "bar_half_length_kpc", "status", "reason", "notes", "reason_codes",
                         "note_codes"})
     cols.emplace_back(c);
   return cols;
@@ -163,9 +142,8 @@ GroupRows run_group_rows(const CampaignPlan& plan, TaskExecutor& executor, std::
     // The truth: the executor's (intrinsic) when it measured one, else the task's.
     const bool intrinsic = !r.truth.omega_true_source.empty();
     const std::optional<double> omega_true = intrinsic ? r.truth.omega_true : t.omega_true;
-    const std::string truth_source = intrinsic
-                                         ? r.truth.omega_true_source
-                                         : (t.config.uses_model() ? "model" : (t.omega_true ? "config" : ""));
+    const std::string truth_source =
+        intrinsic ? r.truth.omega_true_source : (t.config.uses_model() ? "model" : (t.omega_true ? "config" : ""));
     const std::optional<double> re = r.truth.re_kpc ? r.truth.re_kpc : t.config.snapshot.re_kpc;
     for (const MethodResult& mr : r.methods) {
       const twcore::MethodResult& m = mr.tw;
@@ -246,8 +224,7 @@ std::string read_text(const std::filesystem::path& path) {
   const auto st = std::filesystem::status(path, ec);
   const auto size = std::filesystem::is_regular_file(st) ? std::filesystem::file_size(path, ec) : 0;
   if (!std::filesystem::is_regular_file(st) || ec || size > (std::uintmax_t{64} << 20))
-    throw twcore::InputError(path.string() +
-                             ": not an FFTW wisdom file (expected a regular text file of at most 64 MB)");
+    throw twcore::InputError(path.string() + ": not an FFTW wisdom file (expected a regular text file of at most 64 MB)");
   std::ifstream in(path, std::ios::binary);
   if (!in) throw twcore::InputError(path.string() + ": cannot read the FFTW wisdom file");
   std::stringstream ss;
@@ -322,17 +299,15 @@ std::vector<OutputTable> output_tables(const CampaignPlan& plan, const std::vect
                                      {"slits.csv", with_parameters(slit_columns), &GroupRows::slits}};
   if (plan.config.base.output.profiles)
     tables.push_back({"profiles.csv", with_parameters(profile_columns), &GroupRows::profiles});
-  if (writes_pa_scan(plan))
-    tables.push_back({"pa_scan.csv", with_parameters(pa_scan_columns()), &GroupRows::pa_scan});
+  if (writes_pa_scan(plan)) tables.push_back({"pa_scan.csv", with_parameters(pa_scan_columns()), &GroupRows::pa_scan});
   if (writes_radial_tw(plan))
     tables.push_back({"radial_tw.csv", with_parameters(twcore::radial_tw_columns()), &GroupRows::radial_tw});
   return tables;
 }
 
-std::string resolved_config_text(const CampaignPlan& plan, const std::string& version,
-                                 const std::string& git_hash) {
-  return "# twmock " + version + " (git " + git_hash +
-         "): the resolved config of this run, defaults included\n" + plan.config.resolved_yaml();
+std::string resolved_config_text(const CampaignPlan& plan, const std::string& version, const std::string& git_hash) {
+  return "# twmock " + version + " (git " + git_hash + "): the resolved config of this run, defaults included\n" +
+         plan.config.resolved_yaml();
 }
 
 std::vector<std::string> write_outputs(const CampaignPlan& plan, const CompletedGroups& done,
@@ -347,8 +322,7 @@ std::vector<std::string> write_outputs(const CampaignPlan& plan, const Completed
   };
   std::vector<Table> tables;
   for (OutputTable& t : output_tables(plan, context.slit_columns, context.profile_columns))
-    tables.push_back(
-        {std::make_unique<twcore::CsvWriter>(dir / t.name, std::move(t.columns)), t.rows, t.name});
+    tables.push_back({std::make_unique<twcore::CsvWriter>(dir / t.name, std::move(t.columns)), t.rows, t.name});
   summary.stage_seconds.clear();
   for (std::size_t g = 0; g < done.size(); ++g) {
     const GroupRows rows = done.rows(g);

@@ -26,9 +26,8 @@ RunSummary run_campaign(const CampaignPlan& plan, const ExecutorFactory& factory
 #ifdef TWMOCK_WITH_MPI
   if (mpi_world().size > 1) {
     if (options.shard)
-      throw twcore::ConfigError(
-          "--shard " + options.shard->text() +
-          ": a shard runs in one process (its threads); under mpirun run the whole campaign");
+      throw twcore::ConfigError("--shard " + options.shard->text() +
+                                ": a shard runs in one process (its threads); under mpirun run the whole campaign");
     return detail::run_campaign_mpi(plan, factory, options);
   }
 #endif
@@ -83,7 +82,8 @@ RunSummary run_campaign(const CampaignPlan& plan, const ExecutorFactory& factory
   try {
     // Plans every FFT before any group runs (and before a thread starts),
     // from the run's stored wisdom on resume, and stores it for a later --resume.
-    if (!pending.empty()) detail::store_run_state(options, detail::prepare_run_state(plan, *probe, options));
+    if (!pending.empty())
+      detail::store_run_state(options, detail::prepare_run_state(plan, *probe, options));
     if (outer == 1) {
       const mock::ScopedThreads threads(max_threads);  // each stage's regions; the caller's default after
       for (const std::size_t g : pending) {

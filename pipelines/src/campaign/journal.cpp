@@ -97,8 +97,7 @@ std::string header(std::uint64_t hash, const std::vector<JournalInput>& inputs) 
   std::string h = magic;
   h.append(" ").append(std::to_string(hash)).push_back('\n');
   h.append("inputs ").append(std::to_string(inputs.size())).push_back('\n');
-  for (const auto& in : inputs)
-    h.append("input\t").append(join_cells({in.name, in.fingerprint})).push_back('\n');
+  for (const auto& in : inputs) h.append("input\t").append(join_cells({in.name, in.fingerprint})).push_back('\n');
   return h;
 }
 
@@ -109,8 +108,8 @@ int open_journal(const std::filesystem::path& path, int flags) {
   const int fd = ::open(path.c_str(), flags | O_NOFOLLOW | O_CLOEXEC | O_NONBLOCK, 0644);
   if (fd < 0) {
     if (errno == ELOOP)
-      throw twcore::InputError(
-          path.string() + ": is a symbolic link: refusing to follow it (twmock writes only inside --out)");
+      throw twcore::InputError(path.string() +
+                               ": is a symbolic link: refusing to follow it (twmock writes only inside --out)");
     throw twcore::InputError(path.string() + ": cannot open the journal: " + std::strerror(errno));
   }
   struct stat st {};
@@ -172,13 +171,11 @@ struct Fd {
 
 // Reads and checks the header of an existing journal against the one this
 // run would write; returns its length in bytes.
-std::size_t check_header(LineReader& reader, const std::string& expected,
-                         const std::vector<JournalInput>& inputs, const std::filesystem::path& path,
-                         const std::filesystem::path& dir) {
-  const std::string different =
-      path.string() +
-      ": --resume: this output directory was written by a run with a different config "
-      "(or twmock version); run without --resume to start over";
+std::size_t check_header(LineReader& reader, const std::string& expected, const std::vector<JournalInput>& inputs,
+                         const std::filesystem::path& path, const std::filesystem::path& dir) {
+  const std::string different = path.string() +
+                                ": --resume: this output directory was written by a run with a different config "
+                                "(or twmock version); run without --resume to start over";
   const std::string damaged =
       path.string() + ": --resume: the journal's header is damaged; run without --resume to start over";
   std::string line, head;
@@ -202,10 +199,11 @@ std::size_t check_header(LineReader& reader, const std::string& expected,
   for (const auto& in : inputs) {
     const auto it = had.find(in.name);
     if (it == had.end() || it->second != in.fingerprint)
-      throw twcore::ConfigError(
-          "--resume: snapshot " + in.name + " is not the file the interrupted run in " + dir.string() +
-          " read (" + (it == had.end() ? std::string("not read then") : "then " + it->second) + "; now " +
-          in.fingerprint + "): its rows would mix two inputs; run without --resume to start over");
+      throw twcore::ConfigError("--resume: snapshot " + in.name + " is not the file the interrupted run in " +
+                                dir.string() + " read (" +
+                                (it == had.end() ? std::string("not read then") : "then " + it->second) +
+                                "; now " + in.fingerprint +
+                                "): its rows would mix two inputs; run without --resume to start over");
   }
   if (head != expected) throw twcore::ConfigError(different);
   return head.size();
@@ -215,9 +213,8 @@ std::size_t check_header(LineReader& reader, const std::string& expected,
 // `take`: a kill cuts only the last one short. Returns the bytes of the
 // entries taken; `damaged` says why an unsound entry stopped it, `cut_short`
 // whether the last one was incomplete.
-std::uintmax_t read_entries(LineReader& reader, const Journal::Validator& validate,
-                            const std::filesystem::path& path, std::string& damaged, bool& cut_short,
-                            const std::function<void(GroupRows&&)>& take) {
+std::uintmax_t read_entries(LineReader& reader, const Journal::Validator& validate, const std::filesystem::path& path,
+                            std::string& damaged, bool& cut_short, const std::function<void(GroupRows&&)>& take) {
   std::uintmax_t kept = 0;
   std::string line, entry;
   bool complete = false;
@@ -259,16 +256,14 @@ std::vector<JournalInput> read_journal(const std::filesystem::path& dir, std::ui
   std::vector<JournalInput> inputs;
   const std::string first = std::string(magic) + " " + std::to_string(config_hash);
   if (!reader.next(line, complete) || !complete || line != first)
-    throw twcore::ConfigError(path.string() +
-                              ": written by a run of another config, shard or twmock version");
+    throw twcore::ConfigError(path.string() + ": written by a run of another config, shard or twmock version");
   std::uint64_t n = 0;
   if (!reader.next(line, complete) || !complete || line.compare(0, 7, "inputs ") != 0 ||
       !parse_count(std::string_view(line).substr(7), n) || n > 100000)
     throw twcore::ConfigError(path.string() + ": the journal's header is damaged");
   for (std::uint64_t k = 0; k < n; ++k) {
     std::vector<std::string> cells;
-    if (reader.next(line, complete) && complete && line.compare(0, 6, "input\t") == 0)
-      cells = split_cells(line.substr(6));
+    if (reader.next(line, complete) && complete && line.compare(0, 6, "input\t") == 0) cells = split_cells(line.substr(6));
     if (cells.size() != 2) throw twcore::ConfigError(path.string() + ": the journal's header is damaged");
     inputs.push_back({cells[0], cells[1]});
   }
@@ -358,9 +353,8 @@ Journal::Journal(const std::filesystem::path& dir, std::uint64_t config_hash, bo
   if (resume) {
     std::error_code ec;
     if (!std::filesystem::exists(std::filesystem::symlink_status(path_, ec)))
-      throw twcore::ConfigError(dir.string() +
-                                ": --resume: no .twmock-journal here, so this is not an "
-                                "interrupted twmock run: run without --resume");
+      throw twcore::ConfigError(dir.string() + ": --resume: no .twmock-journal here, so this is not an "
+                                               "interrupted twmock run: run without --resume");
     const Fd fd{open_journal(path_, O_RDONLY)};
     LineReader reader(fd.fd);
     keep = check_header(reader, expected, inputs, path_, dir);

@@ -54,9 +54,9 @@ std::string errno_text() { return std::strerror(errno); }
 
 const std::vector<std::string>& RunDirectory::output_names() {
   static const std::vector<std::string> names = {
-      "results.csv",          "slits.csv",          "profiles.csv", "pa_scan.csv",
-      "resolved_config.yaml", "manifest.json",      "maps",         ".twmock-journal",
-      ".twmock-complete",     ".twmock-fft-wisdom", ".twmock-shard"};
+      "results.csv",   "slits.csv", "profiles.csv",    "pa_scan.csv",      "resolved_config.yaml",
+      "manifest.json", "maps",      ".twmock-journal", ".twmock-complete", ".twmock-fft-wisdom",
+      ".twmock-shard"};
   return names;
 }
 
@@ -90,10 +90,9 @@ RunDirectory::RunDirectory(const fs::path& dir, bool resume, bool maps)
                                ": another twmock run is writing this directory (it is locked): wait for it "
                                "to finish or choose another --out");
     // Without the lock two runs could interleave their files: refuse.
-    throw twcore::InputError(
-        d + ": cannot lock the output directory: " + std::strerror(e) +
-        ": twmock locks it (flock) so that no second run writes into it at once; choose an "
-        "--out on a filesystem with locks (a local disk, NFS with lockd)");
+    throw twcore::InputError(d + ": cannot lock the output directory: " + std::strerror(e) +
+                             ": twmock locks it (flock) so that no second run writes into it at once; choose an "
+                             "--out on a filesystem with locks (a local disk, NFS with lockd)");
   }
   try {
     check_contents(resume);

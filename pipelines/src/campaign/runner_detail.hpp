@@ -35,8 +35,7 @@ struct OutputTable {
 std::vector<OutputTable> output_tables(const CampaignPlan& plan, const std::vector<std::string>& slit_columns,
                                        const std::vector<std::string>& profile_columns);
 // The text of resolved_config.yaml.
-std::string resolved_config_text(const CampaignPlan& plan, const std::string& version,
-                                 const std::string& git_hash);
+std::string resolved_config_text(const CampaignPlan& plan, const std::string& version, const std::string& git_hash);
 
 // Writes results.csv, slits.csv, profiles.csv (if asked), resolved_config.yaml
 // and manifest.json, each atomically; `done` must hold every group. Returns

@@ -8,16 +8,16 @@
 #include <string>
 #include <vector>
 
-#include "campaign/mpi_session.hpp"
 #include "campaign/runner_detail.hpp"
 #include "cli/commands.hpp"
+#include "cli/result_table.hpp"
 #include "cli/interrupt.hpp"
 #include "cli/plan_print.hpp"
 #include "cli/report_page.hpp"
-#include "cli/result_table.hpp"
 #include "pipelines/campaign.hpp"
 #include "pipelines/config_loader.hpp"
 #include "pipelines/executor.hpp"
+#include "campaign/mpi_session.hpp"
 #include "pipelines/tasks.hpp"
 #include "twcore/error.hpp"
 #include "twmock_version.hpp"
@@ -52,8 +52,7 @@ std::optional<Shard> parse_shard(const std::string& text) {
   char slash = 0, extra = 0;
   if (std::sscanf(text.c_str(), "%zu%c%zu%c", &s.k, &slash, &s.n, &extra) != 3 || slash != '/' || s.k < 1 ||
       s.k > s.n || s.n > 1000000 || text.find_first_not_of("0123456789/") != std::string::npos)
-    throw twcore::ConfigError("--shard " + text +
-                              ": expected K/N with 1 <= K <= N <= 1000000 (e.g. --shard 2/8)");
+    throw twcore::ConfigError("--shard " + text + ": expected K/N with 1 <= K <= N <= 1000000 (e.g. --shard 2/8)");
   return s;
 }
 
@@ -210,11 +209,10 @@ void run(const RunArgs& args) {
   if (world.rank != 0) return;
   if (shard) {
     if (!args.quiet)
-      std::printf(
-          "twmock run: shard %s, %zu tasks (%zu resumed) in %.1f s -> %s (twmock merge OUT and the %zu shard "
-          "directories, when all are done)\n",
-          shard->text().c_str(), summary.n_tasks, summary.n_recovered, summary.wall_seconds,
-          options.out_dir.c_str(), shard->n);
+      std::printf("twmock run: shard %s, %zu tasks (%zu resumed) in %.1f s -> %s (twmock merge OUT and the %zu shard "
+                  "directories, when all are done)\n",
+                  shard->text().c_str(), summary.n_tasks, summary.n_recovered, summary.wall_seconds,
+                  options.out_dir.c_str(), shard->n);
     return;
   }
   if (!args.quiet) {
@@ -243,20 +241,15 @@ void add_run_command(CLI::App& app) {
                   "--set 'view.incl={from: 15, to: 75, step: 15}', --set 'tw.methods=[tw_average]'");
   cmd->add_flag("--resume", args->resume, "continue an interrupted run in --out DIR (same config)");
   cmd->add_flag("--quiet", args->quiet, "no progress line and no summary");
-  auto* report =
-      cmd->add_flag("--report", args->report, "write DIR/report.html at the end, as twmock report DIR does");
-  auto* dry_run =
-      cmd->add_flag("--dry-run", args->dry_run,
-                    "print what twmock plan prints (tasks, memory, disk, time) and exit, writing nothing");
-  cmd->add_flag("--json", args->json, "with --dry-run: one JSON object, as twmock plan --json")
-      ->needs(dry_run);
-  cmd->add_option(
-      "--max-memory", args->max_memory,
-      "refuse to start, before any work, when the estimated peak memory per rank (twmock plan) exceeds "
-      "SIZE (16G, 512MiB, 2.5GB; overrides run.max_memory)");
-  cmd->add_option(
-         "--shard", args->shard,
-         "run only the K-th of N slices of the tasks (K/N, e.g. 2/8) into --out: a shard for twmock merge")
+  auto* report = cmd->add_flag("--report", args->report, "write DIR/report.html at the end, as twmock report DIR does");
+  auto* dry_run = cmd->add_flag("--dry-run", args->dry_run,
+                                "print what twmock plan prints (tasks, memory, disk, time) and exit, writing nothing");
+  cmd->add_flag("--json", args->json, "with --dry-run: one JSON object, as twmock plan --json")->needs(dry_run);
+  cmd->add_option("--max-memory", args->max_memory,
+                  "refuse to start, before any work, when the estimated peak memory per rank (twmock plan) exceeds "
+                  "SIZE (16G, 512MiB, 2.5GB; overrides run.max_memory)");
+  cmd->add_option("--shard", args->shard,
+                  "run only the K-th of N slices of the tasks (K/N, e.g. 2/8) into --out: a shard for twmock merge")
       ->excludes(report);
   cmd->add_option("--progress-interval", args->progress_interval_s,
                   "seconds between progress lines when stderr is not a terminal (a log)")

@@ -7,8 +7,9 @@
 #include <utility>
 #include <vector>
 
-#include "twcore/csv_table.hpp"
 #include "twcore/error.hpp"
+
+#include "twcore/csv_table.hpp"
 
 namespace pipelines {
 
@@ -124,19 +125,18 @@ std::string ConfigValue::to_json() const {
 }
 
 double parse_size(const std::string& text, const std::string& where) {
-  const std::string expected =
-      where + " = '" + text +
-      "': expected a size such as 16G, 512MiB, 2.5GB or a number of bytes (K, M, G, T: "
-      "powers of 1024; kB, MB, GB, TB: of 1000)";
+  const std::string expected = where + " = '" + text +
+                               "': expected a size such as 16G, 512MiB, 2.5GB or a number of bytes (K, M, G, T: "
+                               "powers of 1024; kB, MB, GB, TB: of 1000)";
   char* end = nullptr;
   const double v = std::strtod(text.c_str(), &end);
   if (end == text.c_str() || !std::isfinite(v) || v <= 0.0) throw twcore::ConfigError(expected);
   std::string unit(end);
   unit.erase(0, unit.find_first_not_of(' '));
   static const std::vector<std::pair<std::string, double>> units = {
-      {"", 1.0},       {"B", 1.0},    {"K", 0x1p10},   {"KiB", 0x1p10}, {"kB", 1e3},
-      {"KB", 1e3},     {"M", 0x1p20}, {"MiB", 0x1p20}, {"MB", 1e6},     {"G", 0x1p30},
-      {"GiB", 0x1p30}, {"GB", 1e9},   {"T", 0x1p40},   {"TiB", 0x1p40}, {"TB", 1e12}};
+      {"", 1.0},       {"B", 1.0},      {"K", 0x1p10},   {"KiB", 0x1p10}, {"kB", 1e3},     {"KB", 1e3},
+      {"M", 0x1p20},   {"MiB", 0x1p20}, {"MB", 1e6},     {"G", 0x1p30},   {"GiB", 0x1p30}, {"GB", 1e9},
+      {"T", 0x1p40},   {"TiB", 0x1p40}, {"TB", 1e12}};
   for (const auto& [name, factor] : units)
     if (unit == name) {
       if (v * factor > 1e18) throw twcore::ConfigError(expected);

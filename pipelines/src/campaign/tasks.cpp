@@ -46,24 +46,6 @@ bool shapes_noise(const std::string& path) {
 
 namespace {
 
-// The survey layouts (twcore/survey_write.hpp) carry a celestial WCS and
-// inverse variances: a sky position and the noise that gives the errors.
-void check_output_layout(const RunConfig& c) {
-  if (c.output.layout == twcore::WriteLayout::twmock) return;
-  const std::string key = std::string("observation.output_layout = ") + twcore::to_string(c.output.layout);
-  if (!c.output.maps) throw twcore::ConfigError(key + ": writes maps only with output.maps: true");
-  if (!c.output.ra_deg || !c.output.dec_deg)
-    throw twcore::ConfigError(key + ": its WCS is celestial: give output.ra_deg and output.dec_deg");
-  if (!c.observation.noise.enabled || !(c.observation.noise.velocity_noise_kms > 0.0))
-    throw twcore::ConfigError(key +
-                              ": its maps hold inverse variances 1/sigma^2, which a noise-free map has not: set "
-                              "observation.noise.enabled: true and observation.noise.velocity_noise_kms > 0");
-  if (c.output.layout == twcore::WriteLayout::gist && c.observation.binning.target_sn > 0.0 &&
-      c.observation.binning.average == mock::BinAverage::flux)
-    throw twcore::ConfigError(key + ": holds one velocity per Voronoi bin, but observation.binning.average = "
-                                    "flux keeps each spaxel's: use both or velocity");
-}
-
 // The values of the keys that decide a task's fine-grid projection (the
 // source, view and projection stages, in schema order): consecutive tasks
 // with equal keys share one projection. Compared as values, not as text.
@@ -212,7 +194,6 @@ CampaignPlan plan_campaign(const CampaignConfig& config) {
       check_field_of_view(t.config);
       if (t.config.output.ra_deg.has_value() != t.config.output.dec_deg.has_value())
         throw twcore::ConfigError("output.ra_deg and output.dec_deg: give both (the sky centre), or neither");
-      check_output_layout(t.config);
     } catch (const twcore::Error& e) {
       throw twcore::ConfigError(config.source + (label.empty() ? "" : " (task " + label + ")") + ": " +
                                 e.what());

@@ -177,7 +177,6 @@ const Choices<mock::BinAverage> bin_average_choices = table_choices<mock::BinAve
 const Choices<mock::PoissonCounts> poisson_counts_choices = table_choices<mock::PoissonCounts>();
 const Choices<mock::ModelKind> model_kind_choices = table_choices<mock::ModelKind>();
 const Choices<mock::SnapshotFormat> format_choices = table_choices<mock::SnapshotFormat>();
-const Choices<twcore::WriteLayout> write_layout_choices = table_choices<twcore::WriteLayout>();
 
 class SchemaBuilder {
  public:
@@ -331,7 +330,6 @@ struct PairRef {
 // snapshot.omega_true and snapshot.re_kpc accept `intrinsic` besides a
 // number, snapshot.series lists the series (or one glob pattern).
 bool is_intrinsic(const YAML::Node& n) { return n.IsScalar() && n.Scalar() == "intrinsic"; }
-bool is_auto(const YAML::Node& n) { return n.IsScalar() && n.Scalar() == "auto"; }
 
 void add_intrinsic_fields(SchemaBuilder& s, Stage src) {
   {
@@ -426,16 +424,13 @@ void add_intrinsic_fields(SchemaBuilder& s, Stage src) {
 // tw.bar_half_length_kpc: a number, or intrinsic[:criterion].
 Field bar_length_field(Stage ana) {
   Field f =
-      SchemaBuilder::base("tw.bar_half_length_kpc", "number >= 0, auto or intrinsic[:criterion]", "kpc",
+      SchemaBuilder::base("tw.bar_half_length_kpc", "number >= 0 or intrinsic[:criterion]", "kpc",
                           "bar half-length for selecting inner slits; 0 = data-driven only; intrinsic = "
-                          "measured (the consensus of the criteria unless one is given, docs/INTRINSIC.md); "
-                          "auto = the built-in model's model.bar_half_length_kpc, a snapshot's measured "
-                          "consensus (data-driven inner slits where none is found), 4.6 for maps alone",
+                          "measured (the consensus of the criteria unless one is given, docs/INTRINSIC.md)",
                           ana);
   f.range_sweep = true;
   static const std::string prefix = "intrinsic";
   f.read = [](const YAML::Node& n, const std::string& w) {
-    if (is_auto(n)) return ConfigValue::make_string("auto");
     if (n.IsScalar() && n.Scalar().rfind(prefix, 0) == 0) {
       std::string criterion = n.Scalar().substr(prefix.size());
       if (criterion.empty()) criterion = ":consensus";
@@ -450,11 +445,6 @@ Field bar_length_field(Stage ana) {
   };
   f.set = [](RunConfig& c, const ConfigValue& v) {
     c.bar_length_intrinsic.clear();
-    c.bar_length_auto = v.kind == ConfigValue::Kind::string && text_of(v) == "auto";
-    if (c.bar_length_auto) {
-      c.tw.bar_half_length_kpc = twcore::TwOptions{}.bar_half_length_kpc;  // maps alone
-      return;
-    }
     if (v.kind == ConfigValue::Kind::string) {
       c.bar_length_intrinsic = text_of(v).substr(prefix.size() + 1);  // after "intrinsic:"
       return;
@@ -462,7 +452,6 @@ Field bar_length_field(Stage ana) {
     c.tw.bar_half_length_kpc = number_of(v);
   };
   f.emit = [](const RunConfig& c) {
-    if (c.bar_length_auto) return ConfigValue::make_string("auto");
     if (!c.bar_length_intrinsic.empty())
       return ConfigValue::make_string("intrinsic:" + c.bar_length_intrinsic);
     return ConfigValue::make_number(c.tw.bar_half_length_kpc);
@@ -827,12 +816,6 @@ std::vector<Field> build_schema() {
   s.number(
       "observation.cube.v_max_kms", [](auto& c) -> auto& { return c.observation.cube.v_max_kms; }, positive,
       "km/s", "channels cover [-v_max, v_max]", proj);
-  s.choice(
-      "observation.output_layout", [](auto& c) -> auto& { return c.output.layout; }, write_layout_choices,
-      "layout of maps/*.fits: twmock's own, a MaNGA DAP MAPS file or nGIST's _table.fits + _KIN_maps.fits "
-      "(docs/OUTPUTS.md, \"Maps in survey layouts\"; the survey layouts need output.ra_deg, output.dec_deg and "
-      "noise with observation.noise.velocity_noise_kms > 0)",
-      out);  // an output key: it changes no number
 
   // tw: (twcore::TwOptions)
   {
@@ -926,26 +909,22 @@ std::vector<Field> build_schema() {
       twcore::TwOptions::n_slit_pairs_bounds, "slit pairs; 0 = as many as fit in the field of view", ana);
   s.add(bar_length_field(ana));
   {
-    Field f = SchemaBuilder::base("tw.bar_ellipticity", "number in [0, 1], auto or intrinsic", "",
-                                  "1 - b/a of the bar for the inner-slit extent; 1 = a thin bar; intrinsic = "
-                                  "the isophotes' first ellipticity maximum (docs/INTRINSIC.md); auto = that "
-                                  "of a snapshot where it is found, else the paper's epsilon 0.47 (Sect. 4.2)",
+    Field f = SchemaBuilder::base("tw.bar_ellipticity", "number in [0, 1] or intrinsic", "",
+                                  "1 - b/a of the bar for the inner-slit extent (default: the paper's epsilon, "
+                                  "4.2); 1 = a thin bar; intrinsic = the isophotes' first ellipticity maximum "
+                                  "(docs/INTRINSIC.md)",
                                   ana);
     f.range_sweep = true;
     f.read = [](const YAML::Node& n, const std::string& w) {
-      if (is_auto(n)) return ConfigValue::make_string("auto");
       return is_intrinsic(n)
                  ? ConfigValue::make_string("intrinsic")
                  : ConfigValue::make_number(checked_number(n, w, twcore::TwOptions::bar_ellipticity_bounds));
     };
     f.set = [](RunConfig& c, const ConfigValue& v) {
-      const bool text = v.kind == ConfigValue::Kind::string;
-      c.bar_ellipticity_auto = text && text_of(v) == "auto";
-      c.bar_ellipticity_intrinsic = text && !c.bar_ellipticity_auto;
-      c.tw.bar_ellipticity = text ? twcore::TwOptions{}.bar_ellipticity : number_of(v);
+      c.bar_ellipticity_intrinsic = v.kind == ConfigValue::Kind::string;
+      if (!c.bar_ellipticity_intrinsic) c.tw.bar_ellipticity = number_of(v);
     };
     f.emit = [](const RunConfig& c) {
-      if (c.bar_ellipticity_auto) return ConfigValue::make_string("auto");
       return c.bar_ellipticity_intrinsic ? ConfigValue::make_string("intrinsic")
                                          : ConfigValue::make_number(c.tw.bar_ellipticity);
     };

@@ -121,7 +121,11 @@ struct UncertaintyOptions {
   // measurements (apply_resamples).
   int particle_groups = 16;          // jackknife groups (0 = off)
   int n_particle_bootstrap = 0;      // bootstrap draws (0 = off)
-  ParticleResampling resampling = ParticleResampling::linear;  // how the jackknife's replicas are made
+  // How the jackknife's replicas are made. reobserve by default: linear's
+  // error bars differed by 20-30% from the re-observed ones on the oval
+  // test galaxy, which let a +46% TW-fitting row pass as ok there
+  // (docs/VALIDATION.md, "Linear resampling and the flags").
+  ParticleResampling resampling = ParticleResampling::reobserve;
   bool thin_disk_check = true;       // also a razor-thin re-observation (Resampling::thin_disk)
   // A measured systematic shift of Omega_p (profile drift, thin-disk check)
   // beyond this fraction flags the row; a smaller significant one widens

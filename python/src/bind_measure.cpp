@@ -169,6 +169,7 @@ void bind_measure(py::module_& m) {
         truth["omega_true"] = opt(measured.truth.omega_true);
         truth["omega_true_source"] = measured.truth.omega_true_source;
         truth["bar_half_length_kpc"] = opt(measured.truth.bar_half_length_kpc);
+        truth["bar_half_length_source"] = measured.truth.bar_half_length_source;
         truth["re_kpc"] = opt(measured.truth.re_kpc);
         truth["note"] = measured.truth.note;
         d["truth"] = truth;

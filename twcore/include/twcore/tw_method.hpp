@@ -107,6 +107,12 @@ struct MethodResult {
   // with its noise from the resamplings.
   std::optional<double> chi2_slits;
   int chi2_dof = 0;
+  // The shift of Omega_p that the slits' scatter beyond their errors can
+  // carry: the excess rms over sqrt(independent pairs) (TW averaging, MK),
+  // or the slope error that the residuals' excess gives (the fits). The
+  // chi2 screen widens omega_err by it and flags only beyond
+  // tw.uncertainty.flag_tolerance (docs/TW_METHOD.md, "Consistency").
+  std::optional<double> scatter_shift;
   std::optional<double> omega_p_bar_end;
   std::optional<double> drift_err;
   std::optional<double> omega_p_thin_disk;  // the same view of a razor-thin copy of the source (Resampling)

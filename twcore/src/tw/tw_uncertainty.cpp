@@ -255,7 +255,7 @@ void consistency(TwResult& res) {
   // The fits: chi2 of <V> about the fitted line, each slit with the noise
   // of its residual; like the slope, it does not depend on Xc and Vsys.
   if (const MethodResult* f = res.method(TwVariant::tw_fit); f && f->omega_sin_i && f->intercept_kms) {
-    double chi2_fit = 0.0;
+    double chi2_fit = 0.0, sum_r2 = 0.0, sum_e2 = 0.0, sum_x = 0.0, sum_x2 = 0.0;
     int n_fit = 0;
     bool all = true;
     for (const auto& s : res.slits) {
@@ -270,24 +270,43 @@ void consistency(TwResult& res) {
       }
       const double r = *s.v_mean_kms - *f->intercept_kms - *f->omega_sin_i * *s.x_mean_kpc;
       chi2_fit += r * r / (*err * *err);
+      sum_r2 += r * r;
+      sum_e2 += *err * *err;
+      sum_x += *s.x_mean_kpc;
+      sum_x2 += *s.x_mean_kpc * *s.x_mean_kpc;
       ++n_fit;
     }
+    // The residuals' scatter beyond their noise, as a slope error (the OLS
+    // form, s / sqrt(Sxx)), with the pairs as the independent points: a
+    // pair's two slits see point-symmetric halves of one pattern.
+    const double sxx = sum_x2 - sum_x * sum_x / std::max(1, n_fit);
+    const double excess2 = std::max(0.0, (sum_r2 - sum_e2) / std::max(1, n_fit));
     for (auto& m : res.methods)
       if (all && n_fit >= 3 && is_fit(m.variant)) {
         m.chi2_slits = chi2_fit;
         m.chi2_dof = n_fit - 2;
+        if (sxx > 0.0 && res.sin_i > 0.0 && m.n_pairs > 0)
+          m.scatter_shift = std::sqrt(excess2 / sxx * n_fit / m.n_pairs) / res.sin_i;
       }
   }
   if (n < 2 || n != used) return;
   const double mean = swx / sw;
-  double chi2 = 0.0;
+  double chi2 = 0.0, sum_e2 = 0.0;
   for (const auto& s : res.slits)
-    if (s.used && s.omega_p)
+    if (s.used && s.omega_p) {
       chi2 += (*s.omega_p - mean) * (*s.omega_p - mean) / (*s.omega_err * *s.omega_err);
+      sum_e2 += *s.omega_err * *s.omega_err;
+    }
+  // The slits' rms beyond their own noise, carried by the mean of the
+  // independent pairs: what scatter can shift the average by. A shift that
+  // all slits share the scatter cannot see (the drift and thin-disk checks
+  // look for that).
+  const double excess = std::sqrt(std::max(0.0, *res.slit_rms * *res.slit_rms - sum_e2 / n));
   for (auto& m : res.methods) {
     if (is_fit(m.variant)) continue;  // the line's chi2 above, or none
     m.chi2_slits = chi2;
     m.chi2_dof = n - 1;
+    if (m.n_pairs > 0) m.scatter_shift = excess / std::sqrt(static_cast<double>(m.n_pairs));
   }
 }
 
@@ -379,19 +398,30 @@ void adopt_errors(const TwOptions& options, TwResult& res) {
       }
     }
     if (m.chi2_slits && m.chi2_dof >= 2 && *m.chi2_slits > kChi2PerDof * m.chi2_dof) {
-      const std::string chi2 = "chi2 = " + fmt_g(*m.chi2_slits) + " for " + std::to_string(m.chi2_dof) + " dof";
-      if (is_fit(m.variant)) {
-        // The slits' scatter about the fitted line: said, not flagged. On
-        // the built-in galaxy, which obeys continuity exactly, it passed
-        // chi2/dof = 3 in 7 of 72 favourable views (the slits' residuals
-        // are correlated through the PSF), and on every test galaxy the
-        // rows it alone would flag were no worse than ok rows
-        // (docs/VALIDATION.md, "Flags on an N-body bar").
-        note(m, Reason::fit_scatter, "the slits scatter about the fitted line beyond their errors (" + chi2 + ")");
+      // As for the thin-disk check: the scatter's size decides, not its
+      // significance. A shift within the noise error bar is a note alone (on
+      // the built-in galaxy, which obeys continuity exactly, the fits passed
+      // chi2/dof = 3 in 7 of 72 favourable views: the slits' residuals are
+      // correlated through the PSF); beyond it, it widens the error bar;
+      // beyond the tolerance, it flags (docs/VALIDATION.md, "Flags").
+      const bool fit = is_fit(m.variant);
+      const Reason code = fit ? Reason::fit_scatter : Reason::slit_chi2;
+      std::string what = (fit ? "the slits scatter about the fitted line beyond their errors (chi2 = "
+                              : "the slits disagree beyond their errors (chi2 = ") +
+                         fmt_g(*m.chi2_slits) + " for " + std::to_string(m.chi2_dof) + " dof";
+      if (m.scatter_shift) what += ", a shift of up to " + fmt_g(*m.scatter_shift) + " km/s/kpc";
+      what += ")";
+      const char* name = fit ? "fit_scatter" : "slit_scatter";
+      if (!m.scatter_shift) {  // nothing to size the scatter by (no opposite pair)
+        degrade(m.status, m.reason, TwStatus::flagged, code, what + ": not one rigid pattern");
+      } else if (m.omega_err_noise && *m.scatter_shift <= *m.omega_err_noise) {
+        note(m, code, what + ", within omega_err");
       } else {
-        degrade(m.status, m.reason, TwStatus::flagged, Reason::slit_chi2,
-                "the slits disagree beyond their errors (" + chi2 + "): not one rigid pattern");
-        if (res.slit_rms) widen(*res.slit_rms, "slit_scatter");
+        if (*m.scatter_shift > tolerance * std::fabs(*m.omega_p))
+          degrade(m.status, m.reason, TwStatus::flagged, code, what + ": not one rigid pattern");
+        else
+          note(m, code, what + ", within tw.uncertainty.flag_tolerance");
+        widen(*m.scatter_shift, name);
       }
     }
     // The thin-disk check: TW on the same view of a razor-thin copy of the

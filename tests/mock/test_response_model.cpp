@@ -138,7 +138,10 @@ TEST_CASE("response galaxy: the density turns at the bar potential's pattern spe
 
 TEST_CASE("response galaxy: orbits give m = 4 isophotes and a perpendicular response beyond corotation",
           "[response][property]") {
-  const mock::ParticleSet& s = series()[0];
+  // 1e5 particles: the outer response weakens as the disk phase-mixes (A2
+  // at 7-10 kpc 0.12 after a 1 Gyr settle, 0.081 after the default 3, 4.5
+  // noise amplitudes at 3e4 particles); ~7 s of CPU.
+  static const mock::ParticleSet s = mock::ResponseModel(response_params(100000)).sample();
   // Fourier amplitudes |sum e^{i m theta}| / n of an axisymmetric sample
   // have rms 1/sqrt(n); each check below is >= 5 of those.
   auto amp = [&](int m, double r0, double r1) {
@@ -155,7 +158,8 @@ TEST_CASE("response galaxy: orbits give m = 4 isophotes and a perpendicular resp
   CHECK(inner4.first > 5.0 * inner4.second);
   // Beyond corotation (5.5 kpc), between it and the outer Lindblad
   // resonance, orbits are elongated across the bar: the m = 2 response of
-  // 7-10 kpc is perpendicular to it (measured A2 0.12 at -83 deg).
+  // 7-10 kpc is perpendicular to it (measured A2 0.12 at -83 deg after a
+  // 1 Gyr settle).
   const auto outer = amp(2, 7.0, 10.0);
   CHECK(outer.first > 5.0 * outer.second);
   const double outer_phase = 0.5 * std::arg(fourier(s, 2, 7.0, 10.0).first);

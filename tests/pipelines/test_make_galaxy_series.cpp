@@ -93,7 +93,7 @@ TEST_CASE("make-galaxy --times: bad times are one line, exit 1, nothing written"
 TEST_CASE("the response galaxy's pattern speed from twmock intrinsic is the potential's Omega_b",
           "[cli][intrinsic][response]") {
   // 3e4 tracers of the default response galaxy (Omega_b = 36.3 km/s/kpc, 1
-  // Gyr growth + 1 Gyr settling), written every 0.02 Gyr over 0.4 Gyr (the
+  // Gyr growth + 3 Gyr settling), written every 0.02 Gyr over 0.4 Gyr (the
   // bar turns 42 deg per step; the spectrogram's Nyquist limit is 77
   // km/s/kpc): ~5 s to integrate, ~3 s to analyse.
   twmock_test::ScratchDir dir("response-intrinsic");

@@ -56,13 +56,13 @@ bool covers(const mock::SeriesFit& f) {
 
 }  // namespace
 
-TEST_CASE("[science] the response galaxy, phase-mixed: the series' error covers Omega_b, R_CR its own",
+TEST_CASE("[science] the response galaxy at its default settle, phase-mixed: the series' error covers Omega_b, R_CR its own",
           "[.][science][intrinsic][response]") {
-  // settle_gyr = 3: after the default 1 Gyr the tracers' m = 2 still
+  // The default settle_gyr (3): after 1 Gyr the tracers' m = 2 still
   // librates about the potential's (the case below), the same in every seed.
   int six = 0, all = 0;
   for (unsigned seed = 1; seed <= 5; ++seed) {
-    const SeedResult r = run_seed(seed, 3.0);
+    const SeedResult r = run_seed(seed, mock::ResponseParams{}.settle_gyr);
     INFO("seed " << seed << ": six " << r.six.omega_kms_kpc << " +- " << r.six.omega_err_kms_kpc << ", 21 "
                  << r.all.omega_kms_kpc << " +- " << r.all.omega_err_kms_kpc << ", R_CR "
                  << r.corotation_kpc);
@@ -78,13 +78,12 @@ TEST_CASE("[science] the response galaxy, phase-mixed: the series' error covers 
   CHECK(all >= 4);
 }
 
-TEST_CASE("[science] the response galaxy after the default 1 Gyr settle: a libration common to all seeds",
+TEST_CASE("[science] the response galaxy after a 1 Gyr settle (the default before): a libration common to all seeds",
           "[.][science][intrinsic][response]") {
   // The mechanism of the default's bias: the series of every seed runs fast
   // by more than its error, which residuals cannot show (the tracers' m = 2
   // really turns faster over these 0.1 Gyr; the 21-snapshot span averages
-  // part of it out). If this stops failing to cover, the transient has gone
-  // (a longer default settle_gyr) and docs/INTRINSIC.md should say so.
+  // part of it out): why the default settle_gyr is 3, not 1.
   int fast = 0;
   double mean = 0.0;
   for (unsigned seed = 1; seed <= 5; ++seed) {

@@ -64,7 +64,11 @@ struct ResponseParams {
   double bar_strength = 0.25;
   double bar_radius_kpc = 3.0;
   double grow_gyr = 1.0;     // the bar grows smoothly from 0 over this time (Dehnen 2000)
-  double settle_gyr = 1.0;   // then the particles phase-mix in the steady bar
+  // Then the particles phase-mix in the steady bar. After 1 Gyr their m = 2
+  // still librates by ~1 deg about the potential's, the same way in every
+  // seed, so a short series is biased (docs/INTRINSIC.md); after 3 it has
+  // mixed away.
+  double settle_gyr = 3.0;
   int steps_per_orbit = 64;  // leapfrog steps per circular period at the particle's radius
   // Beyond ~1 the bar potential's well is deeper than the disk's: no longer
   // a perturbation, and orbits leave the disk.

@@ -565,4 +565,23 @@ TEST_CASE("twmock intrinsic --external-potential: bad potentials are one line, e
   const std::string json = twmock_test::slurp(dir / "ok" / "intrinsic.json");
   CHECK_THAT(json, Contains("\"corotation_curve\": \"gravity\"") &&
                        Contains("\"external_potential\": \"logarithmic:v0_kms=100,rc_kpc=5\""));
+  // A campaign's intrinsic truth takes the same potential from its config
+  // (intrinsic.external_potential), and gives the same corotation.
+  std::ofstream(dir / "run.yaml") << "snapshot: {path: " << files.front().string()
+                                  << ", omega_true: intrinsic}\n"
+                                     "intrinsic: {external_potential: 'logarithmic:v0_kms=100,rc_kpc=5'}\n"
+                                     "view: {phi_bar: 45, incl: 60}\ntw: {methods: [tw_average]}\n";
+  REQUIRE(twmock("run " + (dir / "run.yaml").string() + " --out " + (dir / "run").string() +
+                     " --quiet --fft-estimate",
+                 dir, o, e) == 0);
+  std::string campaign_json;
+  for (const auto& d : fs::directory_iterator(dir / "run" / "intrinsic"))
+    if (fs::exists(d.path() / "intrinsic.json")) campaign_json = twmock_test::slurp(d.path() / "intrinsic.json");
+  INFO(campaign_json);
+  CHECK_THAT(campaign_json, Contains("\"corotation_curve\": \"gravity\""));
+  REQUIRE(json_number(json, "corotation_kpc"));
+  REQUIRE(json_number(campaign_json, "corotation_kpc"));
+  // The campaign holds the particles in its own (Morton) order: the sums
+  // agree to rounding, not bit for bit.
+  CHECK_THAT(*json_number(campaign_json, "corotation_kpc"), WithinRel(*json_number(json, "corotation_kpc"), 1e-7));
 }

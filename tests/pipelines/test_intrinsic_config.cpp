@@ -91,6 +91,10 @@ TEST_CASE("intrinsic keys: each mistake is one line naming the key", "[config][i
   CHECK_THAT(error_of("snapshot:\n  re_kpc: 0\n"), Contains("snapshot.re_kpc") && Contains("> 0"));
   CHECK_THAT(error_of("tw:\n  bar_ellipticity: 1.5\n"), Contains("tw.bar_ellipticity") && Contains("[0, 1]"));
   CHECK_THAT(error_of("snapshot:\n  series: {a: 1}\n"), Contains("snapshot.series") && Contains("string"));
+  CHECK_THAT(error_of("intrinsic:\n  external_potential: 'burkert:mass_msun=1e11'\n"),
+             Contains("intrinsic.external_potential") && Contains("burkert"));
+  CHECK_THAT(error_of("intrinsic:\n  gravity_softening_kpc: 0\n"),
+             Contains("intrinsic.gravity_softening_kpc") && Contains("> 0"));
   CHECK_THAT(error_of("snapshot:\n  time_unit: kpc\n"),
              Contains("snapshot.time_unit") && Contains("'kpc': not a time unit") && Contains("Myr"));
   // snapshot.series without the intrinsic Omega_p, or with the built-in model.

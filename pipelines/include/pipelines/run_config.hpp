@@ -44,6 +44,16 @@ struct SnapshotSection {
   bool operator==(const SnapshotSection&) const = default;
 };
 
+// `intrinsic:` how a campaign's intrinsic truth (the keys above set to
+// intrinsic, or a snapshot's auto bar length) takes corotation: from the
+// particles' own gravity, plus a rigid potential the snapshot does not hold
+// (mock::IntrinsicOptions; `twmock intrinsic --gravity --external-potential`).
+struct IntrinsicSection {
+  bool gravity = false;
+  std::string external_potential;  // mock::parse_external_potential's spec; "" = none
+  double gravity_softening_kpc = 0.05;
+};
+
 // `output:` where and what to write.
 struct OutputSection {
   std::string dir = "out/twmock";
@@ -80,6 +90,7 @@ struct FovSection {
 
 struct RunConfig {
   SnapshotSection snapshot;
+  IntrinsicSection intrinsic;
   mock::GalaxyModelParams model;
   mock::ViewParams view;
   mock::ObservationOptions observation;

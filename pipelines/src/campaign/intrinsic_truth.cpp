@@ -24,6 +24,16 @@ std::string source_dir(const RunConfig& c) {
   return stem + "_" + std::string(hash, 8);
 }
 
+// The analysis options the config's intrinsic: section asks for.
+mock::IntrinsicOptions intrinsic_options(const RunConfig& c) {
+  mock::IntrinsicOptions o;
+  o.gravity = c.intrinsic.gravity;
+  if (!c.intrinsic.external_potential.empty())
+    o.external_potential = mock::parse_external_potential(c.intrinsic.external_potential, "intrinsic.external_potential");
+  o.gravity_softening_kpc = c.intrinsic.gravity_softening_kpc;
+  return o;
+}
+
 }  // namespace
 
 IntrinsicTruth compute_intrinsic_truth(const RunConfig& c, const mock::ParticleSet& particles,
@@ -31,7 +41,7 @@ IntrinsicTruth compute_intrinsic_truth(const RunConfig& c, const mock::ParticleS
                                        const std::string& git_hash) {
   IntrinsicTruth t;
   if (!out_dir.empty()) t.dir = "intrinsic/" + source_dir(c);
-  const mock::IntrinsicOptions options;
+  const mock::IntrinsicOptions options = intrinsic_options(c);
   IntrinsicProvenance pv;
   pv.program_version = version;
   pv.git_hash = git_hash;
@@ -74,6 +84,7 @@ IntrinsicTruth compute_intrinsic_truth(const RunConfig& c, const mock::ParticleS
     in.read = c.snapshot.read;
     in.time_unit = c.snapshot.time_unit;
     in.method = mock::PatternSpeedMethod::series;
+    in.options = options;
     try {
       const mock::IntrinsicReport series = run_intrinsic(in);
       IntrinsicProvenance spv = pv;

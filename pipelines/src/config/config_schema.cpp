@@ -401,6 +401,37 @@ void add_intrinsic_fields(SchemaBuilder& s, Stage src) {
     s.add(f);
   }
   {
+    Field f = SchemaBuilder::base(
+        "intrinsic.external_potential", "string: none or a potential", "",
+        "a rigid potential the snapshot does not hold (a halo), added to the particles' own gravity for "
+        "the intrinsic truth's corotation (implies intrinsic.gravity): logarithmic:v0_kms=V,rc_kpc=R, "
+        "nfw:mass_msun=M,rs_kpc=R, hernquist:mass_msun=M,a_kpc=A, miyamoto_nagai:mass_msun=M,a_kpc=A,b_kpc=B "
+        "or table:FILE (docs/INTRINSIC.md)",
+        src);
+    f.read = [](const YAML::Node& n, const std::string& w) {
+      const std::string spec = n.IsNull() ? std::string("none") : parse_string(n, w);
+      if (spec != "none") (void)mock::parse_external_potential(spec, w);  // one message naming the key
+      return ConfigValue::make_string(spec);
+    };
+    f.set = [](RunConfig& c, const ConfigValue& v) {
+      const std::string spec = text_of(v);
+      c.intrinsic.external_potential = spec == "none" ? std::string() : spec;
+    };
+    f.emit = [](const RunConfig& c) {
+      return ConfigValue::make_string(c.intrinsic.external_potential.empty() ? std::string("none")
+                                                                             : c.intrinsic.external_potential);
+    };
+    s.add(f);
+  }
+  s.boolean(
+      "intrinsic.gravity", [](auto& c) -> auto& { return c.intrinsic.gravity; },
+      "the intrinsic truth's corotation from the particles' own gravity (their azimuthally averaged midplane "
+      "force) instead of the asymmetric-drift-corrected circular speed (docs/INTRINSIC.md)",
+      src);
+  s.number(
+      "intrinsic.gravity_softening_kpc", [](auto& c) -> auto& { return c.intrinsic.gravity_softening_kpc; },
+      positive, "kpc", "Plummer softening of the particles' gravity (intrinsic.gravity)", src);
+  {
     Field f =
         SchemaBuilder::base("snapshot.re_kpc", "number > 0, null or intrinsic", "kpc",
                             "effective radius for converge_dist_re; intrinsic = the projected half-mass "

@@ -178,6 +178,20 @@ void bind_snapshot(py::module_& m) {
       .def_property_readonly("vz", column(&mock::ParticleSet::vz), "km/s")
       .def_property_readonly("mass", column(&mock::ParticleSet::mass), "Msun")
       .def_property_readonly("type", column(&mock::ParticleSet::type), "Gadget particle type")
+      // The optional columns the reader found (mock::ParticleSet): None when absent.
+      .def_property_readonly(
+          "ages",
+          [](const Snapshot& s) -> py::object {
+            return s.particles->has_ages() ? py::object(particle_view(s, s.particles->age)) : py::none();
+          },
+          "Gyr since formation at the snapshot's time (read-only view), None when the file has none")
+      .def_property_readonly(
+          "metallicities",
+          [](const Snapshot& s) -> py::object {
+            return s.particles->has_metallicities() ? py::object(particle_view(s, s.particles->metallicity))
+                                                    : py::none();
+          },
+          "metal mass fraction Z (read-only view), None when the file has none")
       .def("__len__", [](const Snapshot& s) { return s.particles->size(); })
       .def_readwrite("omega_true", &Snapshot::omega_true, "true pattern speed [km/s/kpc], None when unknown")
       .def_readonly("source", &Snapshot::source)

@@ -10,6 +10,7 @@ twmock_test(test_mock_snapshot
     ${CMAKE_CURRENT_LIST_DIR}/test_snapshot_select.cpp
     ${CMAKE_CURRENT_LIST_DIR}/test_snapshot_model_frame.cpp
     ${CMAKE_CURRENT_LIST_DIR}/test_snapshot_isolated_check.cpp
+    ${CMAKE_CURRENT_LIST_DIR}/test_snapshot_columns.cpp
   LIBS mock_snapshot mock_model)
 # The child-process check is internal to mock_snapshot (src/snapshot).
 target_include_directories(test_mock_snapshot PRIVATE ${PROJECT_SOURCE_DIR}/mock/src)

@@ -144,6 +144,12 @@ struct SnapshotInfo {
   // Other entries of the file that are not particles of any type and were
   // not read (RAMSES: tracers, debris, undefined families), in words.
   std::string excluded_note;
+  // The optional columns (ParticleSet::age, metallicity): where each came
+  // from and how it was converted, in words; empty: not read. columns_note:
+  // why a column the file holds for some selected types was not read.
+  std::string age_source;
+  std::string metallicity_source;
+  std::string columns_note;
 };
 
 // A time unit by name, in Gyr: Gyr, Myr, kyr, yr, s, or kpc/(km/s) (Gadget's

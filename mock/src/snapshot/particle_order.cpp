@@ -28,10 +28,10 @@ std::uint32_t spread(std::uint32_t v) {  // 16 bits -> every other bit of 32
 // they overlap (fast), for 4 more bytes per particle than permute_in_place.
 void permute_through_buffer(ParticleSet& p, const std::vector<std::uint32_t>& order) {
   std::vector<float> buffer(order.size());
-  for (auto* v : {&p.x, &p.y, &p.z, &p.vx, &p.vy, &p.vz, &p.mass}) {
-    for (std::size_t j = 0; j < order.size(); ++j) buffer[j] = (*v)[order[j]];
-    v->swap(buffer);
-  }
+  p.for_each_float_column([&](std::vector<float>& v) {
+    for (std::size_t j = 0; j < order.size(); ++j) buffer[j] = v[order[j]];
+    v.swap(buffer);
+  });
   std::vector<std::uint8_t> type(order.size());
   for (std::size_t j = 0; j < order.size(); ++j) type[j] = p.type[order[j]];
   p.type.swap(type);
@@ -42,11 +42,21 @@ void permute_through_buffer(ParticleSet& p, const std::vector<std::uint32_t>& or
 // waits for the read before (~3x slower at 1e6 particles).
 void permute_in_place(ParticleSet& p, std::vector<std::uint32_t>& order) {
   struct One {
-    float x, y, z, vx, vy, vz, m;
+    float x, y, z, vx, vy, vz, m, age, metallicity;
     std::uint8_t t;
   };
+  const bool ages = p.has_ages(), metals = p.has_metallicities();
   const auto get = [&](std::size_t i) {
-    return One{p.x[i], p.y[i], p.z[i], p.vx[i], p.vy[i], p.vz[i], p.mass[i], p.type[i]};
+    return One{p.x[i],
+               p.y[i],
+               p.z[i],
+               p.vx[i],
+               p.vy[i],
+               p.vz[i],
+               p.mass[i],
+               ages ? p.age[i] : 0.0f,
+               metals ? p.metallicity[i] : 0.0f,
+               p.type[i]};
   };
   const auto put = [&](std::size_t i, const One& o) {
     p.x[i] = o.x;
@@ -56,6 +66,8 @@ void permute_in_place(ParticleSet& p, std::vector<std::uint32_t>& order) {
     p.vy[i] = o.vy;
     p.vz[i] = o.vz;
     p.mass[i] = o.m;
+    if (ages) p.age[i] = o.age;
+    if (metals) p.metallicity[i] = o.metallicity;
     p.type[i] = o.t;
   };
   for (std::size_t j = 0; j < order.size(); ++j) {

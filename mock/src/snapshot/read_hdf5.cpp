@@ -11,6 +11,7 @@
 #include <initializer_list>
 #include <numbers>
 #include <string>
+#include <tuple>
 #include <utility>
 #include <vector>
 
@@ -45,6 +46,9 @@ struct Header {
   std::optional<double> scale_factor, hubble;
   std::vector<double> box_size;  // Header/BoxSize: 1 value, or 3 (SWIFT); code units
   std::optional<double> omega0;
+  // The cosmology for formation scale factors -> ages, and where it was.
+  std::optional<double> clock_om, clock_ol;
+  std::string clock_where;
   bool cosmological = false;
   std::string cosmology_reason;
   std::optional<double> time_unit_gyr;  // of Time, where the file says
@@ -225,6 +229,24 @@ Header read_header(hid_t file, const fs::path& path) {
       h.box_size = *b;
     }
   }
+  // Omega_m and Omega_Lambda: Header (EAGLE, TNG, GIZMO), Gadget-4's
+  // Parameters, SWIFT's Cosmology group.
+  const std::tuple<const char*, const char*, const char*> omegas[] = {
+      {"Header", "Omega0", "OmegaLambda"},
+      {"Parameters", "Omega0", "OmegaLambda"},
+      {"Cosmology", "Omega_m", "Omega_lambda"}};
+  for (const auto& [group, om, ol] : omegas) {
+    Handle c = open_group(file, path, group);
+    if (!c.valid()) continue;
+    const std::string w = cat(path.string(), ": ", group, "/");
+    const auto m = h5::attribute_double(c.get(), om, w + om);
+    const auto l = h5::attribute_double(c.get(), ol, w + ol);
+    if (!m || !l) continue;
+    h.clock_om = m;
+    h.clock_ol = l;
+    h.clock_where = cat(group, "/", om, " = ", *m, ", ", ol, " = ", *l);
+    break;
+  }
   if (!h.hubble) {  // Gadget-4 keeps it with the run parameters
     Handle p = open_group(file, path, "Parameters");
     if (p.valid())
@@ -359,6 +381,9 @@ Scaling resolve_scaling(hid_t dset, const std::string& what, Quantity q, const F
 struct TypeData {
   Handle pos, vel, mass;  // mass invalid: constant mass from the table
   Handle formation;       // TNG/Illustris PartType4/GFM_StellarFormationTime, if read
+  Handle age, metal;      // formation times and metallicities, where the type has them
+  std::string age_name, metal_name;
+  int metal_cols = 1;  // FIRE: (N, 11), total metallicity first
   std::string vel_name, mass_name;
   Scaling pos_s, vel_s, mass_s;
   std::string units_source;
@@ -378,7 +403,9 @@ std::string dataset_name(hid_t file, const std::string& group, std::initializer_
 // claiming more rows than that of its stored bytes is damaged or hostile.
 constexpr double max_compression_ratio = 1100.0;
 
-Handle open_dataset(hid_t file, const fs::path& path, const std::string& name, std::uint64_t n, int cols) {
+// cols = 0: (n) or (n, k) with any k >= 1, k returned in *cols_found.
+Handle open_dataset(hid_t file, const fs::path& path, const std::string& name, std::uint64_t n, int cols,
+                    int* cols_found = nullptr) {
   if (!h5::link_exists(file, name.substr(0, name.find('/'))) || !h5::link_exists(file, name))
     throw twcore::InputError(
         cat(path.string(), ": missing dataset ", name, " (the header lists ", n, " particles of that type)"));
@@ -388,12 +415,18 @@ Handle open_dataset(hid_t file, const fs::path& path, const std::string& name, s
   Handle space(H5Dget_space(d.get()), H5Sclose);
   h5::check_id(space.get(), what + ": cannot read the dataspace");
   const std::vector<hsize_t> dims = h5::extents(space.get(), what);
+  if (cols == 0 && dims.size() == 2 && dims[1] >= 1 && dims[1] <= 1000) cols = static_cast<int>(dims[1]);
+  if (cols == 0 && dims.size() == 1) cols = 1;
   const bool shape_ok =
       !dims.empty() && dims[0] == n &&
       (dims.size() == 1 ? cols == 1 : dims.size() == 2 && dims[1] == static_cast<hsize_t>(cols));
   if (!shape_ok)
     throw twcore::InputError(cat(what, ": shape ", h5::shape_text(dims), ": expected (", n,
-                                 cols == 1 ? "" : cat(", ", cols), ") from the header"));
+                                 cols == 1   ? ""
+                                 : cols == 0 ? ", k"
+                                             : cat(", ", cols),
+                                 ") from the header"));
+  if (cols_found) *cols_found = cols;
   Handle type(H5Dget_type(d.get()), H5Tclose);
   h5::check_id(type.get(), what + ": cannot read the datatype");
   const H5T_class_t cls = H5Tget_class(type.get());
@@ -431,6 +464,21 @@ TypeData open_type(hid_t file, const fs::path& path, const Header& h, int t, con
   td.mass_name = dataset_name(file, g, {"Masses", "Mass"});
   if (t == 4 && h5::link_exists(file, g) && h5::link_exists(file, g + "/GFM_StellarFormationTime"))
     td.formation = open_dataset(file, path, g + "/GFM_StellarFormationTime", n, 1);
+  // Formation times: TNG/Illustris/Auriga GFM_StellarFormationTime (a);
+  // EAGLE (McAlpine et al. 2016, Table 2), GIZMO/FIRE and Gadget-4
+  // StellarFormationTime (a when comoving, else code time); SWIFT
+  // BirthScaleFactors / BirthTimes. Metallicities (mass fractions): TNG
+  // GFM_Metallicity, EAGLE SmoothedMetallicity (else Metallicity), GIZMO/FIRE
+  // Metallicity ((N, 11) in FIRE: column 0 the total; Hopkins 2015 GIZMO
+  // user guide, "Snapshot fields").
+  if (h5::link_exists(file, g)) {
+    td.age_name = dataset_name(
+        file, g, {"GFM_StellarFormationTime", "StellarFormationTime", "BirthScaleFactors", "BirthTimes"});
+    if (h5::link_exists(file, td.age_name)) td.age = open_dataset(file, path, td.age_name, n, 1);
+    td.metal_name = dataset_name(file, g, {"GFM_Metallicity", "SmoothedMetallicity", "Metallicity"});
+    if (h5::link_exists(file, td.metal_name))
+      td.metal = open_dataset(file, path, td.metal_name, n, 0, &td.metal_cols);
+  }
   if (h5::link_exists(file, td.mass_name)) {
     td.mass = open_dataset(file, path, td.mass_name, n, 1);
     td.mass_s = resolve_scaling(td.mass.get(), where + td.mass_name, Quantity::mass, h.units, o, nullptr);
@@ -525,6 +573,73 @@ void compact(ParticleSet& chunk, const std::vector<unsigned char>& keep) {
   chunk.resize(j);
 }
 
+// Which of the selected types (with particles) hold a column.
+struct ColumnPresence {
+  std::vector<int> with, without;
+  void add(bool has, int t) {
+    auto& v = has ? with : without;
+    if (std::find(v.begin(), v.end(), t) == v.end()) v.push_back(t);
+  }
+  bool all() const { return !with.empty() && without.empty(); }
+  bool some() const { return !with.empty() && !without.empty(); }
+};
+
+std::string type_list(const std::vector<int>& types) {
+  std::string s;
+  for (const int t : types) s += cat(s.empty() ? "" : ", ", part_group(t));
+  return s;
+}
+
+std::string columns_note(const ColumnPresence& a, const char* a_name, const std::string& a_problem,
+                         const ColumnPresence& b, const char* b_name) {
+  std::string note;
+  const auto add = [&](const std::string& s) { note += (note.empty() ? "" : "; ") + s; };
+  for (const auto& [c, name] : {std::pair{&a, a_name}, std::pair{&b, b_name}})
+    if (c->some())
+      add(cat(name, " not read: ", type_list(c->with), " ha", c->with.size() > 1 ? "ve" : "s", " them but ",
+              type_list(c->without), " not (choose the types with snapshot.types)"));
+  if (!a_problem.empty()) add(cat(a_name, " not read: ", a_problem));
+  return note;
+}
+
+// How formation times become ages: scale factors through the header's
+// cosmology in a comoving run (SWIFT's BirthTimes excepted), else code
+// times in the time unit the file records or Gadget's code unit (code
+// length / code velocity, as `twmock intrinsic` uses). False, with the
+// reason, when the file does not give what that needs.
+bool age_ready(const Header& first, const SnapshotInfo& info, double a, double h, const std::string& name,
+               AgeConversion& c, std::string& problem) {
+  const bool scale_factor = first.cosmological && name.find("BirthTimes") == std::string::npos;
+  if (scale_factor) {
+    if (!first.clock_om || !first.clock_ol) {
+      problem = cat(name,
+                    " holds scale factors, and ages need the run's cosmology: the file has no Omega0 and "
+                    "OmegaLambda (Header or Parameters) or Cosmology/Omega_m and Omega_lambda");
+      return false;
+    }
+    try {
+      c.clock.emplace(*first.clock_om, *first.clock_ol, h, a);
+    } catch (const twcore::InputError& e) {
+      throw twcore::InputError(cat(info.path.string(), ": ", first.clock_where, ": ", e.what()));
+    }
+    c.now = a;
+    c.how = cat("formation scale factor; age = t(a = ", a, ") - t(a_form) from the Friedmann integral with ",
+                first.clock_where, ", h = ", h, ", Omega_k = 1 - Omega_m - Omega_Lambda, no radiation");
+    return true;
+  }
+  if (!first.time_unit_error.empty()) {
+    problem = first.time_unit_error;
+    return false;
+  }
+  c.now = first.time;
+  c.unit_gyr = first.time_unit_gyr
+                   ? *first.time_unit_gyr
+                   : info.length_to_kpc / info.velocity_to_kms / twcore::units::per_gyr_per_kms_per_kpc;
+  c.how = cat("formation time in code units; age = (Time - t_form) x ", c.unit_gyr, " Gyr (",
+              first.time_unit_gyr ? first.time_unit_source : "code length / code velocity", ")");
+  return true;
+}
+
 SnapshotInfo read_in_process(const fs::path& path, const SnapshotReadOptions& options,
                              const ParticleChunkSink* sink) {
   const h5::ErrorSilencer silence;
@@ -597,12 +712,25 @@ SnapshotInfo read_in_process(const fs::path& path, const SnapshotReadOptions& op
   std::vector<double> buf_sft;
   std::vector<unsigned char> keep;
   bool reported = false;
+  // The optional columns: read only when every selected type that has
+  // particles has them in every file (ParticleSet keeps a column for all
+  // particles or none).
+  ColumnPresence ages, metals;
+  std::string age_name, metal_name;
+  int metal_cols = 1;
   for (std::size_t k = 0; k < files.size(); ++k) {
     Handle f = open_file(files[k]);
     for (const int t : info.types) {
       const std::uint64_t n = headers[k].npart_this[static_cast<std::size_t>(t)];
       if (n == 0) continue;
       const TypeData td = open_type(f.get(), files[k], headers[k], t, eff);
+      ages.add(td.age.valid(), t);
+      metals.add(td.metal.valid(), t);
+      if (td.age.valid() && age_name.empty()) age_name = td.age_name;
+      if (td.metal.valid() && metal_name.empty()) {
+        metal_name = td.metal_name;
+        metal_cols = td.metal_cols;
+      }
       const Factors fac = factors(td, eff, h, a, files[k], t);
       if (td.formation.valid())  // wind cells counted (and their flags checked) here
         for (std::uint64_t off = 0; off < n; off += chunk_n) {
@@ -622,6 +750,15 @@ SnapshotInfo read_in_process(const fs::path& path, const SnapshotReadOptions& op
     throw twcore::InputError(
         cat(path.string(), ": all ", sum[4],
             " PartType4 entries are wind-phase cells (GFM_StellarFormationTime <= 0): no stars"));
+  AgeConversion age_conv;
+  std::string age_problem;
+  const bool read_ages = ages.all() && age_ready(first, info, a, h, age_name, age_conv, age_problem);
+  const bool read_metals = metals.all();
+  if (read_ages) info.age_source = cat(age_name, " (", age_conv.how, ")");
+  if (read_metals)
+    info.metallicity_source = cat(metal_name, " (mass fraction",
+                                  metal_cols > 1 ? cat(", column 0 (the total) of ", metal_cols) : "", ")");
+  info.columns_note = columns_note(ages, "ages", age_problem, metals, "metallicities");
   // The periodic box, in the code units of Coordinates (as BoxSize is).
   Unwrap unwrap;
   if (first.cosmological && !first.box_size.empty())
@@ -630,7 +767,7 @@ SnapshotInfo read_in_process(const fs::path& path, const SnapshotReadOptions& op
   info.box_size_kpc = unwrap.active() ? unwrap.side[0] * info.length_to_kpc : 0.0;
   if (sink == nullptr) return info;
 
-  std::vector<double> buf3, buf1;
+  std::vector<double> buf3, buf1, buf_col;
   ParticleSet chunk;
   for (std::size_t k = 0; k < files.size(); ++k) {
     const fs::path& file = files[k];
@@ -662,10 +799,20 @@ SnapshotInfo read_in_process(const fs::path& path, const SnapshotReadOptions& op
                       cat("Header/MassTable[", t, "]"));
         }
         std::fill(chunk.type.begin(), chunk.type.end(), static_cast<std::uint8_t>(t));
-        if (td.formation.valid()) {
-          read_star_flags(td, file, off, m, buf_sft, keep);
-          compact(chunk, keep);
+        if (td.formation.valid()) read_star_flags(td, file, off, m, buf_sft, keep);
+        const unsigned char* kept = td.formation.valid() ? keep.data() : nullptr;
+        if (read_ages) {
+          buf_col.resize(m);
+          read_rows(td.age.get(), file, td.age_name, off, m, 1, buf_col.data());
+          store_ages(chunk, age_conv, buf_col.data(), m, file.string(), td.age_name, off, kept);
         }
+        if (read_metals) {
+          buf_col.resize(m * static_cast<std::size_t>(td.metal_cols));
+          read_rows(td.metal.get(), file, td.metal_name, off, m, td.metal_cols, buf_col.data());
+          store_metallicities(chunk, buf_col.data(), m, static_cast<std::size_t>(td.metal_cols),
+                              file.string(), td.metal_name, off, kept);
+        }
+        if (kept) compact(chunk, keep);
         if (!chunk.empty()) (*sink)(chunk);
       }
     }

@@ -166,9 +166,10 @@ class PartFile {
 // bytes per value (-1: absent).
 struct FieldPlan {
   std::array<int, 3> pos{-1, -1, -1}, vel{-1, -1, -1};
-  int mass = -1, family = -1, birth = -1;
+  int mass = -1, family = -1, birth = -1, metal = -1;
   int real_bytes = 8;   // of positions, velocities, masses
-  int birth_bytes = 8;  // of birth_time
+  int birth_bytes = 8;  // of birth_time (and metallicity)
+  int metal_bytes = 8;
 };
 
 struct FileLayout {
@@ -254,6 +255,13 @@ FileLayout layout_of(const PartFile& f, const Output& out) {
         p.birth = static_cast<int>(r);
         p.birth_bytes = fd.bytes;
       }
+      if (fd.name == "metallicity") {
+        if (fd.kind != 'd' && fd.kind != 'f')
+          throw twcore::InputError(cat(out.descriptor_file.string(), ": field ", fd.name, ": type ", fd.kind,
+                                       ": expected d or f"));
+        p.metal = static_cast<int>(r);
+        p.metal_bytes = fd.bytes;
+      }
     }
     p.real_bytes = real_bytes == 0 ? 8 : real_bytes;
     for (const auto& [slot, name] :
@@ -306,6 +314,9 @@ FileLayout layout_of(const PartFile& f, const Output& out) {
     if (extra == 0) {
       p.birth = static_cast<int>(r);
       p.birth_bytes = p.real_bytes;
+    } else {
+      p.metal = static_cast<int>(r);
+      p.metal_bytes = p.real_bytes;
     }
   }
   return lay;
@@ -422,6 +433,33 @@ SnapshotInfo read_ramses(const fs::path& path, const SnapshotReadOptions& option
         cat(excluded, " particles of other RAMSES families (tracers, debris, other, undefined)");
   info.types = select_types(out.info_file, info.npart, options.types);
   info.mass_table_msun.assign(6, 0.0);
+  // Birth epochs and metallicities (RAMSES pm/output_part.f90: tp, zp) of
+  // star particles: read when only stars are selected (dark matter carries
+  // tp = zp = 0, which are not its age and metallicity) and every file has
+  // the record. An isolated run's tp is a code time (age = (time - tp)
+  // unit_t); a cosmological run's is a conformal time, not converted here.
+  const bool stars_only = std::all_of(info.types.begin(), info.types.end(), [&](int t) {
+    return t == 4 || info.npart[static_cast<std::size_t>(t)] == 0;
+  });
+  const bool all_birth = std::all_of(layouts.begin(), layouts.end(),
+                                     [](const FileLayout& l) { return l.npart == 0 || l.plan.birth >= 0; });
+  const bool all_metal = std::all_of(layouts.begin(), layouts.end(),
+                                     [](const FileLayout& l) { return l.npart == 0 || l.plan.metal >= 0; });
+  const bool read_ages = stars_only && all_birth && !info.cosmological;
+  const bool read_metals = stars_only && all_metal;
+  AgeConversion age_conv;
+  age_conv.now = ri.time;
+  age_conv.unit_gyr = ri.unit_t / twcore::units::s_per_gyr;
+  if (read_ages)
+    info.age_source = cat("birth_time (code time; age = (time - birth_time) x unit_t = ", age_conv.unit_gyr,
+                          " Gyr, ", info_name, ")");
+  if (read_metals) info.metallicity_source = "metallicity (mass fraction)";
+  if (stars_only && all_birth && info.cosmological)
+    info.columns_note =
+        "ages not read: a cosmological RAMSES run's birth_time is a conformal time, which "
+        "twmock does not convert";
+  else if (!stars_only && (all_birth || all_metal))
+    info.columns_note = "ages and metallicities read for star particles alone (snapshot.types: [4])";
   Unwrap unwrap;
   if (info.cosmological) unwrap.side = {ri.boxlen, ri.boxlen, ri.boxlen};
   info.box_size_kpc = unwrap.active() ? ri.boxlen * info.length_to_kpc : 0.0;
@@ -431,7 +469,8 @@ SnapshotInfo read_ramses(const fs::path& path, const SnapshotReadOptions& option
   for (const int t : info.types) wanted[static_cast<std::size_t>(t)] = true;
   std::vector<double> col, pos, vel, mass;
   std::vector<std::size_t> keep;
-  ParticleSet chunk;
+  std::vector<unsigned char> kept;
+  ParticleSet chunk, block;  // block: an optional column of a whole block, before the selection
   for (std::size_t k = 0; k < out.part_files.size(); ++k) {
     const PartFile f(out.part_files[k]);
     const FileLayout& lay = layouts[k];
@@ -477,6 +516,26 @@ SnapshotInfo read_ramses(const fs::path& path, const SnapshotReadOptions& option
                     i0);
       store_masses(chunk, mass.data(), nk, info.mass_to_msun, name, "mass", i0);
       for (std::size_t j = 0; j < nk; ++j) chunk.type[j] = static_cast<std::uint8_t>(type[keep[j]]);
+      // An optional record, checked for all m particles of the block (so
+      // that a message names the particle's index in the file), then the
+      // kept ones' values moved into chunk.
+      if (read_ages || read_metals) {
+        kept.assign(m, 0);
+        for (const std::size_t i : keep) kept[i] = 1;
+      }
+      const auto optional_column = [&](int record, int bytes, const char* field,
+                                       std::vector<float> ParticleSet::*to, bool ages_column) {
+        load_reals(f, f.records()[static_cast<std::size_t>(record)], i0, m, bytes, raw, col.data(), field);
+        if (ages_column)
+          store_ages(block, age_conv, col.data(), m, name, field, i0, kept.data());
+        else
+          store_metallicities(block, col.data(), m, 1, name, field, i0, kept.data());
+        (chunk.*to).resize(nk);
+        for (std::size_t j = 0; j < nk; ++j) (chunk.*to)[j] = (block.*to)[keep[j]];
+      };
+      if (read_ages) optional_column(p.birth, p.birth_bytes, "birth_time", &ParticleSet::age, true);
+      if (read_metals)
+        optional_column(p.metal, p.metal_bytes, "metallicity", &ParticleSet::metallicity, false);
       (*sink)(chunk);
     }
   }

@@ -9,6 +9,7 @@
 #include <cstdio>
 #include <cstring>
 #include <fstream>
+#include <stdexcept>
 
 #include "snapshot/ramses_output.hpp"
 #include "snapshot/snapshot_detail.hpp"
@@ -278,6 +279,13 @@ ParticleSet read_snapshot(const fs::path& path, const SnapshotReadOptions& optio
     append(all.vz, chunk.vz);
     append(all.mass, chunk.mass);
     append(all.type, chunk.type);
+    // The readers give a column for every chunk or for none (ParticleSet).
+    if (chunk.has_ages() != all.has_ages() && all.size() != chunk.size())
+      throw std::logic_error("read_snapshot: a reader gave ages for some chunks only");
+    if (chunk.has_metallicities() != all.has_metallicities() && all.size() != chunk.size())
+      throw std::logic_error("read_snapshot: a reader gave metallicities for some chunks only");
+    append(all.age, chunk.age);
+    append(all.metallicity, chunk.metallicity);
   };
   // Binary formats: reserve from the header so that chunks append without
   // reallocation (ASCII has no header: counting would mean parsing twice).
@@ -287,6 +295,8 @@ ParticleSet read_snapshot(const fs::path& path, const SnapshotReadOptions& optio
     const SnapshotInfo head = read_snapshot_info(path, options);
     std::uint64_t total = 0;
     for (const int t : head.types) total += head.npart[static_cast<std::size_t>(t)];
+    if (!head.age_source.empty()) all.age.reserve(static_cast<std::size_t>(total));
+    if (!head.metallicity_source.empty()) all.metallicity.reserve(static_cast<std::size_t>(total));
     all.reserve(static_cast<std::size_t>(total));
     for (auto* v : {&all.x, &all.y, &all.z, &all.vx, &all.vy, &all.vz, &all.mass}) advise_huge_pages(*v);
     advise_huge_pages(all.type);

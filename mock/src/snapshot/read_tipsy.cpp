@@ -262,11 +262,36 @@ SnapshotInfo read_tipsy(const fs::path& path, const SnapshotReadOptions& options
   info.velocity_to_kms = u.velocity_kms;
   info.mass_to_msun = u.mass_msun;
   info.units_source = u.source;
+  // Optional columns (tipsydefs.h): metals in gas and star records, tform
+  // in star records only; read when every selected family has them. tform
+  // is a code time like the header's (bComove = 0: cosmological runs are
+  // refused above), in units of code length / code velocity (G = 1:
+  // sqrt(L^3 / (G M))).
+  bool with_metals = false, with_ages = false, dark_selected = false, gas_selected = false;
+  for (const int t : info.types) {
+    if (t == 0 && lay->count[0] > 0) gas_selected = true;
+    if (t == 1 && lay->count[1] > 0) dark_selected = true;
+  }
+  const bool stars_selected =
+      lay->count[2] > 0 && std::find(info.types.begin(), info.types.end(), 4) != info.types.end();
+  with_metals = (stars_selected || gas_selected) && !dark_selected;
+  with_ages = stars_selected && !gas_selected && !dark_selected;
+  AgeConversion age_conv;
+  age_conv.now = lay->time;
+  age_conv.unit_gyr = u.length_kpc / u.velocity_kms / twcore::units::per_gyr_per_kms_per_kpc;
+  if (with_ages)
+    info.age_source = cat("star tform (code time; age = (time - tform) x ", age_conv.unit_gyr,
+                          " Gyr, code length / code velocity)");
+  if (with_metals) info.metallicity_source = "metals of the gas and star records (mass fraction)";
+  if (stars_selected && !with_ages)
+    info.columns_note = cat("ages not read: only star records have tform, and ",
+                            gas_selected ? "gas" : "dark", " particles are selected too",
+                            with_metals ? "" : "; metallicities not read: dark particles have no metals");
   if (sink == nullptr) return info;
 
   const std::size_t chunk_n = options.chunk_particles;
   std::vector<unsigned char> raw;
-  std::vector<double> pos, vel, mass;
+  std::vector<double> pos, vel, mass, metals, tform;
   ParticleSet chunk;
   std::uint64_t offset = tipsy_header_bytes;
   for (int fam = 0; fam < 3; ++fam) {
@@ -290,8 +315,15 @@ SnapshotInfo read_tipsy(const fs::path& path, const SnapshotReadOptions& options
       pos.resize(3 * m);
       vel.resize(3 * m);
       mass.resize(m);
+      metals.resize(m);
+      tform.resize(m);
+      // metals: gas record's 4th float after the velocities, star record's first; tform after it.
+      const std::size_t extras = static_cast<std::size_t>(4 + 3 * lay->pos_bytes + 3 * lay->vel_bytes);
+      const std::size_t metals_at = extras + (fam == 0 ? 12 : 0);
       for (std::size_t i = 0; i < m; ++i) {
         const unsigned char* r = raw.data() + i * rec;
+        if (with_metals && fam != 1) metals[i] = load_f32(r + metals_at, lay->big_endian);
+        if (with_ages && fam == 2) tform[i] = load_f32(r + extras + 4, lay->big_endian);
         mass[i] = load_f32(r, lay->big_endian);
         for (int k = 0; k < 3; ++k) {
           const unsigned char* p = r + 4 + k * lay->pos_bytes;
@@ -306,6 +338,8 @@ SnapshotInfo read_tipsy(const fs::path& path, const SnapshotReadOptions& options
       store_vectors(chunk, Vector3Field::velocity, vel.data(), m, u.velocity_kms, path.string(),
                     what + " vel", i0);
       store_masses(chunk, mass.data(), m, u.mass_msun, path.string(), what + " mass", i0);
+      if (with_ages) store_ages(chunk, age_conv, tform.data(), m, path.string(), what + " tform", i0);
+      if (with_metals) store_metallicities(chunk, metals.data(), m, 1, path.string(), what + " metals", i0);
       std::fill(chunk.type.begin(), chunk.type.end(), static_cast<std::uint8_t>(t));
       (*sink)(chunk);
     }

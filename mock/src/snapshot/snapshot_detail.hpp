@@ -12,6 +12,7 @@
 #include <string>
 #include <vector>
 
+#include "mock/cosmic_time.hpp"
 #include "mock/snapshot_io.hpp"
 #include "twcore/units.hpp"
 
@@ -73,6 +74,32 @@ void store_masses(ParticleSet& chunk, const double* values, std::size_t n, doubl
 // A constant mass (a mass table's, in code units, times factor) for n particles.
 void fill_masses(ParticleSet& chunk, double table_mass, double factor, std::size_t n, const std::string& file,
                  const std::string& what);
+
+// How a column of formation times becomes ages in Gyr at the snapshot's
+// time (star_columns.cpp). Scale factor (cosmological runs: TNG, EAGLE,
+// FIRE, Gadget-4/AREPO with ComovingIntegrationOn): age = t(a_now) -
+// t(a_form) through the header's cosmology (CosmicClock). Time (isolated
+// runs, tipsy, RAMSES): age = (now - t_form) * unit_gyr.
+struct AgeConversion {
+  std::optional<CosmicClock> clock;  // set: formation scale factors
+  double now = 0.0;                  // the snapshot's a, or its time in code units
+  double unit_gyr = 1.0;             // code time unit (time kind)
+  std::string how;                   // for SnapshotInfo::age_source
+};
+// Fills chunk.age (resized to n) from n formation times. keep (if given)
+// marks the entries that will be kept; the others (TNG wind cells) get age
+// 0 and are not checked. InputError naming file, what, the global index and
+// the value for a non-finite value, a scale factor <= 0, or a formation
+// after the snapshot's time (beyond float rounding: 1e-5 relative).
+void store_ages(ParticleSet& chunk, const AgeConversion& c, const double* tform, std::size_t n,
+                const std::string& file, const std::string& what, std::uint64_t first_index,
+                const unsigned char* keep = nullptr);
+// Fills chunk.metallicity (resized to n) from n mass fractions taken every
+// `stride` values (FIRE: column 0 of (N, 11)); InputError for a value that
+// is not finite or outside [0, 1].
+void store_metallicities(ParticleSet& chunk, const double* z, std::size_t n, std::size_t stride,
+                         const std::string& file, const std::string& what, std::uint64_t first_index,
+                         const unsigned char* keep = nullptr);
 
 // Periodic unwrapping of a galaxy that straddles the box edge: every
 // position (code units) is moved by whole box sides to within half a side

@@ -50,8 +50,24 @@ mock::ParticleSet subset(const mock::ParticleSet& p, const std::vector<int>& typ
   mock::ParticleSet out;
   for (std::size_t i = 0; i < p.size(); ++i)
     if (std::find(types.begin(), types.end(), static_cast<int>(p.type[i])) != types.end())
-      out.push_back(p.x[i], p.y[i], p.z[i], p.vx[i], p.vy[i], p.vz[i], p.mass[i], p.type[i]);
+      out.append_entry(p, i);
   return out;
+}
+
+// Range and mass-weighted mean of an optional column (ages, metallicities).
+void print_column(const char* label, const std::vector<float>& v, const mock::ParticleSet& p,
+                  const char* unit) {
+  if (v.empty()) return;
+  double lo = v[0], hi = v[0], mw = 0.0, m = 0.0;
+  for (std::size_t i = 0; i < v.size(); ++i) {
+    lo = std::min(lo, static_cast<double>(v[i]));
+    hi = std::max(hi, static_cast<double>(v[i]));
+    mw += static_cast<double>(p.mass[i]) * v[i];
+    m += p.mass[i];
+  }
+  std::printf("  %-17s [%.6g, %.6g]%s%s", label, lo, hi, unit[0] ? " " : "", unit);
+  if (m > 0.0) std::printf(", mass-weighted mean %.6g%s%s", mw / m, unit[0] ? " " : "", unit);
+  std::printf("\n");
 }
 
 void print_summary(const std::string& title, const mock::ParticleSet& p, double velocity_radius_kpc) {
@@ -75,6 +91,8 @@ void print_summary(const std::string& title, const mock::ParticleSet& p, double 
   }
   std::printf("  N                 %zu\n", p.size());
   std::printf("  total mass        %.7e Msun\n", mass);
+  print_column("age", p.age, p, "Gyr");
+  print_column("metallicity Z", p.metallicity, p, "");
   const char* axes = "xyz";
   for (int k = 0; k < 3; ++k)
     std::printf("  extent %c          [%.3f, %.3f] kpc\n", axes[k], static_cast<double>(lo[k]),
@@ -152,8 +170,13 @@ void run_info(const InfoArgs& a) {
     std::printf(
         "  excluded          %llu wind-phase cells of type 4 (GFM_StellarFormationTime <= 0: not stars)\n",
         static_cast<unsigned long long>(info.wind_cells_excluded));
-  if (!info.excluded_note.empty()) std::printf("  excluded          %s (not read)\n", info.excluded_note.c_str());
+  if (!info.excluded_note.empty())
+    std::printf("  excluded          %s (not read)\n", info.excluded_note.c_str());
   if (!info.selection_note.empty()) std::printf("  note              %s\n", info.selection_note.c_str());
+  std::printf("  ages              %s\n", info.age_source.empty() ? "not read" : info.age_source.c_str());
+  std::printf("  metallicities     %s\n",
+              info.metallicity_source.empty() ? "not read" : info.metallicity_source.c_str());
+  if (!info.columns_note.empty()) std::printf("  columns note      %s\n", info.columns_note.c_str());
   std::printf("\n");
   for (const int t : info.types)
     print_summary(fmt::format("type {} ({})", t, type_name(t)), subset(all, {t}), a.velocity_radius_kpc);

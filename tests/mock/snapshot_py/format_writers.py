@@ -133,7 +133,7 @@ def write_eagle(path, gal, h=0.6777, a=0.9091, box_cmpc_h=67.77, n_dark=2000, se
         dset(p4, "ParticleIDs", np.arange(n, dtype=np.int64), 1.0, 0.0, 0.0, "Unique particle identifier")
         dset(p4, "StellarFormationTime", rng.uniform(0.1, a, n).astype(np.float32), 1.0, 0.0, 0.0,
              "Expansion factor when star particle was born")
-        dset(p4, "SmoothedMetallicity", np.full(n, 0.02, dtype=np.float32), 1.0, 0.0, 0.0,
+        dset(p4, "SmoothedMetallicity", rng.uniform(0.0, 0.04, n).astype(np.float32), 1.0, 0.0, 0.0,
              "Mass fraction of elements heavier than Helium")
         pd, vd = _dark_halo(n_dark, rng)
         p1 = f.create_group("PartType1")
@@ -209,6 +209,83 @@ def write_tng(path, gal, h=0.6774, a=2.0 / 3.0, box_ckpc_h=35000.0, offset_kpc=(
         dset(p1, "ParticleIDs", np.arange(n, n + n_dark, dtype=np.uint64), 0.0, 0.0, 0.0, 0.0, 0.0, 0.0)
 
 
+# --- GIZMO / FIRE ----------------------------------------------------------
+#
+# GIZMO (Hopkins 2015, MNRAS 450, 53; the GIZMO user guide, "Snapshot &
+# Initial Condition Files" and "Snapshot fields") as the FIRE-2 public data
+# release documents it (Wetzel et al. 2023, ApJS 265, 44, Sect. 4 and the
+# snapshot-field table): one HDF5 file with a Header (NumPart_ThisFile,
+# NumPart_Total, NumPart_Total_HighWord, MassTable, Time = a in a
+# cosmological run, Redshift, BoxSize in ckpc/h, HubbleParam, Omega0,
+# OmegaLambda, NumFilesPerSnapshot, Flag_*), no unit attributes (GIZMO's
+# default code units: kpc/h, 1e10 Msun/h, km/s), PartType4 Coordinates
+# (comoving kpc/h), Velocities (km/s, peculiar v / sqrt(a)), Masses
+# (1e10 Msun/h), StellarFormationTime (the scale factor at formation in a
+# cosmological run, else a code time) and Metallicity (N, 11): mass
+# fractions total, He, C, N, O, Ne, Mg, Si, S, Ca, Fe.
+
+FIRE_ELEMENTS = 11
+
+
+def write_fire(path, gal, h=0.702, a=0.8, omega_m=0.272, omega_l=0.728, cosmological=True, time=1.2,
+               disk_without_ages=False, n_dark=2000, seed=6):
+    """The galaxy as GIZMO star particles. Cosmological (FIRE-2): units
+    ckpc/h, km s^-1 / sqrt(a), 1e10 Msun/h, formation scale factors in
+    (0.05, a). Isolated: Time = `time` code units (kpc, km/s, 1e10 Msun,
+    HubbleParam 1), formation times in (-0.5, time). disk_without_ages
+    puts the first third of the galaxy in PartType2 without formation
+    times or metallicities (an isolated run's old disk). Returns the
+    formation times and metallicities written (float32 values) of the
+    PartType4 particles, and which particles they are."""
+    rng = np.random.default_rng(seed)
+    n = len(gal["mass"])
+    if not cosmological:
+        h, a = 1.0, 1.0
+    # physical kpc -> (c)kpc/h and Msun -> 1e10 Msun/h: GIZMO's default
+    # units, which the file does not state (as a TNG cutout's).
+    lf = h / a
+    vf = 1.0 / np.sqrt(a) if cosmological else 1.0
+    mf = 1e-10 * h
+    star = np.arange(n) >= (n // 3 if disk_without_ages else 0)
+    n4 = int(star.sum())
+    tform = (rng.uniform(0.05, a, n4) if cosmological else rng.uniform(-0.5, time, n4)).astype(np.float32)
+    metals = np.zeros((n4, FIRE_ELEMENTS), dtype=np.float32)
+    metals[:, 0] = rng.uniform(1e-4, 0.04, n4)
+    metals[:, 1] = 0.25 + 0.1 * metals[:, 0]
+    box = 60000.0
+    npart = [0, n_dark, n - n4, 0, n4, 0]
+    with h5py.File(path, "w") as f:
+        hd = f.create_group("Header")
+        _attrs(hd, Time=np.float64(a if cosmological else time),
+               Redshift=np.float64(1.0 / a - 1.0 if cosmological else 0.0),
+               BoxSize=np.float64(box if cosmological else 0.0), HubbleParam=np.float64(h),
+               Omega0=np.float64(omega_m if cosmological else 0.0),
+               OmegaLambda=np.float64(omega_l if cosmological else 0.0),
+               MassTable=np.array([0.0, 1e7 * mf, 0.0, 0.0, 0.0, 0.0]),
+               Flag_Sfr=np.int32(1), Flag_StellarAge=np.int32(1), Flag_Metals=np.int32(FIRE_ELEMENTS),
+               **_counts(npart))
+        # A cosmological box stores positions in [0, BoxSize): the galaxy at
+        # the origin straddles the corner, as in write_tng.
+        wrap = (lambda x: np.mod(x, box)) if cosmological else (lambda x: x)
+        for t, sel in ((2, ~star), (4, star)):
+            if not sel.any():
+                continue
+            g = f.create_group("PartType%d" % t)
+            g.create_dataset("Coordinates", data=wrap(gal["pos"][sel] * lf))
+            g.create_dataset("Velocities", data=(gal["vel"][sel] * vf).astype(np.float32))
+            g.create_dataset("Masses", data=(gal["mass"][sel] * mf).astype(np.float32))
+            g.create_dataset("ParticleIDs", data=np.flatnonzero(sel).astype(np.uint32))
+            if t == 4:
+                g.create_dataset("StellarFormationTime", data=tform)
+                g.create_dataset("Metallicity", data=metals)
+        pd, vd = _dark_halo(n_dark, rng)
+        p1 = f.create_group("PartType1")
+        p1.create_dataset("Coordinates", data=wrap(pd * lf))
+        p1.create_dataset("Velocities", data=(vd * vf).astype(np.float32))
+        p1.create_dataset("ParticleIDs", data=np.arange(n, n + n_dark, dtype=np.uint32))
+    return {"tform": tform.astype(np.float64), "metallicity": metals[:, 0].astype(np.float64), "star": star}
+
+
 # --- tipsy -----------------------------------------------------------------
 #
 # The tipsy standard binary format (the N-body shop, University of
@@ -277,10 +354,13 @@ def write_tipsy(path, gal, kpc_unit=1.0, msol_unit=2.325e5, big_endian=True, n_d
     star["mass"] = gal["mass"] * mf
     star["pos"] = gal["pos"] * lf
     star["vel"] = gal["vel"] / vu
-    star["metals"], star["tform"], star["eps"] = 0.02, rng.uniform(0.0, time, n_star), 0.05
+    star["metals"], star["tform"], star["eps"] = rng.uniform(0.0, 0.04, n_star), rng.uniform(0.0, time, n_star), 0.05
     with open(path, "wb") as f:
         for a in (header, gas, dark, star):
             f.write(a.tobytes())
+    # The star records' tform and metals as written (float32), and the units of time.
+    return {"tform": star["tform"].astype(np.float64), "metallicity": star["metals"].astype(np.float64),
+            "time": time, "time_unit_kpc_per_kms": kpc_unit / vu}
 
 
 # --- Gadget-4 multi-file HDF5 ---------------------------------------------
@@ -474,7 +554,7 @@ def write_ramses_info(path, ncpu, boxlen, time, aexp, unit_l, unit_d, unit_t, h0
 
 def write_ramses(outdir, gal, number=80, ncpu=3, unit_l_kpc=1.0, unit_m_msun=1.0e10, boxlen=600.0,
                  centre_code=None, aexp=1.0, time=0.9, descriptor=True, big_endian=False, long_ids=True,
-                 metals=True, n_dark=2000, seed=5, split=(0.5, 0.0, 0.5)):
+                 metals=True, n_dark=2000, seed=5, split=(0.5, 0.0, 0.5), columns=None):
     """The galaxy as RAMSES star particles (with dark matter to be left
     out), split over `ncpu` CPU files in the proportions `split` (a CPU
     may hold none), positions in [0, boxlen) about `centre_code`
@@ -482,7 +562,9 @@ def write_ramses(outdir, gal, number=80, ncpu=3, unit_l_kpc=1.0, unit_m_msun=1.0
     1/sqrt(G unit_d), as an isolated RAMSES run's units_time). With
     aexp != 1 the info file is a cosmological run's: the units given are
     then the physical ones at aexp (amr/units.f90), positions wrap around
-    the periodic box. Returns the directory."""
+    the periodic box. Returns the directory; `columns` (a dict), if given,
+    receives the stars' birth epochs and metallicities as written, time
+    and unit_t [s]."""
     rng = np.random.default_rng(seed)
     e = ">" if big_endian else "<"
     os.makedirs(outdir, exist_ok=True)
@@ -501,7 +583,9 @@ def write_ramses(outdir, gal, number=80, ncpu=3, unit_l_kpc=1.0, unit_m_msun=1.0
     family = np.concatenate([np.full(n_star, 2), np.full(n_dark, 1)]).astype(np.int8)
     birth = np.concatenate([-rng.uniform(0.01, time, n_star) if aexp != 1.0 else rng.uniform(0.01, time, n_star),
                             np.zeros(n_dark)])
-    metal = np.concatenate([np.full(n_star, 0.02), np.zeros(n_dark)])
+    metal = np.concatenate([rng.uniform(0.0, 0.04, n_star), np.zeros(n_dark)])
+    if columns is not None:
+        columns.update(birth=birth[:n_star].copy(), metallicity=metal[:n_star].copy(), time=time, unit_t=unit_t)
     ident = np.arange(1, n + 1)
     order = rng.permutation(n)  # CPUs hold spatial domains; any split tests the reader
     cuts = np.concatenate([[0], np.round(np.cumsum(split) / np.sum(split) * n).astype(int)])

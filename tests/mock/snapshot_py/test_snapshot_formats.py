@@ -414,6 +414,207 @@ def v_select_two_galaxies(ctx):
     ctx.check(e.returncode != 0 and "holds none of the particles read" in e.stderr, "an empty aperture: an error")
 
 
+# --- ages and metallicities -------------------------------------------------
+#
+# The optional columns, checked against values computed here from what the
+# writer put in the file: `twmock info` prints each column's range and
+# mass-weighted mean with 6 significant digits (so COLUMN_TOL 1e-5
+# relative, with 1e-6 Gyr absolute for ages near 0); ages are stored as
+# float (6e-8 relative). Ages from scale factors are checked against
+# astropy's LambdaCDM (Tcmb0 = 0: no radiation, as twmock's Friedmann
+# integral), an implementation independent of twmock's.
+
+COLUMN_TOL = 1e-5
+
+
+def _column_lines(text):
+    block = [b for b in text.split("\n\n") if "\n  N " in "\n" + b][-1]
+    out = {}
+    for label, key in (("age", "age"), ("metallicity Z", "z")):
+        m = re.search(r"^  %s\s+\[(\S+), (\S+)\](?: Gyr)?, mass-weighted mean (\S+)" % re.escape(label), block, re.M)
+        out[key] = None if m is None else [float(m.group(i)) for i in (1, 2, 3)]
+    return out
+
+
+def _check_column(ctx, text, key, values, weights, what):
+    got = _column_lines(text)[key]
+    if got is None:
+        ctx.check(False, "%s: no %s line in twmock info" % (what, key))
+        return
+    want = [values.min(), values.max(), np.sum(values * weights) / np.sum(weights)]
+    for name, g, w in zip(("min", "max", "mass-weighted mean"), got, want):
+        ctx.check(abs(g - w) <= COLUMN_TOL * abs(w) + (1e-6 if key == "age" else 1e-9),
+                  "%s %s %s %.7g == expected %.7g" % (what, key, name, g, w))
+
+
+def _lcdm_ages(a_form, a_now, h, om, ol):
+    from astropy.cosmology import LambdaCDM
+    c = LambdaCDM(H0=100.0 * h, Om0=om, Ode0=ol, Tcmb0=0.0)
+    return c.age(1.0 / a_now - 1.0).value - c.age(1.0 / a_form - 1.0).value
+
+
+def _has_astropy(ctx):
+    try:
+        import astropy.cosmology  # noqa: F401
+        return True
+    except ImportError:
+        print("skip: astropy missing")
+        return False
+
+
+KPC_PER_KMS_GYR = 1.0 / 1.0227121650537077  # kpc / (km/s) in Gyr
+
+
+def v_ages_eagle(ctx):
+    if not _has_astropy(ctx):
+        sys.exit(77)
+    p = ctx.path("eagle_ages.hdf5")
+    fw.write_eagle(p, ctx.galaxy())
+    with fw.h5py.File(p, "r") as f:
+        hd = f["Header"].attrs
+        sft = f["PartType4/StellarFormationTime"][...].astype(np.float64)
+        z = f["PartType4/SmoothedMetallicity"][...].astype(np.float64)
+        w = f["PartType4/Mass"][...].astype(np.float64)
+        ages = _lcdm_ages(sft, hd["ExpansionFactor"], hd["HubbleParam"], hd["Omega0"], hd["OmegaLambda"])
+    text = ctx.info(p)["text"]
+    print("  " + "\n  ".join(l for l in text.splitlines() if "age" in l or "metallicit" in l))
+    ctx.check("PartType4/StellarFormationTime (formation scale factor" in text and "Friedmann integral" in text,
+              "ages from StellarFormationTime through the Friedmann integral, said so")
+    ctx.check("PartType4/SmoothedMetallicity (mass fraction)" in text, "metallicity from SmoothedMetallicity")
+    _check_column(ctx, text, "age", ages, w, "EAGLE")
+    _check_column(ctx, text, "z", z, w, "EAGLE")
+
+
+def v_ages_tng_wind(ctx):
+    if not _has_astropy(ctx):
+        sys.exit(77)
+    # The straddling cutout with 3% wind cells: wind cells have no age, and
+    # carry none into the stars' columns.
+    box, h, a = 35000.0, 0.6774, 2.0 / 3.0
+    box_kpc = box * a / h
+    p = ctx.path("cutout_ages_wind.hdf5")
+    fw.write_tng(p, ctx.galaxy(), box_ckpc_h=box, h=h, a=a, offset_kpc=(box_kpc - 1.5, 0.8, box_kpc - 0.4),
+                 wind_fraction=0.03, cutout=True)
+    with fw.h5py.File(p, "r") as f:
+        sft = f["PartType4/GFM_StellarFormationTime"][...].astype(np.float64)
+        w = f["PartType4/Masses"][...].astype(np.float64)
+        hd = f["Header"].attrs
+        star = sft > 0.0
+        ages = _lcdm_ages(sft[star], hd["Time"], hd["HubbleParam"], hd["Omega0"], hd["OmegaLambda"])
+    text = ctx.info(p)["text"]
+    ctx.check("PartType4/GFM_StellarFormationTime (formation scale factor" in text, "TNG ages read")
+    _check_column(ctx, text, "age", ages, w[star], "TNG, wind cells excluded")
+
+
+def v_fire(ctx):
+    if not _has_astropy(ctx):
+        sys.exit(77)
+    # FIRE-2 (GIZMO, cosmological, no unit attributes, Metallicity (N, 11)):
+    # the same galaxy as the native file, and its columns.
+    p = ctx.path("snapshot_600.hdf5")
+    h, a, om, ol = 0.702, 0.8, 0.272, 0.728
+    cols = fw.write_fire(p, ctx.galaxy(), h=h, a=a, omega_m=om, omega_l=ol)
+    got = ctx.same_as_native(p, "fire")
+    ctx.check("= 1/(1 + Redshift) and Omega0 = 0.272" in got["text"], "cosmological from Time = 1/(1+z)")
+    ctx.check("PartType4/Metallicity (mass fraction, column 0 (the total) of 11)" in got["text"],
+              "metallicity: column 0 of the (N, 11) dataset")
+    w = ctx.galaxy()["mass"]
+    _check_column(ctx, got["text"], "age", _lcdm_ages(cols["tform"], a, h, om, ol), w, "FIRE")
+    _check_column(ctx, got["text"], "z", cols["metallicity"], w, "FIRE")
+
+
+def v_ages_gizmo_isolated(ctx):
+    # An isolated GIZMO run: StellarFormationTime is a code time (kpc/(km/s)
+    # with kpc, km/s, h = 1); with an old disk (PartType2) that has none,
+    # the default selection (2 and 4) reads no ages, and says why.
+    p = ctx.path("gizmo_isolated.hdf5")
+    cols = fw.write_fire(p, ctx.galaxy(), cosmological=False, time=1.2)
+    text = ctx.info(p)["text"]
+    ctx.check("formation time in code units" in text, "ages from code times")
+    w = ctx.galaxy()["mass"]
+    _check_column(ctx, text, "age", (1.2 - cols["tform"]) * KPC_PER_KMS_GYR, w, "GIZMO isolated")
+    p2 = ctx.path("gizmo_isolated_disk.hdf5")
+    cols = fw.write_fire(p2, ctx.galaxy(), cosmological=False, time=1.2, disk_without_ages=True)
+    text = ctx.info(p2)["text"]
+    ctx.check(re.search(r"ages\s+not read", text) is not None and
+              "ages not read: PartType4 has them but PartType2 not" in text,
+              "types 2 and 4 selected, only 4 has ages: not read, and why")
+    text = ctx.info(p2, "--types", "4")["text"]
+    _check_column(ctx, text, "age", (1.2 - cols["tform"]) * KPC_PER_KMS_GYR, w[cols["star"]], "--types 4")
+
+
+def v_ages_tipsy(ctx):
+    p = ctx.path("ages.00100")
+    cols = fw.write_tipsy(p, ctx.galaxy(), kpc_unit=2.0, msol_unit=2.325e5, big_endian=True)
+    fw.write_changa_param(ctx.path("ages.param"), 2.0, 2.325e5)
+    text = ctx.info(p)["text"]
+    ctx.check("star tform (code time" in text, "tipsy ages from tform")
+    w = ctx.galaxy()["mass"]
+    ages = (cols["time"] - cols["tform"]) * cols["time_unit_kpc_per_kms"] * KPC_PER_KMS_GYR
+    _check_column(ctx, text, "age", ages, w, "tipsy")
+    _check_column(ctx, text, "z", cols["metallicity"], w, "tipsy")
+    text = ctx.info(p, "--types", "0,4")["text"]
+    ctx.check("ages not read: only star records have tform" in text, "gas selected too: no ages, said so")
+    ctx.check(_column_lines(text)["z"] is not None, "gas and stars: metallicities still read")
+
+
+def v_ages_ramses(ctx):
+    for descriptor in (True, False):
+        cols = {}
+        d = fw.write_ramses(ctx.path("output_0009%d" % descriptor), ctx.galaxy(), number=90 + descriptor,
+                            ncpu=2, split=(0.4, 0.6), descriptor=descriptor, columns=cols)
+        text = ctx.info(d)["text"]
+        tag = "RAMSES %s" % ("descriptor" if descriptor else "pre-2017")
+        ctx.check("birth_time (code time" in text, "%s: ages from birth_time" % tag)
+        w = ctx.galaxy()["mass"]
+        ages = (cols["time"] - cols["birth"]) * cols["unit_t"] / 3.15576e16
+        _check_column(ctx, text, "age", ages, w, tag)
+        _check_column(ctx, text, "z", cols["metallicity"], w, tag)
+    d = fw.write_ramses(ctx.path("output_00095"), ctx.galaxy(), number=95, aexp=0.5, boxlen=600.0)
+    text = ctx.info(d)["text"]
+    ctx.check("ages not read: a cosmological RAMSES run's birth_time is a conformal time" in text,
+              "cosmological RAMSES: ages not converted, and said so")
+
+
+def v_ages_hostile(ctx):
+    # Damaged columns in an EAGLE file: one line naming the dataset, the
+    # value and the index; exit 1; nothing read.
+    base = ctx.path("eagle_hostile_base.hdf5")
+    fw.write_eagle(base, ctx.galaxy())
+    cases = [
+        ("nan_age", "PartType4/StellarFormationTime", lambda d: d.__setitem__(17, np.nan),
+         "PartType4/StellarFormationTime: value nan at index 17: expected a finite formation time"),
+        ("future_age", "PartType4/StellarFormationTime", lambda d: d.__setitem__(5, 0.95),
+         "PartType4/StellarFormationTime: value 0.95"),
+        ("zero_age", "PartType4/StellarFormationTime", lambda d: d.__setitem__(3, 0.0),
+         "at index 3: expected a formation scale factor > 0"),
+        ("metal_high", "PartType4/SmoothedMetallicity", lambda d: d.__setitem__(9, 1.5),
+         "PartType4/SmoothedMetallicity: value 1.5 at index 9: expected a metal mass fraction in [0, 1]"),
+        ("metal_nan", "PartType4/SmoothedMetallicity", lambda d: d.__setitem__(0, np.nan),
+         "PartType4/SmoothedMetallicity: value nan at index 0"),
+    ]
+    for tag, name, damage, message in cases:
+        p = ctx.path("eagle_%s.hdf5" % tag)
+        shutil.copy(base, p)
+        with fw.h5py.File(p, "r+") as f:
+            damage(f[name])
+        e = ctx.run("info", p, expect_ok=False)
+        print("  %s: %s" % (tag, e.stderr.strip()))
+        ctx.check(e.returncode == 1 and message in e.stderr and e.stderr.count("\n") == 1,
+                  "%s: one line naming %s, exit 1" % (tag, name))
+    # A column of the wrong length.
+    p = ctx.path("eagle_short_metals.hdf5")
+    shutil.copy(base, p)
+    with fw.h5py.File(p, "r+") as f:
+        z = f["PartType4/SmoothedMetallicity"][...]
+        del f["PartType4/SmoothedMetallicity"]
+        f["PartType4"].create_dataset("SmoothedMetallicity", data=z[:-3])
+    e = ctx.run("info", p, expect_ok=False)
+    print("  short: " + e.stderr.strip())
+    ctx.check(e.returncode == 1 and "PartType4/SmoothedMetallicity: shape (%d): expected (%d)" % (len(z) - 3, len(z))
+              in e.stderr, "a metallicity column of the wrong length: one line naming it")
+
+
 def v_shared_bar_unchanged(ctx):
     # An isolated Gadget-4 run (Time is a time): not cosmological, numbers
     # pinned from main before issue 27 (docs/SNAPSHOTS.md).

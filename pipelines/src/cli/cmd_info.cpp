@@ -14,6 +14,7 @@
 #include "cli/snapshot_read_args.hpp"
 #include "mock/snapshot_io.hpp"
 #include "mock/snapshot_tools.hpp"
+#include "mock/subhalo_catalogue.hpp"
 #include "twcore/error.hpp"
 #include "twcore/units.hpp"
 
@@ -25,6 +26,8 @@ struct InfoArgs {
   std::string snapshot;
   SnapshotReadArgs read;
   double velocity_radius_kpc = 2.0;
+  std::string catalogue;  // a SUBFIND group catalogue: list its largest subhaloes
+  int largest = 10;
 };
 
 const char* type_name(int t) {
@@ -134,6 +137,34 @@ void print_summary(const std::string& title, const mock::ParticleSet& p, double 
               peak.r_outer_kpc, inner.a2);
 }
 
+// The largest subhaloes of a group catalogue, by stellar mass (SubhaloMassType[4],
+// else the number of star particles).
+void print_subhaloes(const InfoArgs& a, const mock::SnapshotInfo& info) {
+  const mock::SubhaloCatalogue c = mock::read_subhalo_catalogue(a.catalogue, info);
+  std::vector<const mock::Subhalo*> order;
+  for (const mock::Subhalo& h : c.subhaloes) order.push_back(&h);
+  const auto key = [](const mock::Subhalo* h) {
+    return h->stellar_mass_msun ? *h->stellar_mass_msun : static_cast<double>(h->len_type[4]);
+  };
+  std::stable_sort(order.begin(), order.end(), [&](auto* l, auto* r) { return key(l) > key(r); });
+  const std::size_t n = std::min(order.size(), static_cast<std::size_t>(std::max(a.largest, 0)));
+  std::printf("subhaloes (%s)\n", c.path.string().c_str());
+  std::printf("  catalogue         %s, %d file(s), %zu subhaloes; the %zu largest by %s:\n",
+              c.flavour.c_str(), c.num_files, c.subhaloes.size(), n,
+              !c.subhaloes.empty() && c.subhaloes.front().stellar_mass_msun ? "stellar mass" : "star count");
+  std::printf("  %8s  %14s  %12s  %12s  %s\n", "index", "M* [Msun]", "N stars", "first star",
+              "SubhaloPos (physical kpc)");
+  for (std::size_t k = 0; k < n; ++k) {
+    const mock::Subhalo& h = *order[k];
+    std::printf("  %8llu  %14s  %12llu  %12llu  (%.4f, %.4f, %.4f)\n",
+                static_cast<unsigned long long>(h.index),
+                h.stellar_mass_msun ? fmt::format("{:.6e}", *h.stellar_mass_msun).c_str() : "-",
+                static_cast<unsigned long long>(h.len_type[4]),
+                static_cast<unsigned long long>(h.offset_type[4]), h.pos_kpc[0], h.pos_kpc[1], h.pos_kpc[2]);
+  }
+  std::printf("\n");
+}
+
 void run_info(const InfoArgs& a) {
   const mock::SnapshotReadOptions o = a.read.options();
   mock::SnapshotInfo info;
@@ -178,6 +209,7 @@ void run_info(const InfoArgs& a) {
               info.metallicity_source.empty() ? "not read" : info.metallicity_source.c_str());
   if (!info.columns_note.empty()) std::printf("  columns note      %s\n", info.columns_note.c_str());
   std::printf("\n");
+  if (!a.catalogue.empty()) print_subhaloes(a, info);
   for (const int t : info.types)
     print_summary(fmt::format("type {} ({})", t, type_name(t)), subset(all, {t}), a.velocity_radius_kpc);
   if (info.types.size() > 1)
@@ -198,6 +230,10 @@ void add_info_command(CLI::App& app) {
                   "of its files) or ASCII columns x y z vx vy vz m [type]")
       ->required();
   args->read.add_to(cmd);
+  cmd->add_option("--catalogue", args->catalogue,
+                  "SUBFIND group catalogue of this snapshot (Gadget-4 or TNG fof_subhalo_tab_NNN[.K].hdf5):\n"
+                  "list its largest subhaloes (index, stellar mass, star count, position)");
+  cmd->add_option("--largest", args->largest, "How many subhaloes --catalogue lists")->capture_default_str();
   cmd->add_option("--velocity-radius-kpc", args->velocity_radius_kpc,
                   "Sphere about the centre for the systemic velocity")
       ->capture_default_str();

@@ -632,3 +632,62 @@ def write_ramses(outdir, gal, number=80, ncpu=3, unit_l_kpc=1.0, unit_m_msun=1.0
     write_ramses_info(os.path.join(outdir, "info_%s.txt" % nb), ncpu, boxlen, time, aexp, unit_l, unit_d, unit_t,
                       h0=h0, omega_m=0.3 if aexp != 1.0 else 0.0, omega_l=0.7 if aexp != 1.0 else 0.0)
     return outdir
+
+
+# --- SUBFIND / FoF group catalogues ----------------------------------------
+#
+# IllustrisTNG / Illustris (the TNG data specifications, "Group catalogs";
+# Nelson et al. 2019, ComAC 6, 2, Sect. 3): groups_NNN/fof_subhalo_tab_NNN.K.hdf5
+# with Header attributes Ngroups_ThisFile, Ngroups_Total, Nsubgroups_ThisFile,
+# Nsubgroups_Total, NumFiles (and the run's Time, Redshift, BoxSize,
+# HubbleParam, Omega0, OmegaLambda); Group/GroupLenType (int32, Ngroups x 6),
+# GroupFirstSub (int32, -1 for a group without subhaloes), GroupNsubs
+# (int32); Subhalo/SubhaloLenType (int32, N x 6), SubhaloPos (float32,
+# ckpc/h), SubhaloMassType (float32, 1e10 Msun/h), SubhaloGrNr. The
+# snapshot holds each group's particles contiguously by type, its
+# subhaloes first and in order, then its fuzz; the offsets are not stored
+# in the catalogue (they follow from these lengths, or from the separate
+# offsets files).
+# Gadget-4 (the Gadget-4 documentation, "Group catalogues", HDF5 format):
+# fof_subhalo_tab_NNN[.K].hdf5 with Header Ngroups_ThisFile, Ngroups_Total,
+# Nsubhalos_ThisFile, Nsubhalos_Total, NumFiles; Group/GroupLenType,
+# GroupOffsetType, GroupFirstSub, GroupNsubs; Subhalo/SubhaloLenType,
+# SubhaloOffsetType, SubhaloPos, SubhaloMassType, SubhaloGroupNr, in the
+# snapshot's code units.
+
+def write_subfind(path, group_len, group_nsubs, sub_len, sub_pos_code, sub_mass_code, layout="tng",
+                  h=0.6774, a=2.0 / 3.0, box_code=35000.0):
+    """A one-file group catalogue. group_len (Ng, 6) and sub_len (Ns, 6)
+    are particle counts by type; group g's subhaloes are the next
+    group_nsubs[g] of the catalogue, in order (SUBFIND's order)."""
+    group_len, sub_len = np.asarray(group_len), np.asarray(sub_len)
+    ng, ns = len(group_len), len(sub_len)
+    first = np.cumsum(np.concatenate([[0], group_nsubs[:-1]])).astype(np.int64)
+    first = np.where(np.asarray(group_nsubs) > 0, first, -1)
+    grnr = np.repeat(np.arange(ng), group_nsubs)
+    with h5py.File(path, "w") as f:
+        hd = f.create_group("Header")
+        nsub_key = "Nsubgroups" if layout == "tng" else "Nsubhalos"
+        _attrs(hd, Ngroups_ThisFile=np.int32(ng), Ngroups_Total=np.int32(ng), NumFiles=np.int32(1),
+               Time=np.float64(a), Redshift=np.float64(1.0 / a - 1.0), BoxSize=np.float64(box_code),
+               HubbleParam=np.float64(h), Omega0=np.float64(0.3089), OmegaLambda=np.float64(0.6911),
+               **{nsub_key + "_ThisFile": np.int32(ns), nsub_key + "_Total": np.int32(ns)})
+        g = f.create_group("Group")
+        g.create_dataset("GroupLenType", data=group_len.astype(np.int32))
+        g.create_dataset("GroupFirstSub", data=first.astype(np.int32))
+        g.create_dataset("GroupNsubs", data=np.asarray(group_nsubs, dtype=np.int32))
+        s = f.create_group("Subhalo")
+        s.create_dataset("SubhaloLenType", data=sub_len.astype(np.int32))
+        s.create_dataset("SubhaloPos", data=np.asarray(sub_pos_code, dtype=np.float32))
+        s.create_dataset("SubhaloMassType", data=np.asarray(sub_mass_code, dtype=np.float32))
+        s.create_dataset("SubhaloGrNr" if layout == "tng" else "SubhaloGroupNr", data=grnr.astype(np.int32))
+        if layout == "gadget4":
+            goff = np.concatenate([np.zeros((1, 6)), np.cumsum(group_len, axis=0)[:-1]]).astype(np.int64)
+            soff = np.zeros((ns, 6), dtype=np.int64)
+            for k in range(ng):
+                at = goff[k].copy()
+                for j in range(first[k], first[k] + group_nsubs[k]) if group_nsubs[k] > 0 else ():
+                    soff[j] = at
+                    at += sub_len[j]
+            g.create_dataset("GroupOffsetType", data=goff)
+            s.create_dataset("SubhaloOffsetType", data=soff)

@@ -414,6 +414,79 @@ def v_select_two_galaxies(ctx):
     ctx.check(e.returncode != 0 and "holds none of the particles read" in e.stderr, "an empty aperture: an error")
 
 
+def v_catalogue_listing(ctx):
+    # A TNG box of two galaxies (A, then 500 fuzz stars of A's group, then
+    # B: half of A's particles turned by 90 deg) with its group catalogue
+    # in the TNG layout (offsets from the lengths) and in Gadget-4's
+    # (SubhaloOffsetType): `twmock info --catalogue` lists both subhaloes,
+    # largest first, with their star counts, first stars and physical
+    # positions; damaged catalogues are one-line errors.
+    g = ctx.galaxy()
+    h, a, box = 0.6774, 2.0 / 3.0, 35000.0
+    rng = np.random.default_rng(7)
+    p1, p2 = np.array([10.0, 20.0, 5.0]), np.array([-60.0, 50.0, 0.0])
+    rot = np.array([[0.0, -1.0, 0.0], [1.0, 0.0, 0.0], [0.0, 0.0, 1.0]])
+    n_a, n_f = len(g["mass"]), 500
+    fuzz = p1 + rng.normal(0.0, 30.0, (n_f, 3))
+    gal = {"pos": np.concatenate([g["pos"] + p1, fuzz, (g["pos"][::2] @ rot.T) + p2]),
+           "vel": np.concatenate([g["vel"], rng.normal(0.0, 100.0, (n_f, 3)), g["vel"][::2] @ rot.T]),
+           "mass": np.concatenate([g["mass"], np.full(n_f, 1e5), g["mass"][::2]])}
+    n_b = len(g["mass"][::2])
+    snap = ctx.path("snap_two_099.hdf5")
+    fw.write_tng(snap, gal, h=h, a=a, box_ckpc_h=box)
+    ckpc_h = fw.KPC_CM / fw.CM_PER_KPC * h / a
+    mass_code = fw.MSUN_G / fw.G_PER_1E10MSUN * h
+    m_a, m_b = g["mass"].sum(), g["mass"][::2].sum()
+    group_len = [[0, 1500, 0, 0, n_a + n_f, 0], [0, 500, 0, 0, n_b, 0], [0, 0, 0, 0, 0, 0]]
+    sub_len = [[0, 1000, 0, 0, n_a, 0], [0, 300, 0, 0, n_b, 0]]
+    pos_code = [np.mod(p1 * ckpc_h, box), np.mod(p2 * ckpc_h, box)]
+    mass = [[0, 0, 0, 0, m_a * mass_code, 0], [0, 0, 0, 0, m_b * mass_code, 0]]
+    # SubhaloPos is float32 (TNG specification): at 23000 ckpc/h its rounding is 0.003 kpc, so
+    # the listed position is compared with the stored value converted (to the 4 printed decimals).
+    stored = [np.asarray(p, dtype=np.float32).astype(np.float64) / ckpc_h for p in pos_code]
+    want = [(0, m_a, n_a, 0, stored[0]), (1, m_b, n_b, n_a + n_f, stored[1])]
+    for layout in ("tng", "gadget4"):
+        cat = ctx.path("fof_subhalo_tab_099_%s.hdf5" % layout)
+        fw.write_subfind(cat, group_len, [1, 1, 0], sub_len, pos_code, mass, layout=layout, h=h, a=a, box_code=box)
+        text = ctx.run("info", snap, "--catalogue", cat).stdout
+        rows = re.findall(r"^\s+(\d+)\s+(\S+)\s+(\d+)\s+(\d+)\s+\(([^)]*)\)$", text, re.M)
+        print("  %s: %s" % (layout, rows))
+        ctx.check(len(rows) == 2, "%s: two subhaloes listed" % layout)
+        for row, (idx, m, n, first, pos) in zip(rows, want):
+            got_pos = np.array([float(x) for x in row[4].split(",")])
+            ctx.check(int(row[0]) == idx and abs(float(row[1]) / m - 1.0) <= 1e-6 and int(row[2]) == n
+                      and int(row[3]) == first and np.all(np.abs(got_pos - pos) <= 2e-4),
+                      "%s: subhalo %d: M* %s (%.7g), N %s (%d), first %s (%d), position %s (%s)" %
+                      (layout, idx, row[1], m, row[2], n, row[3], first, row[4], pos))
+    # Damaged catalogues.
+    bad = [("overrun", "gadget4", lambda sl, gl, ns: sl[1].__setitem__(4, n_b + 1),
+            "Subhalo 1: particles %d + %d of type 4 overrun the snapshot's %d" % (n_a + n_f, n_b + 1, n_a + n_f + n_b)),
+           ("subhaloes_exceed_group", "tng", lambda sl, gl, ns: sl[0].__setitem__(4, n_a + n_f + 1),
+            "Group 0: its subhaloes hold %d particles of type 4 but GroupLenType says %d" % (n_a + n_f + 1, n_a + n_f)),
+           ("group_lengths_overrun", "tng", lambda sl, gl, ns: gl[1].__setitem__(4, n_b + 10),
+            "Group/GroupLenType: the groups hold %d particles of type 4 but the snapshot has %d" %
+            (n_a + n_f + n_b + 10, n_a + n_f + n_b))]
+    for tag, layout, damage, message in bad:
+        sl, gl, ns = [list(r) for r in sub_len], [list(r) for r in group_len], [1, 1, 0]
+        damage(sl, gl, ns)
+        cat = ctx.path("fof_bad_%s.hdf5" % tag)
+        fw.write_subfind(cat, gl, ns, sl, pos_code, mass, layout=layout, h=h, a=a, box_code=box)
+        e = ctx.run("info", snap, "--catalogue", cat, expect_ok=False)
+        print("  %s: %s" % (tag, e.stderr.strip()))
+        ctx.check(e.returncode == 1 and message in e.stderr and e.stderr.count("\n") == 1,
+                  "%s: one line, exit 1" % tag)
+    cat = ctx.path("fof_bad_first_sub.hdf5")
+    fw.write_subfind(cat, group_len, [1, 1, 0], sub_len, pos_code, mass, layout="tng", h=h, a=a, box_code=box)
+    with fw.h5py.File(cat, "r+") as f:
+        f["Group/GroupFirstSub"][1] = 5
+    e = ctx.run("info", snap, "--catalogue", cat, expect_ok=False)
+    print("  first_sub: " + e.stderr.strip())
+    ctx.check(e.returncode == 1 and "Group 1: GroupFirstSub = 5, GroupNsubs = 1: expected subhaloes within the "
+              "catalogue's 2" in e.stderr, "GroupFirstSub out of range: one line, exit 1")
+    e = ctx.run("info", snap, "--catalogue", ctx.path("no_such_catalogue.hdf5"), expect_ok=False)
+    ctx.check(e.returncode == 1 and e.stderr.count("\n") == 1, "a missing catalogue: one line, exit 1")
+
+
 # --- ages and metallicities -------------------------------------------------
 #
 # The optional columns, checked against values computed here from what the

@@ -14,6 +14,7 @@ packages=(
   python3-setuptools python3-wheel python3-venv  # pip install --no-build-isolation . (pyproject.toml)
   python3-unyt  # tests/python/test_units.py: unyt arrays as arguments
   python3-mypy  # tests/python/test_typing.py: the .pyi stubs
+  python3-yt  # twmock.from_yt (python/twmock/_yt.py) and tests/python/test_from_yt.py
   python3-nbclient python3-nbformat python3-ipykernel  # tests/python/test_notebook.py: examples/tutorial.ipynb
   tmux  # the terminal progress-line test
   chromium  # twmock report checked in a headless browser (ctest -L browser)

@@ -32,6 +32,7 @@ import numpy as np
 from . import _twmock as _c
 from . import _display, _units
 from ._twmock import Maps, Snapshot
+from ._yt import from_yt
 
 __version__ = _c.__version__
 __all__ = [
@@ -40,6 +41,7 @@ __all__ = [
     "RunResult",
     "Snapshot",
     "config_keys",
+    "from_yt",
     "intrinsic",
     "make_galaxy",
     "measure",

@@ -14,6 +14,7 @@
 #include "cli/snapshot_read_args.hpp"
 #include "mock/snapshot_io.hpp"
 #include "mock/snapshot_tools.hpp"
+#include "mock/subhalo_catalogue.hpp"
 #include "twcore/error.hpp"
 #include "twcore/units.hpp"
 
@@ -25,6 +26,8 @@ struct InfoArgs {
   std::string snapshot;
   SnapshotReadArgs read;
   double velocity_radius_kpc = 2.0;
+  std::string catalogue;  // a SUBFIND group catalogue: list its largest subhaloes
+  int largest = 10;
 };
 
 const char* type_name(int t) {
@@ -50,8 +53,24 @@ mock::ParticleSet subset(const mock::ParticleSet& p, const std::vector<int>& typ
   mock::ParticleSet out;
   for (std::size_t i = 0; i < p.size(); ++i)
     if (std::find(types.begin(), types.end(), static_cast<int>(p.type[i])) != types.end())
-      out.push_back(p.x[i], p.y[i], p.z[i], p.vx[i], p.vy[i], p.vz[i], p.mass[i], p.type[i]);
+      out.append_entry(p, i);
   return out;
+}
+
+// Range and mass-weighted mean of an optional column (ages, metallicities).
+void print_column(const char* label, const std::vector<float>& v, const mock::ParticleSet& p,
+                  const char* unit) {
+  if (v.empty()) return;
+  double lo = v[0], hi = v[0], mw = 0.0, m = 0.0;
+  for (std::size_t i = 0; i < v.size(); ++i) {
+    lo = std::min(lo, static_cast<double>(v[i]));
+    hi = std::max(hi, static_cast<double>(v[i]));
+    mw += static_cast<double>(p.mass[i]) * v[i];
+    m += p.mass[i];
+  }
+  std::printf("  %-17s [%.6g, %.6g]%s%s", label, lo, hi, unit[0] ? " " : "", unit);
+  if (m > 0.0) std::printf(", mass-weighted mean %.6g%s%s", mw / m, unit[0] ? " " : "", unit);
+  std::printf("\n");
 }
 
 void print_summary(const std::string& title, const mock::ParticleSet& p, double velocity_radius_kpc) {
@@ -75,6 +94,8 @@ void print_summary(const std::string& title, const mock::ParticleSet& p, double 
   }
   std::printf("  N                 %zu\n", p.size());
   std::printf("  total mass        %.7e Msun\n", mass);
+  print_column("age", p.age, p, "Gyr");
+  print_column("metallicity Z", p.metallicity, p, "");
   const char* axes = "xyz";
   for (int k = 0; k < 3; ++k)
     std::printf("  extent %c          [%.3f, %.3f] kpc\n", axes[k], static_cast<double>(lo[k]),
@@ -116,6 +137,34 @@ void print_summary(const std::string& title, const mock::ParticleSet& p, double 
               peak.r_outer_kpc, inner.a2);
 }
 
+// The largest subhaloes of a group catalogue, by stellar mass (SubhaloMassType[4],
+// else the number of star particles).
+void print_subhaloes(const InfoArgs& a, const mock::SnapshotInfo& info) {
+  const mock::SubhaloCatalogue c = mock::read_subhalo_catalogue(a.catalogue, info);
+  std::vector<const mock::Subhalo*> order;
+  for (const mock::Subhalo& h : c.subhaloes) order.push_back(&h);
+  const auto key = [](const mock::Subhalo* h) {
+    return h->stellar_mass_msun ? *h->stellar_mass_msun : static_cast<double>(h->len_type[4]);
+  };
+  std::stable_sort(order.begin(), order.end(), [&](auto* l, auto* r) { return key(l) > key(r); });
+  const std::size_t n = std::min(order.size(), static_cast<std::size_t>(std::max(a.largest, 0)));
+  std::printf("subhaloes (%s)\n", c.path.string().c_str());
+  std::printf("  catalogue         %s, %d file(s), %zu subhaloes; the %zu largest by %s:\n",
+              c.flavour.c_str(), c.num_files, c.subhaloes.size(), n,
+              !c.subhaloes.empty() && c.subhaloes.front().stellar_mass_msun ? "stellar mass" : "star count");
+  std::printf("  %8s  %14s  %12s  %12s  %s\n", "index", "M* [Msun]", "N stars", "first star",
+              "SubhaloPos (physical kpc)");
+  for (std::size_t k = 0; k < n; ++k) {
+    const mock::Subhalo& h = *order[k];
+    std::printf("  %8llu  %14s  %12llu  %12llu  (%.4f, %.4f, %.4f)\n",
+                static_cast<unsigned long long>(h.index),
+                h.stellar_mass_msun ? fmt::format("{:.6e}", *h.stellar_mass_msun).c_str() : "-",
+                static_cast<unsigned long long>(h.len_type[4]),
+                static_cast<unsigned long long>(h.offset_type[4]), h.pos_kpc[0], h.pos_kpc[1], h.pos_kpc[2]);
+  }
+  std::printf("\n");
+}
+
 void run_info(const InfoArgs& a) {
   const mock::SnapshotReadOptions o = a.read.options();
   mock::SnapshotInfo info;
@@ -152,9 +201,15 @@ void run_info(const InfoArgs& a) {
     std::printf(
         "  excluded          %llu wind-phase cells of type 4 (GFM_StellarFormationTime <= 0: not stars)\n",
         static_cast<unsigned long long>(info.wind_cells_excluded));
-  if (!info.excluded_note.empty()) std::printf("  excluded          %s (not read)\n", info.excluded_note.c_str());
+  if (!info.excluded_note.empty())
+    std::printf("  excluded          %s (not read)\n", info.excluded_note.c_str());
   if (!info.selection_note.empty()) std::printf("  note              %s\n", info.selection_note.c_str());
+  std::printf("  ages              %s\n", info.age_source.empty() ? "not read" : info.age_source.c_str());
+  std::printf("  metallicities     %s\n",
+              info.metallicity_source.empty() ? "not read" : info.metallicity_source.c_str());
+  if (!info.columns_note.empty()) std::printf("  columns note      %s\n", info.columns_note.c_str());
   std::printf("\n");
+  if (!a.catalogue.empty()) print_subhaloes(a, info);
   for (const int t : info.types)
     print_summary(fmt::format("type {} ({})", t, type_name(t)), subset(all, {t}), a.velocity_radius_kpc);
   if (info.types.size() > 1)
@@ -175,6 +230,10 @@ void add_info_command(CLI::App& app) {
                   "of its files) or ASCII columns x y z vx vy vz m [type]")
       ->required();
   args->read.add_to(cmd);
+  cmd->add_option("--catalogue", args->catalogue,
+                  "SUBFIND group catalogue of this snapshot (Gadget-4 or TNG fof_subhalo_tab_NNN[.K].hdf5):\n"
+                  "list its largest subhaloes (index, stellar mass, star count, position)");
+  cmd->add_option("--largest", args->largest, "How many subhaloes --catalogue lists")->capture_default_str();
   cmd->add_option("--velocity-radius-kpc", args->velocity_radius_kpc,
                   "Sphere about the centre for the systemic velocity")
       ->capture_default_str();

@@ -15,6 +15,8 @@ packages=(
   python3-unyt  # tests/python/test_units.py: unyt arrays as arguments
   python3-mypy  # tests/python/test_typing.py: the .pyi stubs
   python3-nbclient python3-nbformat python3-ipykernel  # tests/python/test_notebook.py: examples/tutorial.ipynb
+  python3-hypothesis  # tests/python/property_arrays.py: generated hostile arrays and keywords
+  python3-tqdm  # twmock.run(progress=True): the bar (a plain line without it; tests/python/test_interrupt.py)
   tmux  # the terminal progress-line test
   chromium  # twmock report checked in a headless browser (ctest -L browser)
   clang libclang-rt-14-dev libomp-14-dev  # libFuzzer targets (scripts/fuzz.sh)

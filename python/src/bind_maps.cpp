@@ -13,6 +13,7 @@
 #include <mutex>
 #include <vector>
 
+#include "array_args.hpp"
 #include "maps.hpp"
 #include "mock/observe.hpp"
 #include "mock/voronoi.hpp"
@@ -50,17 +51,20 @@ py::object optional_view(const py::object& owner, std::optional<twcore::Image>& 
   return image ? py::object(image_view(owner, *image)) : py::object(py::none());
 }
 
-// A 2-D array of any real dtype (views, any strides) into an Image;
-// non-finite values are reported in `bad`.
-twcore::Image to_image(const py::array& a, const char* name, int nx, int ny, std::vector<std::uint8_t>& bad) {
-  const py::array_t<double> d = py::array_t<double>::ensure(a);
-  if (!d || d.ndim() != 2)
-    throw twcore::ConfigError(std::string("Maps.from_arrays: ") + name +
-                              ": expected a 2-D array of numbers (ny, nx)");
-  if (d.shape(0) != ny || d.shape(1) != nx)
-    throw twcore::ConfigError(std::string("Maps.from_arrays: ") + name + " has shape (" +
-                              std::to_string(d.shape(0)) + ", " + std::to_string(d.shape(1)) +
-                              ") but flux has (" + std::to_string(ny) + ", " + std::to_string(nx) + ")");
+// A 2-D array of real numbers (any dtype, byte order and strides; bool
+// where `values` allows it: the mask) into an Image; non-finite values are
+// reported in `bad`. Read with the GIL held: no other Python thread can
+// resize or write the array while it is copied.
+twcore::Image to_image(const py::object& obj, const char* name, int nx, int ny, std::vector<std::uint8_t>& bad,
+                       Values values = Values::real) {
+  const std::string arg = std::string("Maps.from_arrays: ") + name;
+  const py::array a = checked_array(obj, arg, values);
+  if (a.ndim() != 2)
+    throw twcore::ConfigError(arg + " has shape " + shape_text(a) + ": expected a 2-D array (ny, nx)");
+  if (a.shape(0) != ny || a.shape(1) != nx)
+    throw twcore::ConfigError(arg + " has shape " + shape_text(a) + " but flux has (" + std::to_string(ny) +
+                              ", " + std::to_string(nx) + ")");
+  const py::array_t<double> d = as_float64(a, arg);
   twcore::Image out(nx, ny);
   const auto r = d.unchecked<2>();
   for (int iy = 0; iy < ny; ++iy) {
@@ -76,15 +80,27 @@ twcore::Image to_image(const py::array& a, const char* name, int nx, int ny, std
   return out;
 }
 
-Maps from_arrays(const py::array& flux, const py::array& vel, double spaxel_arcsec, double distance_mpc,
+Maps from_arrays(const py::object& flux_obj, const py::object& vel, double spaxel_arcsec, double distance_mpc,
                  std::optional<double> incl_deg, double pa_disk_deg,
                  std::optional<std::pair<double, double>> centre_pix, const py::object& sigma,
                  const py::object& flux_err, const py::object& vel_err, const py::object& mask,
                  const py::object& binid) {
-  if (flux.ndim() != 2) throw twcore::ConfigError("Maps.from_arrays: flux: expected a 2-D array (ny, nx)");
+  const py::array flux = checked_array(flux_obj, "Maps.from_arrays: flux", Values::real);
+  if (flux.ndim() != 2)
+    throw twcore::ConfigError("Maps.from_arrays: flux has shape " + shape_text(flux) +
+                              ": expected a 2-D array (ny, nx)");
+  if (flux.shape(0) < 1 || flux.shape(1) < 1)
+    throw twcore::ConfigError("Maps.from_arrays: flux has shape " + shape_text(flux) + ": the map is empty");
+  // Image sizes are int; and every plane given, its mask and the TW sums'
+  // per-spaxel arrays are a few doubles per spaxel (16 for a margin).
+  constexpr py::ssize_t max_side = 1 << 20;
+  if (flux.shape(0) > max_side || flux.shape(1) > max_side)
+    throw twcore::ConfigError("Maps.from_arrays: flux has shape " + shape_text(flux) + ": at most " +
+                              std::to_string(max_side) + " spaxels a side");
+  check_fits_in_memory(static_cast<double>(flux.shape(0)) * static_cast<double>(flux.shape(1)) * 16.0 * 8.0,
+                       "Maps.from_arrays: flux", "maps of shape " + shape_text(flux));
   const int ny = static_cast<int>(flux.shape(0));
   const int nx = static_cast<int>(flux.shape(1));
-  if (nx < 1 || ny < 1) throw twcore::ConfigError("Maps.from_arrays: flux: the map is empty");
   Maps out;
   out.source = "arrays";
   twcore::MapSet& m = *out.maps;
@@ -100,13 +116,13 @@ Maps from_arrays(const py::array& flux, const py::array& vel, double spaxel_arcs
   if (!mask.is_none()) {
     // Non-zero = masked, as twmock's MASK extension and the survey masks.
     std::vector<std::uint8_t> none(bad.size(), 0);
-    const twcore::Image mk = to_image(mask, "mask", nx, ny, none);
+    const twcore::Image mk = to_image(mask, "mask", nx, ny, none, Values::real_or_bool);
     for (std::size_t k = 0; k < bad.size(); ++k)
       if (mk.values()[k] != 0.0 || none[k]) bad[k] = 1;
   }
   if (!binid.is_none()) {
     std::vector<std::uint8_t> none(bad.size(), 0);
-    const twcore::Image b = to_image(binid, "binid", nx, ny, none);
+    const twcore::Image b = to_image(binid, "binid", nx, ny, none);  // integral values, checked below
     std::vector<int> ids(bad.size());
     for (std::size_t k = 0; k < ids.size(); ++k) {
       const double v = b.values()[k];

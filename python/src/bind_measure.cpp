@@ -102,7 +102,11 @@ void bind_measure(py::module_& m) {
         for (const auto& s : sets)
           if (s.rfind("tw.footprint=", 0) == 0)
             o.footprint = resolve_config({s}, "twmock.measure").tw.footprint;
-        const twcore::MapSet& ms = *maps.maps;
+        // A copy taken with the GIL held: the planes are writable numpy views
+        // (maps.vel[...] = ...) and the geometry settable (maps.incl = ...),
+        // so another Python thread could change them while TW runs without
+        // the GIL; the measurement is of the maps as they were at the call.
+        const twcore::MapSet ms = *maps.maps;
         if (!ms.geometry.incl_deg)
           throw twcore::ConfigError(
               "twmock.measure: the maps have no inclination: set maps.incl (or give "

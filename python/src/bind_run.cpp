@@ -1,9 +1,12 @@
 // twmock.run (a campaign, exactly `twmock run`: the same loader, planner,
-// executor and outputs) and twmock.intrinsic (exactly `twmock intrinsic`).
+// executor and outputs) and twmock.intrinsic (exactly `twmock intrinsic`),
+// both stopped by Ctrl-C and followed by a progress callback
+// (interruptible.hpp).
 #include <pybind11/stl.h>
 
 #include <optional>
 
+#include "interruptible.hpp"
 #include "module.hpp"
 #include "pipelines/campaign.hpp"
 #include "pipelines/config_loader.hpp"
@@ -21,7 +24,7 @@ void bind_run(py::module_& m) {
       "_run",
       [](const std::optional<std::string>& config_path, const std::vector<std::string>& sets,
          const std::vector<std::string>& snapshots, const std::string& out, bool resume, bool quiet,
-         int threads, const std::string& fft_wisdom, bool fft_measure) {
+         int threads, const std::string& fft_wisdom, bool fft_measure, const py::object& progress) {
         if (threads < 0 || threads > pipelines::max_thread_count())
           throw twcore::ConfigError("threads = " + std::to_string(threads) + ": expected 0 (all cores) to " +
                                     std::to_string(pipelines::max_thread_count()) +
@@ -49,10 +52,12 @@ void bind_run(py::module_& m) {
         settings.version = TWMOCK_VERSION;
         settings.git_hash = TWMOCK_GIT_HASH;
         pipelines::RunSummary s;
-        {
-          py::gil_scoped_release release;
-          s = pipelines::run_campaign(plan, pipelines::make_pipeline_executor_factory(settings), options);
-        }
+        run_interruptible(
+            [&](const StepHook& hook) {
+              options.on_progress = hook;
+              s = pipelines::run_campaign(plan, pipelines::make_pipeline_executor_factory(settings), options);
+            },
+            progress, "twmock.run");
         py::dict d;
         d["out"] = options.out_dir.string();
         d["n_tasks"] = s.n_tasks;
@@ -62,12 +67,13 @@ void bind_run(py::module_& m) {
         return d;
       },
       py::arg("config"), py::arg("sets"), py::arg("snapshots"), py::arg("out"), py::arg("resume"),
-      py::arg("quiet"), py::arg("threads"), py::arg("fft_wisdom"), py::arg("fft_measure"));
+      py::arg("quiet"), py::arg("threads"), py::arg("fft_wisdom"), py::arg("fft_measure"),
+      py::arg("progress") = py::none());
 
   m.def(
       "_intrinsic",
       [](const std::vector<std::string>& snapshots, const std::vector<std::string>& read_sets,
-         const std::optional<std::string>& out, const py::kwargs& kw) {
+         const std::optional<std::string>& out, const py::object& progress, const py::kwargs& kw) {
         pipelines::IntrinsicInputs in;
         for (const auto& s : snapshots) {
           const auto files = pipelines::expand_snapshot_glob(s);
@@ -127,18 +133,20 @@ void bind_run(py::module_& m) {
         pv.snapshots = in.snapshots;
         pv.all_modes = all_modes;
         std::string json;
-        {
-          py::gil_scoped_release release;
-          const mock::IntrinsicReport report = pipelines::run_intrinsic(in, &notes);
-          json = pipelines::intrinsic_json(report, o, pv);
-          if (out) pipelines::write_intrinsic_outputs(report, o, *out, pv);
-        }
+        run_interruptible(
+            [&](const StepHook& hook) {
+              in.progress = hook;
+              const mock::IntrinsicReport report = pipelines::run_intrinsic(in, &notes);
+              json = pipelines::intrinsic_json(report, o, pv);
+              if (out) pipelines::write_intrinsic_outputs(report, o, *out, pv);
+            },
+            progress, "twmock.intrinsic");
         py::dict d;
         d["json"] = json;
         d["notes"] = notes;
         return d;
       },
-      py::arg("snapshots"), py::arg("read_sets"), py::arg("out"));
+      py::arg("snapshots"), py::arg("read_sets"), py::arg("out"), py::arg("progress") = py::none());
 }
 
 }  // namespace twmock_python

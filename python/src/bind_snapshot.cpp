@@ -13,9 +13,11 @@
 #include "mock/snapshot_io.hpp"
 #include "mock/snapshot_prepare.hpp"
 #include "mock/snapshot_tools.hpp"
+#include "array_args.hpp"
 #include "module.hpp"
 #include "snapshot.hpp"
 #include "twcore/error.hpp"
+#include "twcore/csv_table.hpp"
 
 namespace twmock_python {
 
@@ -31,28 +33,33 @@ void to_frame(mock::ParticleSet& p, bool recentre, bool align_bar) {
 }
 
 // Column k of an (n, 3) array, or a 1-D array of n values, into `out`;
-// strided reads, so views and any float dtype need no intermediate copy.
+// strided reads, so views need no intermediate copy. A finite value beyond
+// float32's range (stored as inf) is refused here, where it is still known.
 template <class T>
-void copy_column(const py::array& a, int column, std::vector<float>& out, std::size_t n) {
+void copy_column(const py::array& a, int column, std::vector<float>& out, std::size_t n, const std::string& name) {
   const auto* base = static_cast<const char*>(a.data());
   const py::ssize_t s0 = a.strides(0);
   const py::ssize_t s1 = a.ndim() == 2 ? a.strides(1) : 0;
   out.resize(n);
-  for (std::size_t i = 0; i < n; ++i)
-    out[i] = static_cast<float>(
-        *reinterpret_cast<const T*>(base + static_cast<py::ssize_t>(i) * s0 + column * s1));
+  for (std::size_t i = 0; i < n; ++i) {
+    const T v = *reinterpret_cast<const T*>(base + static_cast<py::ssize_t>(i) * s0 + column * s1);
+    out[i] = static_cast<float>(v);
+    if (std::isfinite(v) && !std::isfinite(out[i]))
+      throw twcore::ConfigError("Snapshot.from_arrays: " + name + ": value " + twcore::format_number(v) +
+                                " (particle " + std::to_string(i) +
+                                ") is beyond float32's range (particles are stored as float32)");
+  }
 }
 
-void fill_column(const py::array& a, int column, std::vector<float>& out, std::size_t n) {
+// Native float32 and float64 are read in place; any other real dtype
+// (integers, float16, long double, a swapped byte order) through numpy's
+// cast to float64 (array_args.hpp).
+void fill_column(const py::array& a, int column, std::vector<float>& out, std::size_t n, const std::string& name) {
   const char kind = a.dtype().kind();
-  if (kind == 'f' && a.itemsize() == 4) return copy_column<float>(a, column, out, n);
-  if (kind == 'f' && a.itemsize() == 8) return copy_column<double>(a, column, out, n);
-  // Other dtypes (integers, float16, long double): through float64.
-  const py::array_t<double> d = py::array_t<double>::ensure(a);
-  if (!d)
-    throw twcore::ConfigError("cannot convert an array of dtype " + py::str(a.dtype()).cast<std::string>() +
-                              " to float");
-  copy_column<double>(d, column, out, n);
+  const bool native = a.dtype().attr("isnative").cast<bool>();
+  if (native && kind == 'f' && a.itemsize() == 4) return copy_column<float>(a, column, out, n, name);
+  if (native && kind == 'f' && a.itemsize() == 8) return copy_column<double>(a, column, out, n, name);
+  copy_column<double>(as_float64(a, "Snapshot.from_arrays: " + name), column, out, n, name);
 }
 
 // Every value finite and the masses >= 0, as the file readers require (one
@@ -74,59 +81,74 @@ void check_particles(const mock::ParticleSet& p) {
   }
 }
 
-Snapshot from_arrays(const py::array& pos, const py::array& vel, const py::object& mass,
-                     const py::object& type) {
-  auto shape_of = [](const py::array& a) {
-    std::string s = "(";
-    for (py::ssize_t k = 0; k < a.ndim(); ++k) s += (k ? ", " : "") + std::to_string(a.shape(k));
-    return s + (a.ndim() == 1 ? ",)" : ")");
-  };
+// A Gadget type 0-5, or a ValueError naming the particle (-1: one for all).
+std::uint8_t gadget_type(long long v, py::ssize_t particle) {
+  if (v < 0 || v > 5)
+    throw twcore::ConfigError("Snapshot.from_arrays: type = " + std::to_string(v) +
+                              (particle >= 0 ? " (particle " + std::to_string(particle) + ")" : std::string()) +
+                              ": expected a Gadget type 0 to 5");
+  return static_cast<std::uint8_t>(v);
+}
+
+// The arrays are read here, with the GIL held: no other Python thread can
+// resize, free or write them while they are copied into the set's columns,
+// and nothing of them is kept (observe() reads the copy).
+Snapshot from_arrays(const py::object& pos_obj, const py::object& vel_obj, const py::object& mass_obj,
+                     const py::object& type_obj) {
+  const std::string ctx = "Snapshot.from_arrays: ";
+  const py::array pos = checked_array(pos_obj, ctx + "pos", Values::real);
+  const py::array vel = checked_array(vel_obj, ctx + "vel", Values::real);
   for (const auto& [a, name] : {std::pair{pos, "pos"}, std::pair{vel, "vel"}}) {
     if (a.ndim() != 2 || a.shape(1) != 3)
-      throw twcore::ConfigError(std::string("Snapshot.from_arrays: ") + name + " has shape " + shape_of(a) +
-                                ": expected (N, 3) (kpc, km/s)");
+      throw twcore::ConfigError(ctx + name + " has shape " + shape_text(a) + ": expected (N, 3) (kpc, km/s)");
   }
   const auto n = static_cast<std::size_t>(pos.shape(0));
   if (static_cast<std::size_t>(vel.shape(0)) != n)
-    throw twcore::ConfigError("Snapshot.from_arrays: vel has " + std::to_string(vel.shape(0)) +
-                              " rows but pos has " + std::to_string(n));
-  if (n == 0) throw twcore::ConfigError("Snapshot.from_arrays: no particles (pos has 0 rows)");
+    throw twcore::ConfigError(ctx + "vel has " + std::to_string(vel.shape(0)) + " rows but pos has " +
+                              std::to_string(n));
+  if (n == 0) throw twcore::ConfigError(ctx + "no particles (pos has 0 rows)");
+  // Seven float columns and a type byte per particle.
+  check_fits_in_memory(static_cast<double>(n) * (7.0 * sizeof(float) + 1.0), ctx + "pos",
+                       std::to_string(n) + " particles");
+  const py::array m = checked_array(mass_obj, ctx + "mass", Values::real);
+  if (m.ndim() > 1 || (m.ndim() == 1 && static_cast<std::size_t>(m.shape(0)) != n))
+    throw twcore::ConfigError(ctx + "mass has shape " + shape_text(m) + ": expected (" + std::to_string(n) +
+                              ",) or one number (Msun)");
+  py::array t;
+  if (!type_obj.is_none()) {
+    t = checked_array(type_obj, ctx + "type", Values::integers);
+    if (t.ndim() > 1 || (t.ndim() == 1 && static_cast<std::size_t>(t.shape(0)) != n))
+      throw twcore::ConfigError(ctx + "type has shape " + shape_text(t) + ": expected (" + std::to_string(n) +
+                                ",) or one Gadget type 0 to 5");
+  }
   Snapshot s;
   s.source = "arrays";
   mock::ParticleSet& p = *s.particles;
   std::vector<float>* pc[] = {&p.x, &p.y, &p.z};
   std::vector<float>* vc[] = {&p.vx, &p.vy, &p.vz};
   for (int k = 0; k < 3; ++k) {
-    fill_column(pos, k, *pc[k], n);
-    fill_column(vel, k, *vc[k], n);
+    const std::string col = "[:, " + std::to_string(k) + "]";
+    fill_column(pos, k, *pc[k], n, "pos" + col);
+    fill_column(vel, k, *vc[k], n, "vel" + col);
   }
-  const py::array m = py::array::ensure(mass);
   if (m.ndim() == 0) {
-    p.mass.assign(n, static_cast<float>(mass.cast<double>()));
+    const py::array_t<double> d = as_float64(m, ctx + "mass");
+    p.mass.assign(n, static_cast<float>(*d.data()));
   } else {
-    if (m.ndim() != 1 || static_cast<std::size_t>(m.shape(0)) != n)
-      throw twcore::ConfigError("Snapshot.from_arrays: mass has shape " + shape_of(m) + ": expected (" +
-                                std::to_string(n) + ",) or one number (Msun)");
-    fill_column(m, 0, p.mass, n);
+    fill_column(m, 0, p.mass, n, "mass");
   }
-  if (type.is_none()) {
+  if (!t) {
     p.type.assign(n, 4);  // stars
   } else {
-    const py::array_t<int> t = py::array_t<int, py::array::forcecast>::ensure(type);
+    // Integers only (checked_array): the cast to int64 is exact, or wraps a
+    // uint64 above 2^63 to a negative value, refused as such.
+    const auto ti = py::array_t<long long, py::array::forcecast>::ensure(t);
     if (t.ndim() == 0) {
-      p.type.assign(n, static_cast<std::uint8_t>(type.cast<int>()));
+      p.type.assign(n, gadget_type(*ti.data(), -1));
     } else {
-      if (t.ndim() != 1 || static_cast<std::size_t>(t.shape(0)) != n)
-        throw twcore::ConfigError("Snapshot.from_arrays: type has shape " + shape_of(t) + ": expected (" +
-                                  std::to_string(n) + ",)");
+      const auto r = ti.unchecked<1>();
       p.type.resize(n);
-      for (std::size_t i = 0; i < n; ++i) {
-        const int v = t.at(static_cast<py::ssize_t>(i));
-        if (v < 0 || v > 5)
-          throw twcore::ConfigError("Snapshot.from_arrays: type = " + std::to_string(v) + " (particle " +
-                                    std::to_string(i) + "): expected a Gadget type 0 to 5");
-        p.type[i] = static_cast<std::uint8_t>(v);
-      }
+      for (py::ssize_t i = 0; i < static_cast<py::ssize_t>(n); ++i) p.type[i] = gadget_type(r(i), i);
     }
   }
   check_particles(p);
@@ -136,7 +158,7 @@ Snapshot from_arrays(const py::array& pos, const py::array& vel, const py::objec
 
 // A read-only numpy view of one column of the snapshot's particle set; the
 // view owns a reference to that set, so it stays valid whatever happens to
-// the Snapshot (a frame change then works on a copy: see detach()).
+// the Snapshot (a frame change works on a copy: see change_frame()).
 template <class T>
 py::array particle_view(const Snapshot& s, const std::vector<T>& column) {
   auto* owner = new std::shared_ptr<const mock::ParticleSet>(s.particles);
@@ -147,12 +169,19 @@ py::array particle_view(const Snapshot& s, const std::vector<T>& column) {
   return a;
 }
 
-// Before a frame change in place: particles shared with Maps (observe()
-// keeps them for the error bars' resamplings) or with views are copied
-// first, so that what was observed is never moved after the fact.
-mock::ParticleSet& detach(Snapshot& s) {
-  if (s.particles.use_count() > 1) s.particles = std::make_shared<mock::ParticleSet>(*s.particles);
-  return *s.particles;
+// A frame change "in place" as Python sees it: made on a copy of the
+// particles with the GIL released, swapped in when done. What shares the old
+// set (Maps made by observe(), which keep the particles for the error bars'
+// resamplings; column views; an observe() running in another thread) keeps
+// reading it unchanged, so nothing is ever moved under a reader.
+template <class F>
+void change_frame(Snapshot& s, F&& change) {
+  auto copy = std::make_shared<mock::ParticleSet>(*s.particles);
+  {
+    py::gil_scoped_release release;
+    change(*copy);
+  }
+  s.particles = std::move(copy);
 }
 
 py::dict vec3(const mock::Vec3& v) {
@@ -184,7 +213,7 @@ void bind_snapshot(py::module_& m) {
       .def_readonly("notes", &Snapshot::notes)
       .def_static(
           "_from_arrays",
-          [](const py::array& pos, const py::array& vel, const py::object& mass, const py::object& type) {
+          [](const py::object& pos, const py::object& vel, const py::object& mass, const py::object& type) {
             return from_arrays(pos, vel, mass, type);
           },
           py::arg("pos"), py::arg("vel"), py::arg("mass"), py::arg("type") = py::none())
@@ -192,11 +221,7 @@ void bind_snapshot(py::module_& m) {
           "to_disk_frame",
           [](Snapshot& s) {
             mock::DiskFrameReport r;
-            {
-              mock::ParticleSet& p = detach(s);
-              py::gil_scoped_release release;
-              r = mock::to_disk_frame(p);
-            }
+            change_frame(s, [&r](mock::ParticleSet& p) { r = mock::to_disk_frame(p); });
             py::dict d;
             d["centre_kpc"] = vec3(r.centre);
             d["velocity_kms"] = vec3(r.velocity);
@@ -209,17 +234,13 @@ void bind_snapshot(py::module_& m) {
       .def(
           "centre",
           [](Snapshot& s) {
-            mock::ParticleSet& p = detach(s);
-            py::gil_scoped_release release;
-            to_frame(p, true, false);
+            change_frame(s, [](mock::ParticleSet& p) { to_frame(p, true, false); });
           },
           "Centre on the particles and make the disk prograde, in place (snapshot.centre without align_bar).")
       .def(
           "align_bar",
           [](Snapshot& s) {
-            mock::ParticleSet& p = detach(s);
-            py::gil_scoped_release release;
-            to_frame(p, false, true);
+            change_frame(s, [](mock::ParticleSet& p) { to_frame(p, false, true); });
           },
           "Rotate about z so that the bar lies along +x, in place (snapshot.align_bar without centre).")
       .def(

@@ -30,7 +30,7 @@ from collections.abc import Mapping
 import numpy as np
 
 from . import _twmock as _c
-from . import _display, _units
+from . import _args, _display, _progress, _units
 from ._twmock import Maps, Snapshot
 
 __version__ = _c.__version__
@@ -452,14 +452,25 @@ def _snapshot_from_arrays(pos, vel, mass, type=None):
     Raises
     ------
     ValueError
-        A shape, a non-finite value or a negative mass (naming the array and
-        the particle), or a quantity not convertible to the argument's unit.
+        A shape, a length that differs from pos's, no particles, a
+        non-finite value or a negative mass (naming the array and the
+        particle), more particles than memory holds, or a quantity not
+        convertible to the argument's unit.
+    TypeError
+        An array that does not hold real numbers (object, complex, bool,
+        str), or a type array that does not hold integers.
+
+    Notes
+    -----
+    The arrays are copied (into float32 columns) before the call returns;
+    read-only, strided, big-endian and memory-mapped arrays give the
+    numbers their values are.
     """
-    ctx = "Snapshot.from_arrays: "
-    pos = _units.to_unit(pos, "kpc", ctx + "pos")
-    vel = _units.to_unit(vel, "km/s", ctx + "vel")
-    mass = _units.to_unit(mass, "Msun", ctx + "mass")
-    return Snapshot._from_arrays(np.asanyarray(pos), np.asanyarray(vel), mass, type)
+    ctx = "Snapshot.from_arrays"
+    pos = _args.array(_units.to_unit(pos, "kpc", ctx + ": pos"), "pos", ctx)
+    vel = _args.array(_units.to_unit(vel, "km/s", ctx + ": vel"), "vel", ctx)
+    mass = _args.array(_units.to_unit(mass, "Msun", ctx + ": mass"), "mass", ctx)
+    return Snapshot._from_arrays(pos, vel, mass, _args.optional_array(type, "type", ctx))
 
 
 Snapshot.from_arrays = staticmethod(_snapshot_from_arrays)
@@ -602,10 +613,24 @@ def _maps_from_arrays(
     -------
     Maps
 
+    Raises
+    ------
+    ValueError
+        A shape that is not flux's, an empty or oversized map, a
+        non-finite or out-of-range number (incl, spaxel_arcsec, ...), a
+        non-integer binid, a masked array with masked values as mask or
+        binid; each naming the argument.
+    TypeError
+        An array that does not hold real numbers (object, complex, str;
+        bool except for mask), or a number that is not a real number.
+
     Notes
     -----
     incl_deg and pa_disk_deg are the old spellings of incl and pa_disk
-    (DeprecationWarning).
+    (DeprecationWarning). The arrays are copied before the call returns;
+    read-only, strided, big-endian and memory-mapped arrays give the
+    numbers their values are; a masked array's masked values mask their
+    spaxels.
     """
     ctx = "Maps.from_arrays"
     given = {k: v for k, v in (("incl", incl), ("pa_disk", pa_disk)) if v is not None}
@@ -617,21 +642,23 @@ def _maps_from_arrays(
     pa_disk = given.get("pa_disk", 90.0)
     flux, flux_err = _units.strip_same_unit([flux, flux_err], ["flux", "flux_err"], ctx)
     kms = {k: _units.to_unit(v, "km/s", f"{ctx}: {k}") for k, v in (("vel", vel), ("sigma", sigma), ("vel_err", vel_err))}
-    arr = np.asanyarray
-    opt = lambda a: None if a is None else arr(a)  # noqa: E731
+    planes = {"flux": flux, "vel": kms["vel"], "sigma": kms["sigma"], "flux_err": flux_err, "vel_err": kms["vel_err"]}
+    # A masked array's masked values are NaN: the spaxel is masked, as a NaN in the plane masks it.
+    a = {k: _args.optional_array(v, k, ctx, masked_as_nan=True) for k, v in planes.items()}
+    number = lambda name, value, unit: _args.real(_units.to_unit(value, unit, f"{ctx}: {name}"), name, ctx)  # noqa: E731
     return Maps._from_arrays(
-        arr(flux),
-        arr(kms["vel"]),
-        float(_units.to_unit(spaxel_arcsec, "arcsec", f"{ctx}: spaxel_arcsec")),
-        float(_units.to_unit(distance_mpc, "Mpc", f"{ctx}: distance_mpc")),
-        None if incl is None else float(_units.to_unit(incl, "deg", f"{ctx}: incl")),
-        float(_units.to_unit(pa_disk, "deg", f"{ctx}: pa_disk")),
-        None if centre_pix is None else (float(centre_pix[0]), float(centre_pix[1])),
-        opt(kms["sigma"]),
-        opt(flux_err),
-        opt(kms["vel_err"]),
-        opt(mask),
-        opt(binid),
+        a["flux"],
+        a["vel"],
+        number("spaxel_arcsec", spaxel_arcsec, "arcsec"),
+        number("distance_mpc", distance_mpc, "Mpc"),
+        None if incl is None else number("incl", incl, "deg"),
+        number("pa_disk", pa_disk, "deg"),
+        None if centre_pix is None else _args.pair(centre_pix, "centre_pix", ctx),
+        a["sigma"],
+        a["flux_err"],
+        a["vel_err"],
+        _args.optional_array(mask, "mask", ctx),
+        _args.optional_array(binid, "binid", ctx),
     )
 
 
@@ -717,6 +744,7 @@ def run(
     threads=0,
     fft_wisdom=None,
     fft_measure=False,
+    progress=None,
 ):
     """A campaign, exactly `twmock run` (its outputs in `out`, docs/OUTPUTS.md).
 
@@ -734,10 +762,21 @@ def run(
     resume, quiet, threads, fft_wisdom, fft_measure
         As the command's --resume, --quiet, --threads, --fft-wisdom,
         --fft-measure.
+    progress : bool or callable, optional
+        True: a tqdm bar (if tqdm is importable, else a line on stderr);
+        a callable: called as progress(done, total) in tasks, from the
+        calling thread, after each completed group of tasks.
 
     Returns
     -------
     RunResult
+
+    Raises
+    ------
+    KeyboardInterrupt
+        Ctrl-C (checked every 0.1 s): the run stops after the groups in
+        progress, as `twmock run` on SIGINT: its temporary files removed,
+        no output written, the groups done kept for resume=True.
     """
     sets = []
     path = None
@@ -756,17 +795,20 @@ def run(
         else:
             sets.append(f"{key}={_yaml(_in_key_unit(key, value))}")
     snaps = [snapshots] if isinstance(snapshots, (str, os.PathLike)) else list(snapshots)
-    summary = _c._run(
-        path,
-        sets,
-        [os.fspath(s) for s in snaps],
-        "" if out is None else os.fspath(out),
-        bool(resume),
-        bool(quiet),
-        _check_threads(threads),
-        "" if fft_wisdom is None else os.fspath(fft_wisdom),
-        bool(fft_measure),
-    )
+    threads = _check_threads(threads)
+    with _progress.callback(progress, "tasks", "twmock.run") as callback:
+        summary = _c._run(
+            path,
+            sets,
+            [os.fspath(s) for s in snaps],
+            "" if out is None else os.fspath(out),
+            bool(resume),
+            bool(quiet),
+            threads,
+            "" if fft_wisdom is None else os.fspath(fft_wisdom),
+            bool(fft_measure),
+            callback,
+        )
     return RunResult(summary)
 
 
@@ -774,7 +816,7 @@ def _children_top():
     return sorted({p.split(".")[0] for p in _FIELDS})
 
 
-def intrinsic(snapshots, *, out=None, **options):
+def intrinsic(snapshots, *, out=None, progress=None, **options):
     """The simulation's own truth from its particles, exactly `twmock intrinsic`
     (docs/INTRINSIC.md): pattern speed, bar angle, A2, bar length, Re,
     corotation.
@@ -792,17 +834,28 @@ def intrinsic(snapshots, *, out=None, **options):
         asymmetric_drift (default True), all_modes; and the `snapshot:` read
         keys types, format, units. Quantities are converted to the unit
         their name ends with.
+    progress : bool or callable, optional
+        As run()'s, in snapshots analysed.
 
     Returns
     -------
     dict
         The intrinsic.json summary, with the readers' notes.
+
+    Raises
+    ------
+    KeyboardInterrupt
+        Ctrl-C: the analysis stops after the snapshot in progress, before
+        any file is written.
     """
     snaps = [snapshots] if isinstance(snapshots, (str, os.PathLike)) else list(snapshots)
     read_keys = {k: options.pop(k) for k in list(options) if k in ("types", "format", "units")}
     options = {k: _units.by_suffix(k, v, "twmock.intrinsic") for k, v in options.items()}
     read_sets = _overrides(["snapshot"], read_keys, "twmock.intrinsic")
-    raw = _c._intrinsic([os.fspath(s) for s in snaps], read_sets, None if out is None else os.fspath(out), **options)
+    with _progress.callback(progress, "snapshots", "twmock.intrinsic") as callback:
+        raw = _c._intrinsic(
+            [os.fspath(s) for s in snaps], read_sets, None if out is None else os.fspath(out), callback, **options
+        )
     summary = json.loads(raw["json"])
     summary["notes"] = raw["notes"]
     return summary

@@ -4,7 +4,7 @@
 # quantity (astropy, unyt, pynbody) converted to it: typed as Any-like Quantity.
 from collections.abc import Mapping, Sequence
 from os import PathLike
-from typing import Any, Literal, Optional, Union
+from typing import Any, Callable, Literal, Optional, Union
 
 import numpy as np
 import numpy.typing as npt
@@ -15,6 +15,8 @@ Path = Union[str, PathLike[str]]
 Quantity = Any  # astropy Quantity, unyt_array, pynbody SimArray (twmock._units)
 Number = Union[float, int, Quantity]
 Array = Union[npt.ArrayLike, Quantity]
+# run() and intrinsic(): True (a tqdm bar, else a line), or called with (done, total).
+Progress = Union[None, bool, Callable[[int, int], object]]
 
 class Snapshot:
     @property
@@ -172,5 +174,8 @@ def run(
     threads: int = ...,
     fft_wisdom: Optional[Path] = ...,
     fft_measure: bool = ...,
+    progress: Progress = ...,
 ) -> RunResult: ...
-def intrinsic(snapshots: Union[Path, Sequence[Path]], *, out: Optional[Path] = ..., **options: Any) -> dict[str, Any]: ...
+def intrinsic(
+    snapshots: Union[Path, Sequence[Path]], *, out: Optional[Path] = ..., progress: Progress = ..., **options: Any
+) -> dict[str, Any]: ...

@@ -4,6 +4,7 @@
 // (intrinsic.json and CSVs). `twmock intrinsic` and the campaign executor
 // (snapshot.omega_true: intrinsic) both call this.
 #include <filesystem>
+#include <functional>
 #include <optional>
 #include <string>
 #include <vector>
@@ -26,6 +27,11 @@ struct IntrinsicInputs {
   std::string time_unit = "header";
   mock::IntrinsicOptions options;
   mock::PatternSpeedMethod method = mock::PatternSpeedMethod::automatic;
+  // Called with (snapshots analysed, snapshots) before the first is read and
+  // after each; it may throw to stop the analysis (nothing is written: the
+  // files come after). The Python module's progress callback and
+  // KeyboardInterrupt (python/src/interruptible.hpp).
+  std::function<void(std::size_t done, std::size_t total)> progress;
 };
 
 // ConfigError unless `time_unit` is header, code or a time unit; `where`

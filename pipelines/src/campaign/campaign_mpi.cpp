@@ -139,6 +139,7 @@ RunSummary run_campaign_mpi(const CampaignPlan& plan, const ExecutorFactory& fac
     if (!done.has(g)) pending.push_back(g);
 
   Progress progress(plan.tasks.size(), options.quiet, stderr, options.progress_interval_s);
+  progress.set_hook(options.on_progress);
   progress.set_initial(summary.n_recovered);
   std::size_t n_done = summary.n_recovered, n_journaled = 0;
 

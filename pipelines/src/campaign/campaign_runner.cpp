@@ -63,6 +63,7 @@ RunSummary run_campaign(const CampaignPlan& plan, const ExecutorFactory& factory
   const int outer = across_groups ? max_threads : 1;
 
   Progress progress(n_tasks, options.quiet, stderr, options.progress_interval_s);
+  progress.set_hook(options.on_progress);
   progress.set_initial(summary.n_recovered);
   std::size_t n_done = summary.n_recovered;
   std::size_t n_journaled = 0;
@@ -80,6 +81,7 @@ RunSummary run_campaign(const CampaignPlan& plan, const ExecutorFactory& factory
   };
 
   try {
+    if (options.on_progress) options.on_progress(n_done, n_tasks);  // may stop the run before any group
     // Plans every FFT before any group runs (and before a thread starts),
     // from the run's stored wisdom on resume, and stores it for a later --resume.
     if (!pending.empty())

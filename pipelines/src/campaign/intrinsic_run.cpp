@@ -106,6 +106,7 @@ mock::IntrinsicReport run_intrinsic(const IntrinsicInputs& in, std::vector<std::
   }
   if (n > 1) mock::check_series_times(times, in.snapshots, 2, "a series");
   mock::IntrinsicSeries series(in.options);
+  if (in.progress) in.progress(0, n);
   for (std::size_t k = 0; k < n; ++k) {
     mock::SnapshotInfo info;
     mock::ParticleSet p = mock::read_snapshot(in.snapshots[k], in.read, &info);
@@ -134,6 +135,7 @@ mock::IntrinsicReport run_intrinsic(const IntrinsicInputs& in, std::vector<std::
     }
     if (source.empty()) source = src;
     series.add(std::move(p), t, in.snapshots[k]);
+    if (in.progress) in.progress(k + 1, n);
   }
   mock::IntrinsicReport r = series.finish(in.method);
   r.time_unit_source = source;

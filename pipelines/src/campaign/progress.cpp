@@ -34,6 +34,7 @@ Progress::Progress(std::size_t total, bool quiet, std::FILE* stream, double log_
 void Progress::set_initial(std::size_t done) { initial_ = done; }
 
 void Progress::update(std::size_t done) {
+  if (hook_) hook_(done, total_);
   if (quiet_) return;
   const auto now = std::chrono::steady_clock::now();
   const double since = std::chrono::duration<double>(now - last_).count();

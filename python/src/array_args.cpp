@@ -10,15 +10,22 @@ namespace {
 // c complex, O object, S/U strings, M/m datetimes, V structured or void.
 std::string kind_text(char kind) {
   switch (kind) {
-    case 'b': return "bool";
-    case 'c': return "complex numbers (give the real part, np.real, if that is what is meant)";
-    case 'O': return "Python objects (dtype object: convert with np.asarray(x, dtype=float))";
+    case 'b':
+      return "bool";
+    case 'c':
+      return "complex numbers (give the real part, np.real, if that is what is meant)";
+    case 'O':
+      return "Python objects (dtype object: convert with np.asarray(x, dtype=float))";
     case 'S':
-    case 'U': return "strings";
+    case 'U':
+      return "strings";
     case 'M':
-    case 'm': return "dates or time spans";
-    case 'V': return "structured records (give one field)";
-    default: return std::string("values of kind '") + kind + "'";
+    case 'm':
+      return "dates or time spans";
+    case 'V':
+      return "structured records (give one field)";
+    default:
+      return std::string("values of kind '") + kind + "'";
   }
 }
 
@@ -26,14 +33,16 @@ std::string kind_text(char kind) {
 
 py::array checked_array(const py::handle& obj, const std::string& name, Values values) {
   py::array a = py::array::ensure(obj);
-  if (!a) throw py::type_error(name + ": expected an array of numbers, got " + std::string(py::str(py::type::handle_of(obj).attr("__name__"))));
+  if (!a)
+    throw py::type_error(name + ": expected an array of numbers, got " +
+                         std::string(py::str(py::type::handle_of(obj).attr("__name__"))));
   const char kind = a.dtype().kind();
   const bool ok = kind == 'i' || kind == 'u' || (kind == 'f' && values != Values::integers) ||
                   (kind == 'b' && values == Values::real_or_bool);
   if (!ok) {
-    const std::string expected = values == Values::integers ? "integers" : values == Values::real_or_bool
-                                                                              ? "numbers or bool"
-                                                                              : "real numbers";
+    const std::string expected = values == Values::integers       ? "integers"
+                                 : values == Values::real_or_bool ? "numbers or bool"
+                                                                  : "real numbers";
     throw py::type_error(name + ": dtype " + std::string(py::str(a.dtype())) + " holds " + kind_text(kind) +
                          ": expected " + expected);
   }

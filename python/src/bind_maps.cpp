@@ -55,8 +55,8 @@ py::object optional_view(const py::object& owner, std::optional<twcore::Image>& 
 // where `values` allows it: the mask) into an Image; non-finite values are
 // reported in `bad`. Read with the GIL held: no other Python thread can
 // resize or write the array while it is copied.
-twcore::Image to_image(const py::object& obj, const char* name, int nx, int ny, std::vector<std::uint8_t>& bad,
-                       Values values = Values::real) {
+twcore::Image to_image(const py::object& obj, const char* name, int nx, int ny,
+                       std::vector<std::uint8_t>& bad, Values values = Values::real) {
   const std::string arg = std::string("Maps.from_arrays: ") + name;
   const py::array a = checked_array(obj, arg, values);
   if (a.ndim() != 2)
@@ -219,7 +219,8 @@ twcore::MapSet observe_view(const mock::ParticleSet& particles, const pipelines:
   mock::Projector& projector = lease.projector();
   twcore::MapSet maps = mock::observe(particles, c.view, c.observation, shared_convolver(), projector);
   maps.provenance.omega_true_kms_kpc = omega_true;
-  pipelines::ObservedTask observed = pipelines::observe_task(std::move(maps), c, pipelines::task_re_kpc(c, truth));
+  pipelines::ObservedTask observed =
+      pipelines::observe_task(std::move(maps), c, pipelines::task_re_kpc(c, truth));
   if (bins) *bins = std::move(observed.bins);
   if (no_field) *no_field = observed.no_field;
   if (field) *field = observed.field;

@@ -7,17 +7,19 @@
 #include <pybind11/stl/filesystem.h>
 
 #include <cmath>
+#include <optional>
+#include <type_traits>
 
+#include "array_args.hpp"
 #include "mock/particle_order.hpp"
 #include "mock/response_model.hpp"
 #include "mock/snapshot_io.hpp"
 #include "mock/snapshot_prepare.hpp"
 #include "mock/snapshot_tools.hpp"
-#include "array_args.hpp"
 #include "module.hpp"
 #include "snapshot.hpp"
-#include "twcore/error.hpp"
 #include "twcore/csv_table.hpp"
+#include "twcore/error.hpp"
 
 namespace twmock_python {
 
@@ -36,7 +38,8 @@ void to_frame(mock::ParticleSet& p, bool recentre, bool align_bar) {
 // strided reads, so views need no intermediate copy. A finite value beyond
 // float32's range (stored as inf) is refused here, where it is still known.
 template <class T>
-void copy_column(const py::array& a, int column, std::vector<float>& out, std::size_t n, const std::string& name) {
+void copy_column(const py::array& a, int column, std::vector<float>& out, std::size_t n,
+                 const std::string& name) {
   const auto* base = static_cast<const char*>(a.data());
   const py::ssize_t s0 = a.strides(0);
   const py::ssize_t s1 = a.ndim() == 2 ? a.strides(1) : 0;
@@ -54,7 +57,8 @@ void copy_column(const py::array& a, int column, std::vector<float>& out, std::s
 // Native float32 and float64 are read in place; any other real dtype
 // (integers, float16, long double, a swapped byte order) through numpy's
 // cast to float64 (array_args.hpp).
-void fill_column(const py::array& a, int column, std::vector<float>& out, std::size_t n, const std::string& name) {
+void fill_column(const py::array& a, int column, std::vector<float>& out, std::size_t n,
+                 const std::string& name) {
   const char kind = a.dtype().kind();
   const bool native = a.dtype().attr("isnative").cast<bool>();
   if (native && kind == 'f' && a.itemsize() == 4) return copy_column<float>(a, column, out, n, name);
@@ -82,11 +86,15 @@ void check_particles(const mock::ParticleSet& p) {
 }
 
 // A Gadget type 0-5, or a ValueError naming the particle (-1: one for all).
-std::uint8_t gadget_type(long long v, py::ssize_t particle) {
-  if (v < 0 || v > 5)
-    throw twcore::ConfigError("Snapshot.from_arrays: type = " + std::to_string(v) +
-                              (particle >= 0 ? " (particle " + std::to_string(particle) + ")" : std::string()) +
-                              ": expected a Gadget type 0 to 5");
+template <class T>
+std::uint8_t gadget_type(T v, py::ssize_t particle) {
+  bool negative = false;
+  if constexpr (std::is_signed_v<T>) negative = v < 0;
+  if (negative || v > 5)
+    throw twcore::ConfigError(
+        "Snapshot.from_arrays: type = " + std::to_string(v) +
+        (particle >= 0 ? " (particle " + std::to_string(particle) + ")" : std::string()) +
+        ": expected a Gadget type 0 to 5");
   return static_cast<std::uint8_t>(v);
 }
 
@@ -114,9 +122,10 @@ Snapshot from_arrays(const py::object& pos_obj, const py::object& vel_obj, const
   if (m.ndim() > 1 || (m.ndim() == 1 && static_cast<std::size_t>(m.shape(0)) != n))
     throw twcore::ConfigError(ctx + "mass has shape " + shape_text(m) + ": expected (" + std::to_string(n) +
                               ",) or one number (Msun)");
-  py::array t;
+  std::optional<py::array> type;  // (a default py::array is an empty float64 array, not "none")
   if (!type_obj.is_none()) {
-    t = checked_array(type_obj, ctx + "type", Values::integers);
+    type = checked_array(type_obj, ctx + "type", Values::integers);
+    const py::array& t = *type;
     if (t.ndim() > 1 || (t.ndim() == 1 && static_cast<std::size_t>(t.shape(0)) != n))
       throw twcore::ConfigError(ctx + "type has shape " + shape_text(t) + ": expected (" + std::to_string(n) +
                                 ",) or one Gadget type 0 to 5");
@@ -133,23 +142,33 @@ Snapshot from_arrays(const py::object& pos_obj, const py::object& vel_obj, const
   }
   if (m.ndim() == 0) {
     const py::array_t<double> d = as_float64(m, ctx + "mass");
-    p.mass.assign(n, static_cast<float>(*d.data()));
+    std::vector<float> one;
+    copy_column<double>(py::array_t<double>(d).reshape({1}), 0, one, 1, "mass");  // float32 range checked
+    p.mass.assign(n, one[0]);
   } else {
     fill_column(m, 0, p.mass, n, "mass");
   }
-  if (!t) {
+  if (!type) {
     p.type.assign(n, 4);  // stars
   } else {
-    // Integers only (checked_array): the cast to int64 is exact, or wraps a
-    // uint64 above 2^63 to a negative value, refused as such.
-    const auto ti = py::array_t<long long, py::array::forcecast>::ensure(t);
-    if (t.ndim() == 0) {
-      p.type.assign(n, gadget_type(*ti.data(), -1));
-    } else {
-      const auto r = ti.unchecked<1>();
-      p.type.resize(n);
-      for (py::ssize_t i = 0; i < static_cast<py::ssize_t>(n); ++i) p.type[i] = gadget_type(r(i), i);
-    }
+    const py::array& t = *type;
+    // Integers only (checked_array), read as int64, or as uint64 when they
+    // are (a cast would wrap those above 2^63): each value is exact.
+    auto fill = [&](auto zero) {
+      using T = decltype(zero);
+      const auto ti = py::array_t<T, py::array::forcecast>::ensure(t);
+      if (t.ndim() == 0) {
+        p.type.assign(n, gadget_type(*ti.data(), -1));
+      } else {
+        const auto r = ti.template unchecked<1>();
+        p.type.resize(n);
+        for (py::ssize_t i = 0; i < static_cast<py::ssize_t>(n); ++i) p.type[i] = gadget_type(r(i), i);
+      }
+    };
+    if (t.dtype().kind() == 'u')
+      fill(0ULL);
+    else
+      fill(0LL);
   }
   check_particles(p);
   s.truth = pipelines::memoized_truth(pipelines::RunConfig{}, s.particles);
@@ -233,15 +252,11 @@ void bind_snapshot(py::module_& m) {
           "Centre (shrinking spheres), make prograde and align the bar with +x, in place.")
       .def(
           "centre",
-          [](Snapshot& s) {
-            change_frame(s, [](mock::ParticleSet& p) { to_frame(p, true, false); });
-          },
+          [](Snapshot& s) { change_frame(s, [](mock::ParticleSet& p) { to_frame(p, true, false); }); },
           "Centre on the particles and make the disk prograde, in place (snapshot.centre without align_bar).")
       .def(
           "align_bar",
-          [](Snapshot& s) {
-            change_frame(s, [](mock::ParticleSet& p) { to_frame(p, false, true); });
-          },
+          [](Snapshot& s) { change_frame(s, [](mock::ParticleSet& p) { to_frame(p, false, true); }); },
           "Rotate about z so that the bar lies along +x, in place (snapshot.align_bar without centre).")
       .def(
           "write_hdf5",

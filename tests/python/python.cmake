@@ -7,6 +7,14 @@ if(TARGET _twmock)
   set_tests_properties(test_python PROPERTIES
     ENVIRONMENT "PYTHONPATH=${CMAKE_BINARY_DIR}/python;TWMOCK_BIN=$<TARGET_FILE:twmock>;MPLBACKEND=Agg;OMP_NUM_THREADS=2"
     TIMEOUT 600)
+  # Generated hostile arrays and keywords (Hypothesis, derandomized: the same
+  # examples every run; TWMOCK_HYPOTHESIS_EXAMPLES=N for more). Under ASan:
+  # scripts/asan-python-bindings.sh (docs/RELIABILITY.md).
+  add_test(NAME test_python_property
+           COMMAND ${Python_EXECUTABLE} -m pytest -q -p no:cacheprovider ${CMAKE_CURRENT_LIST_DIR}/property_arrays.py)
+  set_tests_properties(test_python_property PROPERTIES
+    ENVIRONMENT "PYTHONPATH=${CMAKE_BINARY_DIR}/python;OMP_NUM_THREADS=2"
+    TIMEOUT 300)
 endif()
 
 # pip install --no-build-isolation from a fresh clone into a venv, the

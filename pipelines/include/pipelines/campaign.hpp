@@ -108,11 +108,11 @@ struct RunOptions {
   bool quiet = false;
   double progress_interval_s = 5.0;  // between plain progress lines in a log (not a terminal)
   // Called with (tasks done, tasks of the run) after each journaled group
-  // (and once before the first, in one process), under the runner's lock, on whichever
-  // thread finished the group (rank 0 under MPI), quiet or not. It may throw
-  // to stop the run: the run ends as on any error (the groups journaled so
-  // far kept for --resume, nothing half-written). The Python module's
-  // progress callback and KeyboardInterrupt (python/src/interruptible.hpp).
+  // (and once before the first, in one process), under the runner's lock,
+  // on whichever thread finished the group (rank 0 under MPI), quiet or not.
+  // It may throw to stop the run: the run ends as on any error (the groups
+  // journaled so far kept for --resume, nothing half-written). The Python
+  // module's progress callback and KeyboardInterrupt (python/src/interruptible.hpp).
   std::function<void(std::size_t done, std::size_t total)> on_progress;
   int threads = 0;                   // 0 = OpenMP's default, n = at most n (mock/threads.hpp)
   // FFTW wisdom shared between runs (--fft-wisdom): read before planning if

@@ -286,17 +286,17 @@ def keywords(sections):
 
 
 # Keys whose valid values make a call arbitrarily long or large (a grid of
-# 10^6 pixels a side, 10^6 bootstrap resamples, a PA scan in steps of
-# 1e-300 deg: valid, and as slow as asked): their numbers are kept to
-# [lo, hi] (else `fallback`); their bounds are the loader's, tested in
-# tests/pipelines. Found by this test: the PA scan has no bound on its
-# number of trials (docs/RELIABILITY.md).
+# 10^6 pixels a side, 10^6 bootstrap resamples, slits 1e-3" wide, a PA
+# scan in steps of 1e-3 deg: valid, and as slow as asked): their numbers are
+# kept to [lo, hi] (else `fallback`); their bounds are the loader's, tested
+# in tests/pipelines. Found by this test: the number of slits and of PA
+# trials has no bound (docs/RELIABILITY.md).
 SIZE_KEYS = {
     "fine_pixel_pc": (10, 100, 40), "spaxel_arcsec": (0.2, 2, 0.4), "fov_arcsec": (5, 60, 30),
     "n_bootstrap": (0, 50, 0), "n_monte_carlo": (0, 20, 0), "n_particle_bootstrap": (0, 4, 0),
     "particle_groups": (0, 4, 0), "n_lengths": (2, 20, 5), "nchan": (4, 64, 16), "size_re": (0.5, 5, 2),
     "half_length_kpc": (1, 20, 10), "n_slit_pairs": (0, 20, 0), "n_bins": (1, 20, 5),
-    "step_deg": (0.5, 5, 1), "dpa_min_deg": (-10, 10, -5), "dpa_max_deg": (-10, 10, 5),
+    "step_deg": (0.5, 5, 1), "slit_width_arcsec": (0.3, 3, 1.2), "dpa_min_deg": (-10, 10, -5), "dpa_max_deg": (-10, 10, 5),
 }
 
 

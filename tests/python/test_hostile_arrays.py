@@ -348,7 +348,9 @@ def test_maps_changed_by_another_thread_are_measured_as_they_were(observed_plane
     # measure() copies the maps with the GIL held, then measures without it:
     # a thread setting the inclination and one velocity on the slits
     # (operations that hold the GIL) meanwhile changes none of the numbers of
-    # a call: each is the measurement of one of the four states. (A large
+    # a call: each is the measurement of one of the four states. (It passed
+    # with the copy removed too: it guards against torn results, it does not
+    # reliably provoke the race the copy closes. A large
     # numpy write releases the GIL, as numpy does for any copy over 500
     # values, and races a reader as it races numpy's own functions.)
     FLUX, VEL = observed_planes

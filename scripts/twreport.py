@@ -17,6 +17,7 @@ import base64
 import csv
 import glob
 import html
+import itertools
 import io
 import json
 import math
@@ -159,14 +160,26 @@ def check_number(path, line, column, v):
         raise ReportError(f"{path}: line {line}, column '{column}': '{v}': expected {what}")
 
 
+def table_path(d, name):
+    """d/name, or its ECSV twin (output.table_format: ecsv writes
+    results.ecsv, ... instead of results.csv, ...)."""
+    path = os.path.join(d, name)
+    twin = path[:-len(".csv")] + ".ecsv"
+    return twin if name.endswith(".csv") and not os.path.exists(path) and os.path.exists(twin) else path
+
+
 def read_table(path, required, task_filter=None):
-    """Rows of a CSV as dicts; every required column present, numbers where
-    they should be, every row as long as the header; or a ReportError
-    naming the file (and the line and column)."""
+    """Rows of a CSV (or of an ECSV: its CSV lines below the '#' header) as
+    dicts; every required column present, numbers where they should be,
+    every row as long as the header; or a ReportError naming the file (and
+    the line and column)."""
     if not os.path.isfile(path):
         raise ReportError(f"{path}: no such file")
     with open(path, newline="", encoding="utf-8") as f:
-        reader = csv.reader(f)
+        skipped, first = 0, f.readline()
+        while first.startswith("#"):
+            skipped, first = skipped + 1, f.readline()
+        reader = csv.reader(itertools.chain([first] if first else [], f))
         header = next(reader, None)
         if header is None:
             raise ReportError(f"{path}: empty: expected a header line and rows (docs/OUTPUTS.md)")
@@ -181,13 +194,13 @@ def read_table(path, required, task_filter=None):
             if not cells:  # a blank line (a hand-edited file's last one)
                 continue
             if len(cells) != len(header):
-                raise ReportError(f"{path}: line {reader.line_num} has {len(cells)} fields, "
+                raise ReportError(f"{path}: line {skipped + reader.line_num} has {len(cells)} fields, "
                                   f"the header {len(header)}")
             if ti >= 0 and cells[ti] not in task_filter:
                 continue
             row = dict(zip(header, cells))
             for c in numeric:
-                check_number(path, reader.line_num, c, row[c])
+                check_number(path, skipped + reader.line_num, c, row[c])
             rows.append(row)
     return header, rows
 
@@ -242,9 +255,9 @@ def detect(d):
         return "measure"
     if has("manifest.json") or has(".twmock-journal") or has("resolved_config.yaml"):
         return "campaign"
-    if has("results.csv"):
-        with open(os.path.join(d, "results.csv"), newline="", encoding="utf-8") as f:
-            header = next(csv.reader(f), [])
+    if os.path.exists(table_path(d, "results.csv")):
+        with open(table_path(d, "results.csv"), newline="", encoding="utf-8") as f:
+            header = next(csv.reader(line for line in f if not line.startswith("#")), [])
         if "layout" in header:
             return "measure"
         raise ReportError(f"{os.path.join(d, 'results.csv')}: a results table without manifest.json "
@@ -698,7 +711,7 @@ def truth_intrinsic(d, title):
     parts = [f"<h3>{esc(title)}</h3>", table(["quantity", "value"], facts),
              "<p>Bar half-length by criterion (docs/INTRINSIC.md):</p>",
              table(["criterion", "a_bar (kpc)", "how it was found"], crit)]
-    if os.path.isfile(os.path.join(d, "profiles.csv")):
+    if os.path.isfile(table_path(d, "profiles.csv")):
         parts.append(intrinsic_figure(d, s))
     return "\n".join(parts)
 
@@ -783,7 +796,7 @@ def timing_section(manifest):
 
 
 def campaign_page(d, views_asked):
-    results = os.path.join(d, "results.csv")
+    results = table_path(d, "results.csv")
     if not os.path.isfile(results):
         raise ReportError(f"{results}: no such file: the run has no results yet (still running, or killed: "
                           "finish it with twmock run CONFIG --out DIR --resume)")
@@ -846,10 +859,10 @@ def campaign_page(d, views_asked):
 
 def views_section(d, rows, shown, methods, truth):
     ids = {t for t, _ in shown}
-    _, slits = read_table(os.path.join(d, "slits.csv"), SLIT_COLUMNS + ["task", "half_length_kpc"], ids)
-    prof_path = os.path.join(d, "profiles.csv")
+    _, slits = read_table(table_path(d, "slits.csv"), SLIT_COLUMNS + ["task", "half_length_kpc"], ids)
+    prof_path = table_path(d, "profiles.csv")
     profiles = read_table(prof_path, PROFILE_COLUMNS, ids)[1] if os.path.isfile(prof_path) else None
-    radial_path = os.path.join(d, "radial_tw.csv")
+    radial_path = table_path(d, "radial_tw.csv")
     radial = read_table(radial_path, RADIAL_COLUMNS, ids)[1] if os.path.isfile(radial_path) else None
     out = ["<h2 id='views'>Views in full</h2>"]
     labels = {}
@@ -886,11 +899,11 @@ def views_section(d, rows, shown, methods, truth):
 
 
 def measure_page(d):
-    results = os.path.join(d, "results.csv")
+    results = table_path(d, "results.csv")
     header, rows = read_table(results, MEASURE_COLUMNS)
     if not rows:
         raise ReportError(f"{results}: no rows: no measurement yet")
-    _, slits = read_table(os.path.join(d, "slits.csv"), SLIT_COLUMNS)
+    _, slits = read_table(table_path(d, "slits.csv"), SLIT_COLUMNS)
     name = os.path.basename(os.path.abspath(d))
     r0 = rows[0]
     geo = [[k, r0[k]] for k in header if k in ("layout", "pa_sky_deg", "pa_disk_deg", "incl_deg", "centre_x_pix",
@@ -919,7 +932,7 @@ def measure_page(d):
                      r["reason"]] for r in rows])]
     if slits:
         parts.append(slits_figure(slits, rows, None, name))
-    radial_path = os.path.join(d, "radial_tw.csv")
+    radial_path = table_path(d, "radial_tw.csv")
     if os.path.isfile(radial_path):
         _, radial = read_table(radial_path, RADIAL_COLUMNS[1:])
         parts.append("<h2 id='radial'>Omega_p(R), radial TW</h2>" + radial_figure({"0": radial}, {"0": name}, None))

@@ -9,6 +9,7 @@
 #include <algorithm>
 #include <chrono>
 #include <cmath>
+#include <cstring>
 #include <memory>
 #include <mutex>
 #include <vector>
@@ -23,6 +24,7 @@
 #include "twcore/error.hpp"
 #include "twcore/field_of_view.hpp"
 #include "twcore/fits_io.hpp"
+#include "twcore/survey_write.hpp"
 #include "twcore/tw_options.hpp"
 
 namespace twmock_python {
@@ -320,15 +322,36 @@ void bind_maps(py::module_& m) {
           "what read_maps resolved (layout, centre, PA, Vsys, distance and their sources)")
       .def(
           "to_fits",
-          [](const Maps& s, const std::filesystem::path& path,
-             std::optional<std::pair<double, double>> centre_sky) {
+          [](const Maps& s, const std::filesystem::path& path, std::optional<std::pair<double, double>> centre_sky,
+             const std::string& layout) {
+            const auto l = twcore::parse_enum<twcore::WriteLayout>(layout, "Maps.to_fits: layout");
             twcore::FitsWriteOptions o;
             if (centre_sky) o.centre_sky = twcore::SkyCoord{centre_sky->first, centre_sky->second};
-            py::gil_scoped_release release;
-            twcore::write_maps(*s.maps, path, o);
+            std::vector<std::filesystem::path> written;
+            {
+              py::gil_scoped_release release;
+              if (l == twcore::WriteLayout::twmock) {
+                twcore::write_maps(*s.maps, path, o);
+                written = {path};
+              } else {
+                // The writers name the files from a stem (survey_write.hpp):
+                // any of the layout's own names gives it back.
+                std::string stem = path.string();
+                for (const char* end : {".fits", "-MAPS", "_table", "_KIN_maps"})
+                  if (stem.size() > std::strlen(end) && stem.compare(stem.size() - std::strlen(end), std::string::npos, end) == 0)
+                    stem.resize(stem.size() - std::strlen(end));
+                written = twcore::write_layout(*s.maps, stem, l, o);
+              }
+            }
+            py::list out;
+            for (const auto& p : written) out.append(p.string());
+            return out;
           },
-          py::arg("path"), py::arg("centre_sky") = py::none(),
-          "Write the maps as twmock FITS (docs/FORMATS.md); centre_sky=(ra, dec) adds a celestial WCS.")
+          py::arg("path"), py::arg("centre_sky") = py::none(), py::arg("layout") = "twmock",
+          "Write the maps as twmock FITS (docs/FORMATS.md), or as a MaNGA DAP MAPS file (layout='manga_dap': "
+          "PATH-MAPS.fits) or nGIST's PATH_table.fits + PATH_KIN_maps.fits (layout='gist'), PATH without its "
+          "ending (docs/OUTPUTS.md, \"Maps in survey layouts\"); centre_sky=(ra, dec) [deg] adds a celestial "
+          "WCS (the survey layouts need it). Returns the files written.")
       .def_static("_from_arrays", &from_arrays, py::arg("flux"), py::arg("vel"), py::arg("spaxel_arcsec"),
                   py::arg("distance_mpc"), py::arg("incl_deg"), py::arg("pa_disk_deg"), py::arg("centre_pix"),
                   py::arg("sigma"), py::arg("flux_err"), py::arg("vel_err"), py::arg("mask"),

@@ -17,9 +17,11 @@
 #include "maps.hpp"
 #include "mock/fine_grid.hpp"
 #include "module.hpp"
+#include "pipelines/campaign.hpp"
 #include "pipelines/config_loader.hpp"
 #include "pipelines/measure_task.hpp"
 #include "pipelines/observe_task.hpp"
+#include "pipelines/output_columns.hpp"
 #include "pipelines/particle_resampling.hpp"
 #include "twcore/csv_table.hpp"
 #include "twcore/error.hpp"
@@ -76,9 +78,34 @@ py::list typed_columns(const twcore::CsvTable& t) {
   return out;
 }
 
+// The slits' convergence profiles (Omega_p against half-length, paper
+// Fig. 6) in profiles.csv's columns (pipelines::convergence_profile_columns).
+twcore::CsvTable profiles_table(const twcore::TwResult& r) {
+  twcore::CsvTable t(pipelines::convergence_profile_columns());
+  for (const auto& s : r.slits)
+    for (const auto& p : s.profile)
+      t.add_row({s.spec.pair, s.spec.side, s.spec.offset_arcsec, p.half_length_kpc, p.num, p.den, p.omega_p});
+  return t;
+}
+
 }  // namespace
 
 void bind_measure(py::module_& m) {
+  // The columns' datatypes, units and descriptions (pipelines/output_columns.hpp):
+  // what an ECSV table carries, and to_table()'s units.
+  m.def(
+      "_column_spec",
+      [](const std::string& table, const std::string& name) {
+        const twcore::ColumnSpec c = pipelines::column_spec(table, name);
+        return py::make_tuple(c.datatype, c.unit, c.description);
+      },
+      py::arg("table"), py::arg("name"));
+  m.def("_output_columns", [] {
+    py::list out;
+    for (const auto& c : pipelines::output_columns())
+      out.append(py::make_tuple(c.table, c.name, c.datatype, c.unit, c.description));
+    return out;
+  });
   m.def(
       "_measure",
       [](const Maps& maps, const std::vector<std::string>& sets, bool methods_given, bool width_given,
@@ -156,6 +183,7 @@ void bind_measure(py::module_& m) {
         // methods with twr: radial_tw.csv's columns (twcore::radial_tw_table).
         d["radial_tw"] = r.radial_tw ? py::object(typed_columns(twcore::radial_tw_table(*r.radial_tw)))
                                      : py::object(py::none());
+        d["profiles"] = typed_columns(profiles_table(r));
         d["results_csv"] = results.to_string();  // the text `twmock measure` writes
         d["slits_csv"] = slits.to_string();
         py::dict fit;

@@ -259,12 +259,18 @@ def _typed_table(columns):
     return _structured(names, cols)
 
 
-def _pandas(table):
+def _pandas(table, which):
+    """A structured array as a DataFrame; df.attrs["units"]: column -> unit
+    (astropy's text, as the ECSV tables and to_table() carry it) for every
+    column with one."""
     try:
         import pandas
     except ImportError as e:
         raise ImportError("to_pandas() needs pandas (Debian: python3-pandas)") from e
-    return pandas.DataFrame.from_records(table)
+    df = pandas.DataFrame.from_records(table)
+    units = {n: _display.column_unit(n, which) for n in table.dtype.names}
+    df.attrs["units"] = {n: u for n, u in units.items() if u}
+    return df
 
 
 class Measurement:
@@ -287,6 +293,9 @@ class Measurement:
         self.pa_scan = _typed_table(raw["pa_scan"]) if raw["pa_scan"] is not None else None
         # methods including "twr": Omega_p(R), one row per radial bin (radial_tw.csv's columns)
         self.radial_tw = _typed_table(raw["radial_tw"]) if raw["radial_tw"] is not None else None
+        # The slits' convergence profiles: profiles.csv's columns (pair, side, offset_arcsec,
+        # profile_half_length_kpc, num, den, profile_omega_p), one row per slit and half-length.
+        self.profiles = _typed_table(raw["profiles"])
         # The angles named as the config keys (incl, pa_disk, phi_bar), in deg.
         self.incl, self.pa_disk, self.phi_bar = raw["incl_deg"], raw["pa_disk_deg"], raw["phi_bar_deg"]
         for k in (
@@ -312,8 +321,9 @@ class Measurement:
         raise KeyError(f"{method!r}: measured methods are {', '.join(self.methods)}")
 
     def to_pandas(self):
-        """(results, slits) as pandas DataFrames."""
-        return _pandas(self.results), _pandas(self.slits)
+        """(results, slits) as pandas DataFrames, each column's unit in
+        df.attrs["units"] (a dict column -> astropy unit text)."""
+        return _pandas(self.results, "results"), _pandas(self.slits, "slits")
 
     def to_table(self, which="results"):
         """One table as an astropy QTable, with units on every dimensional
@@ -321,9 +331,9 @@ class Measurement:
 
         Parameters
         ----------
-        which : {"results", "slits", "pa_scan", "radial_tw"}
-            The table: one row per method, per pseudo-slit, per trial PA
-            or per radial bin.
+        which : {"results", "slits", "pa_scan", "radial_tw", "profiles"}
+            The table: one row per method, per pseudo-slit, per trial PA,
+            per radial bin or per point of a slit's convergence profile.
 
         Returns
         -------
@@ -331,16 +341,24 @@ class Measurement:
             Columns in km/s/kpc, kpc, km/s, deg, arcsec, Mpc as their
             names say; text and counts without a unit.
         """
-        tables = {"results": self.results, "slits": self.slits, "pa_scan": self.pa_scan, "radial_tw": self.radial_tw}
+        tables = {
+            "results": self.results,
+            "slits": self.slits,
+            "pa_scan": self.pa_scan,
+            "radial_tw": self.radial_tw,
+            "profiles": self.profiles,
+        }
         if which not in tables:
             raise ValueError(f"Measurement.to_table: which = {which!r}: expected one of {', '.join(tables)}")
         if tables[which] is None:
             raise ValueError(f"Measurement.to_table: no {which} table in this measurement")
-        return _display.qtable(tables[which], meta={"incl": self.incl, "pa_disk": self.pa_disk})
+        return _display.qtable(tables[which], which, meta={"incl": self.incl, "pa_disk": self.pa_disk})
 
     def plot(self, axes=None):
-        """Omega_p per pseudo-slit with each method's value, and the slits'
-        <V> against <X> with the TW fit (matplotlib); returns the two axes."""
+        """Omega_p per pseudo-slit with each method's value, the slits' <V>
+        against <X> with the TW fit and the convergence profiles, Omega_p
+        against slit half-length (matplotlib: three axes, or two without
+        the profiles); returns the axes."""
         return _display.measurement_plot(self, axes)
 
     def __repr__(self):
@@ -361,21 +379,28 @@ class RunResult:
         self.out = summary["out"]
         self.summary = summary
 
-    def _read(self, name):
-        path = os.path.join(self.out, name)
+    def _read(self, stem):
+        # stem.csv, or stem.ecsv (output.table_format: ecsv): its rows are the
+        # same CSV lines under a '#' header.
+        path = os.path.join(self.out, stem + ".csv")
+        if not os.path.exists(path) and os.path.exists(os.path.join(self.out, stem + ".ecsv")):
+            path = os.path.join(self.out, stem + ".ecsv")
         with open(path, encoding="utf-8") as f:
-            return table_from_csv(f.read())
+            lines = f.readlines()
+        header = next((k for k, line in enumerate(lines) if not line.startswith("#")), len(lines))
+        return table_from_csv("".join(lines[header:]))
 
     @property
     def results(self):
-        return self._read("results.csv")
+        return self._read("results")
 
     @property
     def slits(self):
-        return self._read("slits.csv")
+        return self._read("slits")
 
     def to_pandas(self):
-        return _pandas(self.results), _pandas(self.slits)
+        """(results, slits) as pandas DataFrames, units in df.attrs["units"]."""
+        return _pandas(self.results, "results"), _pandas(self.slits, "slits")
 
     def __repr__(self):
         return f"<twmock.RunResult {self.summary['n_tasks']} tasks in {self.out}>"

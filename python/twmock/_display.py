@@ -8,70 +8,35 @@ import html
 
 import numpy as np
 
-from . import _units
-
-# Units of the table columns not named with a unit suffix (docs/OUTPUTS.md:
-# results.csv, slits.csv, profiles, pa_scan.csv, radial_tw.csv); a column
-# named with a suffix (_kpc, _deg, ...) has that suffix's unit
-# (_units.SUFFIXES). tests/python/test_display.py checks both against the
-# docs' tables. Columns in the map's flux unit (sum_sigma, den_err, ...)
-# carry none: a map's flux unit is the reader's text (Maps.flux_unit).
-COLUMN_UNITS = {
-    "omega_p": "km/s/kpc",
-    "omega_err": "km/s/kpc",
-    "omega_err_noise": "km/s/kpc",
-    "omega_p_thin_disk": "km/s/kpc",
-    "omega_true": "km/s/kpc",
-    "omega_sin_i": "km/s/kpc",
-    "omega_err_scatter": "km/s/kpc",
-    "omega_err_jackknife": "km/s/kpc",
-    "omega_err_bootstrap": "km/s/kpc",
-    "omega_err_monte_carlo": "km/s/kpc",
-    "omega_err_particle_jackknife": "km/s/kpc",
-    "omega_err_particle_bootstrap": "km/s/kpc",
-    "omega_err_least_squares": "km/s/kpc",
-    "omega_p_bar_end": "km/s/kpc",
-    "profile_omega_p": "km/s/kpc",
-    "xc": "kpc",
-    "x_mean": "kpc",
-    "x_mean_err": "kpc",
-    "vsys": "km/s",
-    "v_mean": "km/s",
-    "v_mean_err": "km/s",
-    "mk_v_mean": "km/s",
-    "phi_bar": "deg",
-    "incl": "deg",
-    "pa_disk": "deg",
-    "dpa": "deg",
-    "trial_dpa": "deg",
-    "trial_pa_disk": "deg",
-    "best_dpa_pairs": "deg",
-    "best_dpa_mean": "deg",
-    "best_dpa_sum": "deg",
-    "seeing_fwhm": "arcsec",
-    "slit_width": "arcsec",
-}
 
 
-def column_unit(name):
-    """The unit (a key of _units.SPELLINGS, or pix) of table column `name`, or None."""
-    if name in COLUMN_UNITS:
-        return COLUMN_UNITS[name]
-    for suffix, unit in _units.SUFFIXES.items():
-        if name.endswith(suffix):
-            return unit
-    return "pix" if name.endswith("_pix") else None
+def column_spec(name, table="results"):
+    """(datatype, unit, description) of column `name` of `table` ("results",
+    "slits", "pa_scan", "radial_tw", "profiles"): the one list of the
+    columns (pipelines/output_columns.hpp), which the ECSV tables carry too;
+    unit is astropy's text, "" without one. tests/python/test_display.py
+    checks it against docs/OUTPUTS.md."""
+    from . import _twmock
+
+    return _twmock._column_spec(table, name)
 
 
-def qtable(table, meta=None):
-    """A numpy structured array -> astropy QTable, each column with its unit."""
+def column_unit(name, table="results"):
+    """The astropy unit text of table column `name`, or None."""
+    return column_spec(name, table)[1] or None
+
+
+def qtable(table, which="results", meta=None):
+    """A numpy structured array -> astropy QTable, each column with its
+    unit and description."""
     import astropy.units as u
     from astropy.table import QTable
 
     t = QTable(meta=meta or {})
     for name in table.dtype.names:
-        unit = column_unit(name)
-        t[name] = table[name] * u.Unit(_units.SPELLINGS.get(unit, (unit,))[0]) if unit else table[name]
+        _, unit, description = column_spec(name, which)
+        t[name] = table[name] * u.Unit(unit) if unit else table[name]
+        t[name].info.description = description or None
     return t
 
 
@@ -88,11 +53,18 @@ def _html_rows(pairs):
     return f"<table>{cells}</table>"
 
 
+# How the HTML table heads spell a unit (astropy's text is "km / (kpc s)").
+_UNIT_LABELS = {"km / (kpc s)": "km/s/kpc", "km / s": "km/s"}
+
+
+def _unit_label(name):
+    unit = column_unit(name)
+    return _UNIT_LABELS.get(unit, unit)
+
+
 def _html_table(table, columns):
     cols = [c for c in columns if c in table.dtype.names]
-    head = "".join(
-        f"<th>{html.escape(c)}" + (f" [{column_unit(c)}]" if column_unit(c) else "") + "</th>" for c in cols
-    )
+    head = "".join(f"<th>{html.escape(c)}" + (f" [{_unit_label(c)}]" if column_unit(c) else "") + "</th>" for c in cols)
     body = "".join("<tr>" + "".join(f"<td>{html.escape(_fmt(r[c]))}</td>" for c in cols) + "</tr>" for r in table)
     return f"<table><tr>{head}</tr>{body}</table>"
 
@@ -234,13 +206,18 @@ def measurement_html(res):
 
 
 def measurement_plot(res, axes=None):
-    """Omega_p per slit (against its offset) with each method's value, and
-    the slits' <V> against <X> with the TW fit's line."""
+    """Omega_p per slit (against its offset) with each method's value, the
+    slits' <V> against <X> with the TW fit's line, and (a third axes, or
+    axes=None) the slits' convergence profiles: Omega_p against the
+    half-length the integrals run to (paper Fig. 6), with the 1.2 a_bar cut
+    of the profile-drift check where the bar length is known."""
     import matplotlib.pyplot as plt
 
     if axes is None:
-        _, axes = plt.subplots(1, 2, figsize=(10, 4))
-    a, b = axes
+        _, axes = plt.subplots(1, 3, figsize=(15, 4))
+    if len(axes) == 3:
+        profile_plot(res, axes[2])
+    a, b = axes[0], axes[1]
     sl = res.slits
     used = sl["selected"] == 1
     a.errorbar(sl["offset_arcsec"][used], sl["omega_p"][used], yerr=sl["omega_err"][used], fmt="o", ms=3, label="slits used")
@@ -261,3 +238,23 @@ def measurement_plot(res, axes=None):
     b.set_ylabel("<V> [km/s]")
     b.legend(fontsize=7)
     return axes
+
+
+def profile_plot(res, ax):
+    """Each used slit's Omega_p(L) (res.profiles, profiles.csv's columns)."""
+    p, sl = res.profiles, res.slits
+    used = {(int(s["pair"]), int(s["side"])) for s in sl if s["selected"] == 1}
+    for k, (pair, side) in enumerate(sorted(used)):
+        rows = p[(p["pair"] == pair) & (p["side"] == side)]
+        ax.plot(rows["profile_half_length_kpc"], rows["profile_omega_p"], "-", lw=1, color=f"C{k % 10}",
+                label=f"pair {pair}, side {side:+d}" if k < 8 else None)
+    a_bar = (res.truth or {}).get("bar_half_length_kpc")
+    if a_bar:
+        ax.axvline(1.2 * a_bar, color="0.5", ls="--", lw=1, label="1.2 a_bar (profile drift)")
+    for k, r in enumerate(res.results):
+        if np.isfinite(r["omega_p"]):
+            ax.axhline(r["omega_p"], color="k", lw=0.8, ls=":" if k else "-")
+    ax.set_xlabel("slit half-length L [kpc]")
+    ax.set_ylabel("Omega_p(L) [km/s/kpc]")
+    ax.legend(fontsize=7)
+    return ax

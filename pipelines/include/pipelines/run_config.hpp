@@ -13,6 +13,7 @@
 #include "mock/snapshot_io.hpp"
 #include "mock/snapshot_tools.hpp"
 #include "mock/view.hpp"
+#include "twcore/csv_table.hpp"
 #include "twcore/field_of_view.hpp"
 #include "twcore/pa_diagnostic.hpp"
 #include "twcore/survey_write.hpp"
@@ -53,6 +54,9 @@ struct OutputSection {
   std::optional<double> ra_deg, dec_deg;
   // observation.output_layout: twmock's FITS, or a survey's (twcore/survey_write.hpp).
   twcore::WriteLayout layout = twcore::WriteLayout::twmock;
+  // output.table_format: the tables as CSV, or as ECSV with each column's
+  // unit and description (pipelines/output_columns.hpp).
+  twcore::TableFormat table_format = twcore::TableFormat::csv;
 };
 
 // `run:` how a campaign runs (not what it computes: outside the config hash).

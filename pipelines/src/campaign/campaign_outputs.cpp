@@ -1,5 +1,6 @@
 // Rows and files of a campaign (docs/OUTPUTS.md): results.csv, slits.csv,
-// profiles.csv, resolved_config.yaml and manifest.json.
+// profiles.csv, pa_scan.csv, radial_tw.csv (or .ecsv: output.table_format),
+// resolved_config.yaml and manifest.json.
 #include <sys/utsname.h>
 
 #include <cinttypes>
@@ -11,6 +12,7 @@
 #include <thread>
 
 #include "pipelines/config_value.hpp"
+#include "pipelines/output_columns.hpp"
 #include "runner_detail.hpp"
 #include "twcore/csv_table.hpp"
 #include "twcore/error.hpp"
@@ -79,6 +81,19 @@ std::string truth_json(const RunConfig& c) {
                          : "auto: first ellipticity maximum (the paper's epsilon where none is found)";
   return "{\"omega_true\": " + json_quote(omega) + ", \"bar_half_length_kpc\": " + json_quote(bar) +
          ", \"bar_ellipticity\": " + json_quote(eps) + ", \"re_kpc\": " + json_quote(re) + "}";
+}
+
+// An earlier run into DIR in the other table format left its tables: the
+// new set replaces them, so that no stale table sits beside it.
+void remove_other_format_tables(const std::filesystem::path& dir, const std::vector<std::string>& written,
+                                twcore::TableFormat format) {
+  const twcore::TableFormat other =
+      format == twcore::TableFormat::csv ? twcore::TableFormat::ecsv : twcore::TableFormat::csv;
+  for (const auto& name : written) {
+    const std::string stem = name.substr(0, name.rfind('.'));
+    std::error_code ec;
+    std::filesystem::remove(dir / twcore::table_file_name(stem, other), ec);
+  }
 }
 
 }  // namespace
@@ -302,13 +317,16 @@ std::vector<OutputTable> output_tables(const CampaignPlan& plan, const std::vect
     cols.insert(cols.end(), columns.begin(), columns.end());
     return cols;
   };
-  std::vector<OutputTable> tables = {{"results.csv", result_columns(plan), &GroupRows::results},
-                                     {"slits.csv", with_parameters(slit_columns), &GroupRows::slits}};
-  if (plan.config.base.output.profiles)
-    tables.push_back({"profiles.csv", with_parameters(profile_columns), &GroupRows::profiles});
-  if (writes_pa_scan(plan)) tables.push_back({"pa_scan.csv", with_parameters(pa_scan_columns()), &GroupRows::pa_scan});
-  if (writes_radial_tw(plan))
-    tables.push_back({"radial_tw.csv", with_parameters(twcore::radial_tw_columns()), &GroupRows::radial_tw});
+  const twcore::TableFormat format = plan.config.base.output.table_format;
+  std::vector<OutputTable> tables;
+  auto add = [&](const char* stem, std::vector<std::string> columns, std::vector<std::vector<std::string>> GroupRows::*rows) {
+    tables.push_back({twcore::table_file_name(stem, format), stem, std::move(columns), rows});
+  };
+  add("results", result_columns(plan), &GroupRows::results);
+  add("slits", with_parameters(slit_columns), &GroupRows::slits);
+  if (plan.config.base.output.profiles) add("profiles", with_parameters(profile_columns), &GroupRows::profiles);
+  if (writes_pa_scan(plan)) add("pa_scan", with_parameters(pa_scan_columns()), &GroupRows::pa_scan);
+  if (writes_radial_tw(plan)) add("radial_tw", with_parameters(twcore::radial_tw_columns()), &GroupRows::radial_tw);
   return tables;
 }
 
@@ -322,14 +340,19 @@ std::vector<std::string> write_outputs(const CampaignPlan& plan, const Completed
                                        RunSummary& summary) {
   const auto& dir = options.out_dir;
   // Every table streamed, one group's rows read back at a time.
+  // ECSV: the same rows under a header of the columns' specs (output_columns.hpp).
   struct Table {
     std::unique_ptr<twcore::CsvWriter> writer;
     std::vector<std::vector<std::string>> GroupRows::*rows;
-    const char* name;
+    std::string name;
   };
+  const twcore::TableFormat format = plan.config.base.output.table_format;
   std::vector<Table> tables;
-  for (OutputTable& t : output_tables(plan, context.slit_columns, context.profile_columns))
-    tables.push_back({std::make_unique<twcore::CsvWriter>(dir / t.name, std::move(t.columns)), t.rows, t.name});
+  for (OutputTable& t : output_tables(plan, context.slit_columns, context.profile_columns)) {
+    const TableFile file = table_file(t.stem, t.columns, format);
+    tables.push_back(
+        {std::make_unique<twcore::CsvWriter>(dir / file.name, std::move(t.columns), file.preamble), t.rows, file.name});
+  }
   summary.stage_seconds.clear();
   for (std::size_t g = 0; g < done.size(); ++g) {
     const GroupRows rows = done.rows(g);
@@ -342,6 +365,7 @@ std::vector<std::string> write_outputs(const CampaignPlan& plan, const Completed
     t.writer->commit();
     outputs.emplace_back(t.name);
   }
+  remove_other_format_tables(dir, outputs, format);
   if (plan.config.base.output.maps) outputs.push_back("maps/");
   bool intrinsic = false;
   for (const auto& t : plan.tasks) intrinsic = intrinsic || t.config.uses_intrinsic();

@@ -28,7 +28,8 @@ struct OutputContext {
 // A CSV table of the outputs: its file name, its columns, and the rows of a
 // group that go in it. The ones this plan writes, in order.
 struct OutputTable {
-  const char* name;
+  std::string name;  // the file: stem + ".csv" or ".ecsv" (output.table_format)
+  std::string stem;  // "results": its columns' specs in pipelines/output_columns.hpp
   std::vector<std::string> columns;
   std::vector<std::vector<std::string>> GroupRows::*rows;
 };

@@ -25,6 +25,7 @@
 #include "cli/result_table.hpp"
 #include "pipelines/config_loader.hpp"
 #include "pipelines/config_value.hpp"
+#include "pipelines/output_columns.hpp"
 #include "twcore/csv_table.hpp"
 #include "twcore/error.hpp"
 #include "twcore/fits_io.hpp"
@@ -66,6 +67,7 @@ struct MeasureArgs {
   std::string out = ".";
   std::string config;
   std::string layout = "auto";
+  std::string table_format = "csv";
   std::string line;
   std::vector<int> mask_bits;
   std::optional<double> incl_deg, pa_deg, pa_grid_deg, spaxel_arcsec, distance_mpc, vsys_kms;
@@ -470,29 +472,32 @@ void run_measure(const MeasureArgs& a) {
   // Every table is complete before anything is written; each file goes
   // through a temporary name.
   const twcore::CsvTable results = results_with_geometry(result, survey);
-  const twcore::CsvTable slits = twcore::slits_table(result);
-  const std::string pa_text = pa ? twcore::pa_scan_table(*pa).to_string() : std::string();
+  const twcore::TableFormat format = twcore::parse_enum<twcore::TableFormat>(a.table_format, "--table-format");
+  // The tables in write order, results last (manifest.json before it).
+  std::vector<std::pair<std::string, twcore::CsvTable>> tables = {{"slits", twcore::slits_table(result)}};
+  if (pa) tables.emplace_back("pa_scan", twcore::pa_scan_table(*pa));
   // --methods ...,twr: Omega_p(R) per radial bin (tw.twr.* from --config).
-  const std::string radial_text =
-      result.radial_tw ? twcore::radial_tw_table(*result.radial_tw).to_string() : std::string();
+  if (result.radial_tw) tables.emplace_back("radial_tw", twcore::radial_tw_table(*result.radial_tw));
   const std::filesystem::path dir(a.out);
   std::error_code ec;
   std::filesystem::create_directories(dir, ec);
   if (ec) throw twcore::InputError(a.out + ": cannot create the output directory: " + ec.message());
   print_geometry(a.maps, survey, o, width_note, footprint_note);
   print_result(result);
-  slits.write(dir / "slits.csv");
-  if (pa) twcore::write_text_atomically(dir / "pa_scan.csv", pa_text);
-  if (result.radial_tw) twcore::write_text_atomically(dir / "radial_tw.csv", radial_text);
-  std::vector<std::string> outputs = {"results.csv", "slits.csv"};
-  if (pa) outputs.emplace_back("pa_scan.csv");
-  if (result.radial_tw) outputs.emplace_back("radial_tw.csv");
+  // ECSV: the same rows under a header of the columns' specs (pipelines/output_columns.hpp).
+  auto write = [&](const std::string& stem, const twcore::CsvTable& t) {
+    const TableFile file = table_file(stem, t.columns(), format);
+    t.write(dir / file.name, file.preamble);
+    return file.name;
+  };
+  std::vector<std::string> outputs = {twcore::table_file_name("results", format)};
+  for (const auto& [stem, t] : tables) outputs.push_back(write(stem, t));
   const double seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
   twcore::write_text_atomically(dir / "manifest.json", measure_manifest(a, start_time, seconds, outputs));
-  results.write(dir / "results.csv");
-  std::printf("wrote %s, %s%s%s\n", (dir / "results.csv").c_str(), (dir / "slits.csv").c_str(),
-              pa ? (", " + (dir / "pa_scan.csv").string()).c_str() : "",
-              result.radial_tw ? (", " + (dir / "radial_tw.csv").string()).c_str() : "");
+  write("results", results);
+  std::string paths;
+  for (const auto& name : outputs) paths += (paths.empty() ? "" : ", ") + (dir / name).string();
+  std::printf("wrote %s\n", paths.c_str());
 }
 
 }  // namespace
@@ -509,6 +514,9 @@ void add_measure_command(CLI::App& app) {
   cmd->add_option("--config", args->config,
                   "YAML config whose tw: section sets the TW options (flags override)");
   cmd->add_option("--layout", args->layout, "auto, twmock, manga-dap, gist, phangs or user")
+      ->capture_default_str();
+  cmd->add_option("--table-format", args->table_format,
+                  "csv, or ecsv: results.ecsv, ... with each column's unit and description (docs/OUTPUTS.md)")
       ->capture_default_str();
   cmd->add_option("--line", args->line, "emission line by the layout's name (DAP: Ha-6564; PHANGS: HA6562)");
   cmd->add_option("--mask-bits", args->mask_bits, "MaNGA DAP mask bits that mask besides DONOTUSE (30)")

@@ -86,10 +86,15 @@ std::vector<std::string> split_csv(const std::string& line) {
 
 // The summary table: a few columns of results.csv, at most 40 rows
 // (print_result_table: Omega_p +- omega_err, and a flagged row's reason).
-void print_summary(const std::filesystem::path& results) {
-  std::ifstream in(results);
+void print_summary(const std::filesystem::path& dir) {
+  // results.csv, or results.ecsv (output.table_format: ecsv) below its '#' header.
+  std::error_code ec;
+  const bool ecsv = !std::filesystem::exists(dir / "results.csv", ec);
+  std::ifstream in(dir / (ecsv ? "results.ecsv" : "results.csv"));
   std::string line;
-  if (!std::getline(in, line)) return;
+  while (std::getline(in, line) && ecsv && line.rfind('#', 0) == 0) {
+  }
+  if (line.empty()) return;
   const std::vector<std::string> header = split_csv(line);
   auto column = [&](const char* name) {
     for (std::size_t k = 0; k < header.size(); ++k)
@@ -227,7 +232,7 @@ void run(const RunArgs& args) {
   if (!args.quiet) {
     std::printf("twmock run: %zu tasks (%zu resumed) in %.1f s -> %s\n", summary.n_tasks, summary.n_recovered,
                 summary.wall_seconds, options.out_dir.c_str());
-    print_summary(options.out_dir / "results.csv");
+    print_summary(options.out_dir);
   }
   if (args.report)  // the page of the finished run (twmock report); its path on the last line
     if (const int rc = write_report(options.out_dir, "", "", args.quiet); rc != 0) throw ExitStatus{rc};

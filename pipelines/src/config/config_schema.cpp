@@ -179,6 +179,7 @@ const Choices<mock::PoissonCounts> poisson_counts_choices = table_choices<mock::
 const Choices<mock::ModelKind> model_kind_choices = table_choices<mock::ModelKind>();
 const Choices<mock::SnapshotFormat> format_choices = table_choices<mock::SnapshotFormat>();
 const Choices<twcore::WriteLayout> write_layout_choices = table_choices<twcore::WriteLayout>();
+const Choices<twcore::TableFormat> table_format_choices = table_choices<twcore::TableFormat>();
 
 class SchemaBuilder {
  public:
@@ -1110,6 +1111,12 @@ std::vector<Field> build_schema() {
   s.boolean(
       "output.profiles", [](auto& c) -> auto& { return c.output.profiles; },
       "write profiles.csv (convergence profiles)", out);
+  s.choice(
+      "output.table_format", [](auto& c) -> auto& { return c.output.table_format; }, table_format_choices,
+      "the tables (results, slits, profiles, pa_scan, radial_tw) as CSV (results.csv, ...) or as ECSV 1.0 "
+      "(results.ecsv, ...: the same rows under a header giving each column's datatype, unit and description, "
+      "which astropy.table.Table.read reads; docs/OUTPUTS.md)",
+      out);
   s.optional_number(
       "output.ra_deg", [](auto& c) -> auto& { return c.output.ra_deg; }, Bounds{0.0, 360.0}, "deg",
       "RA of the galaxy centre: maps/*.fits get a celestial WCS (with output.dec_deg); null = none", out);

@@ -1,6 +1,6 @@
 #pragma once
 // A small CSV table writer shared by twcore and pipelines (results.csv,
-// slits.csv). Numbers are printed with the shortest representation that
+// slits.csv), optionally as ECSV (a CSV body under a YAML header). Numbers are printed with the shortest representation that
 // round-trips (std::to_chars); a missing value is an empty field, never "nan"
 // (say why in a reason column). Strings are quoted when they need it (RFC 4180).
 #include <filesystem>
@@ -11,7 +11,38 @@
 #include <variant>
 #include <vector>
 
+#include "twcore/enum_names.hpp"
+
 namespace twcore {
+
+// How a table is written: csv (RFC 4180, a header line and rows) or ecsv,
+// the Enhanced Character Separated Values format 1.0 (astropy APE 6,
+// "ECSV: Enhanced Character Separated Values", Aldcroft 2014,
+// github.com/astropy/astropy-APEs APE6.rst): the same comma-delimited
+// lines under a YAML header in '# ' comment lines that gives each column's
+// datatype, unit and description, so that astropy.table.Table.read gives
+// a table with units. An empty field is a missing value in both (ECSV:
+// astropy reads it as masked).
+enum class TableFormat { csv, ecsv };
+inline constexpr EnumName<TableFormat> table_format_names[] = {{"csv", TableFormat::csv},
+                                                               {"ecsv", TableFormat::ecsv}};
+constexpr std::span<const EnumName<TableFormat>> enum_names(TableFormat) { return table_format_names; }
+
+// "results" -> "results.csv" or "results.ecsv".
+std::string table_file_name(std::string_view stem, TableFormat format);
+
+// One column of an ECSV header. datatype: an APE 6 type (int64, float64,
+// string, ...); unit: text astropy.units parses ("km/s/kpc"), empty when the
+// column has none.
+struct ColumnSpec {
+  std::string name, datatype, unit, description;
+};
+
+// The ECSV 1.0 header of a comma-delimited table with these columns, in
+// order: "# %ECSV 1.0", "# ---", then the YAML lines (delimiter, datatype
+// list), each "# "-prefixed and '\n'-ended. Prepended to the CSV text
+// (CsvTable::to_string, CsvWriter), it makes the file ECSV.
+std::string ecsv_header(const std::vector<ColumnSpec>& columns);
 
 // One cell: empty, text, an integer or a floating-point number.
 class CsvValue {
@@ -67,12 +98,13 @@ class CsvTable {
   // Appends a row; throws Error if it has not one value per column.
   void add_row(std::vector<CsvValue> row);
 
-  // The whole table, header line first, '\n' line ends.
-  std::string to_string() const;
+  // The whole table, header line first, '\n' line ends; `preamble` (an
+  // ECSV header) before it.
+  std::string to_string(std::string_view preamble = {}) const;
 
   // Writes to `path` through a temporary file in the same directory, renamed
   // when complete; throws InputError naming the path if it cannot.
-  void write(const std::filesystem::path& path) const;
+  void write(const std::filesystem::path& path, std::string_view preamble = {}) const;
 
  private:
   std::vector<std::string> columns_;
@@ -109,7 +141,8 @@ class AtomicFile {
 // holding the table: for campaign outputs that hold their rows already.
 class CsvWriter {
  public:
-  CsvWriter(const std::filesystem::path& path, std::vector<std::string> columns);
+  // `preamble` (an ECSV header, or nothing) goes before the header line.
+  CsvWriter(const std::filesystem::path& path, std::vector<std::string> columns, std::string_view preamble = {});
   // One row of unquoted text cells; throws Error if it has not one per column.
   void add_row(const std::vector<std::string>& cells);
   void commit() { file_.commit(); }

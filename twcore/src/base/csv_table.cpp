@@ -47,7 +47,46 @@ std::string row_size_error(std::size_t row, std::size_t n_values, std::size_t n_
          " values but the table has " + std::to_string(n_columns) + " columns";
 }
 
+// A YAML double-quoted scalar (YAML 1.2, Sect. 7.3.1): backslash and quote
+// escaped, control characters as \xNN; everything else as it is (UTF-8).
+std::string yaml_quote(const std::string& s) {
+  std::string out = "\"";
+  for (const char c : s) {
+    if (c == '"' || c == '\\') {
+      out += '\\';
+      out += c;
+    } else if (static_cast<unsigned char>(c) < 0x20 || c == 0x7f) {
+      char buf[8];
+      std::snprintf(buf, sizeof buf, "\\x%02x", static_cast<unsigned>(static_cast<unsigned char>(c)));
+      out += buf;
+    } else {
+      out += c;
+    }
+  }
+  return out + "\"";
+}
+
 }  // namespace
+
+std::string table_file_name(std::string_view stem, TableFormat format) {
+  return std::string(stem) + (format == TableFormat::ecsv ? ".ecsv" : ".csv");
+}
+
+std::string ecsv_header(const std::vector<ColumnSpec>& columns) {
+  require_columns(columns.size());
+  // APE 6: the version line, the YAML document start, then the header; the
+  // column list in the order of the CSV header line that follows it.
+  std::string out = "# %ECSV 1.0\n# ---\n# delimiter: ','\n# datatype:\n";
+  for (const ColumnSpec& c : columns) {
+    require<Error>(!c.name.empty() && !c.datatype.empty(), "ecsv_header: a column without a name or datatype");
+    out += "# - {name: " + yaml_quote(c.name);
+    if (!c.unit.empty()) out += ", unit: " + yaml_quote(c.unit);
+    out += ", datatype: " + c.datatype;
+    if (!c.description.empty()) out += ", description: " + yaml_quote(c.description);
+    out += "}\n";
+  }
+  return out;
+}
 
 std::string format_number(double value, const std::string& what, Digits digits) {
   if (!std::isfinite(value)) {
@@ -87,14 +126,16 @@ void CsvTable::add_row(std::vector<CsvValue> row) {
   cells_.push_back(std::move(row));
 }
 
-std::string CsvTable::to_string() const {
-  std::string out;
+std::string CsvTable::to_string(std::string_view preamble) const {
+  std::string out(preamble);
   append_line(out, columns_);
   for (const auto& row : rows_) append_line(out, row);
   return out;
 }
 
-void CsvTable::write(const std::filesystem::path& path) const { write_text_atomically(path, to_string()); }
+void CsvTable::write(const std::filesystem::path& path, std::string_view preamble) const {
+  write_text_atomically(path, to_string(preamble));
+}
 
 void write_text_atomically(const std::filesystem::path& path, const std::string& text) {
   AtomicFile file(path);
@@ -166,10 +207,10 @@ void AtomicFile::commit() {
   }
 }
 
-CsvWriter::CsvWriter(const std::filesystem::path& path, std::vector<std::string> columns)
+CsvWriter::CsvWriter(const std::filesystem::path& path, std::vector<std::string> columns, std::string_view preamble)
     : file_(path), n_columns_(columns.size()) {
   require_columns(columns.size());
-  std::string line;
+  std::string line(preamble);
   append_line(line, columns);
   file_.append(line);
 }

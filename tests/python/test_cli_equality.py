@@ -271,3 +271,35 @@ def test_intrinsic_key_on_maps_without_particles_refused(galaxy):
     )
     with pytest.raises(ValueError, match="intrinsic.*needs the simulation's particles"):
         twmock.measure(maps, bar_half_length_kpc="intrinsic")
+
+
+def test_default_methods_and_undefined_rows_equal_twmock_run(twmock_bin, tmp_path, galaxy):
+    # No methods given: the campaign's default tw.methods, and no row the
+    # campaign does not write (tw_fit_odr is `twmock measure`'s: maps read from
+    # a file keep it). i = 0: undefined rows, whose numbers results.csv leaves
+    # empty; every column the two tables share is compared cell by cell, an
+    # empty cell being NaN in Python.
+    sets = [
+        f"model.n_particles={N_PARTICLES}",
+        "view.phi_bar=30",
+        "view.incl=[0, 50]",
+        "observation.psf.fwhm_arcsec=1.5",
+        "observation.noise.enabled=false",
+        "tw.uncertainty.particle_groups=0",
+    ]
+    results, _ = run_cli(twmock_bin, tmp_path, sets)
+    undefined = 0
+    for task, incl in enumerate([0, 50]):
+        maps = twmock.observe(galaxy, phi_bar=30, incl=incl, psf={"fwhm_arcsec": 1.5}, noise={"enabled": False})
+        m = twmock.measure(maps, uncertainty={"particle_groups": 0})
+        rows = [r for r in results if r["task"] == str(task)]
+        assert m.methods == [r["method"] for r in rows] == ["tw_average", "tw_fit"]
+        shared = [c for c in m.results.dtype.names if c in rows[0]]
+        assert len(shared) >= 15, shared
+        for row, mine in zip(rows, m.results):
+            undefined += row["status"] == "undefined"
+            for col in shared:
+                assert cell(mine[col]) == row[col], (incl, row["method"], col, mine[col], row[col])
+            for col in ("xc", "vsys", "omega_p", "omega_err"):
+                assert (row[col] == "") == bool(np.isnan(mine[col])), (col, row[col], mine[col])
+    assert undefined >= 2  # the i = 0 rows

@@ -4,6 +4,7 @@ docs/OUTPUTS.md) and the matplotlib plots."""
 
 import os
 import re
+import warnings
 
 import numpy as np
 import pytest
@@ -53,36 +54,97 @@ def test_to_table_units(observed):
         res.to_table("pa_scan")
 
 
-def documented_units():
-    """(column, unit) of every row of docs/OUTPUTS.md's column tables."""
-    out = []
+# The sections of docs/OUTPUTS.md that describe each table of the code's
+# column list (pipelines/output_columns.cpp): "task" is every table's task
+# columns, documented with results.csv; `twmock measure`'s results.csv
+# columns are results.csv's and its own section's.
+SECTIONS = {
+    "task": ["### results.csv"],
+    "results": ["### results.csv", "## `twmock measure` outputs"],
+    "slits": ["### slits.csv"],
+    "profiles": ["### profiles.csv"],
+    "pa_scan": ["### pa_scan.csv"],
+    "radial_tw": ["### radial_tw.csv"],
+}
+
+
+def documented_columns():
+    """{(table, column): (unit, meaning)} of docs/OUTPUTS.md's column tables,
+    the meaning without Markdown backquotes."""
     with open(os.path.join(ROOT, "docs", "OUTPUTS.md"), encoding="utf-8") as f:
-        for line in f:
-            m = re.match(r"^\| ((?:`[a-z0-9_]+`(?:, )?)+) \| ([^|]*) \|", line)
-            if not m:
-                continue
-            names = re.findall(r"`([a-z0-9_]+)`", m.group(1))
-            units = [x.strip() for x in m.group(2).split(",")] if m.group(2).strip() else [""]
-            units = units if len(units) == len(names) else [m.group(2).strip()] * len(names)
-            out += list(zip(names, units))
+        doc = f.read()
+    out = {}
+    for table, heads in SECTIONS.items():
+        for head in heads:
+            start = doc.index(head)
+            end = doc.find("\n#", start + len(head))
+            for line in doc[start : end if end > 0 else None].splitlines():
+                cells = [c.strip().replace("\0", "|") for c in line.replace("\\|", "\0").split("|")[1:-1]]
+                if len(cells) < 3 or not cells[0].startswith("`"):
+                    continue
+                names = re.findall(r"`([A-Za-z0-9_.]+)`", cells[0])
+                units = [x.strip() for x in cells[1].split(",")] if cells[1] else [""]
+                units = units if len(units) == len(names) else [cells[1]] * len(names)
+                for name, unit in zip(names, units):
+                    out[(table, name)] = (unit, cells[2].replace("`", ""))
     return out
 
 
-def test_column_units_are_the_documented_ones():
-    known = {"km/s/kpc", "kpc", "km/s", "deg", "arcsec", "Mpc", "pc", "Gyr", "pixel"}
-    rows = documented_units()
-    assert len(rows) > 100, len(rows)
-    checked, wrong = 0, []
-    for name, unit in rows:
-        mine = _display.column_unit(name)
-        if unit in known:
-            checked += 1
-            if mine != ("pix" if unit == "pixel" else unit):
-                wrong.append((name, unit, mine))
-        elif unit in ("", "-") and mine is not None:
-            wrong.append((name, unit, mine))
+def same_unit(code, doc):
+    """Whether the code's unit (astropy text, "" for none) is the docs' unit
+    cell: a physical unit the same unit; F (the map's flux unit), flux, Re,
+    - or nothing: no unit in the code."""
+    u = pytest.importorskip("astropy.units")
+    if doc in ("", "-", "Re", "flux") or doc.split()[0] == "F":
+        return code == ""
+    m = re.fullmatch(r"\((.*)\)\^2", doc)
+    with warnings.catch_warnings():
+        warnings.simplefilter("ignore")  # astropy warns about km/s/kpc's two slashes
+        want = u.Unit(m.group(1)) ** 2 if m else u.Unit(doc)
+    return code != "" and u.Unit(code) == want
+
+
+def test_column_table_is_the_documented_one():
+    # pipelines/output_columns.cpp, the list the ECSV headers, to_table()
+    # and to_pandas() take their units and descriptions from, against
+    # docs/OUTPUTS.md: the same columns, units and descriptions.
+    code = {(t, n): (dt, unit, d) for t, n, dt, unit, d in twmock._twmock._output_columns()}
+    docs = documented_columns()
+    assert len(code) > 120, len(code)
+    assert sorted(set(docs) - set(code)) == [], "documented, not in the code's list"
+    assert sorted(set(code) - set(docs)) == [], "in the code's list, not documented"
+    wrong = [(k, code[k][1], docs[k][0]) for k in code if not same_unit(code[k][1], docs[k][0])]
     assert not wrong, wrong
-    assert checked > 40, checked
+    wrong = [(k, code[k][2], docs[k][1]) for k in code if code[k][2] != docs[k][1]]
+    assert not wrong, wrong
+    assert {dt for dt, _, _ in code.values()} == {"int64", "float64", "string"}
+
+
+def test_column_units_of_every_table(observed):
+    # What to_table() and to_pandas() attach is the list's, table by table
+    # (omega_p is km/s/kpc in every table, offset_arcsec arcsec).
+    _, res = observed
+    assert _display.column_unit("omega_p", "pa_scan") == "km / (kpc s)"
+    assert _display.column_unit("sum_sigma", "slits") is None  # the map's flux unit: none
+    # A swept key's column: the config key's unit and help.
+    dt, unit, description = _display.column_spec("observation.psf.fwhm_arcsec", "results")
+    assert (dt, unit) == ("float64", "arcsec") and description.startswith("swept key: ")
+    t = res.to_table("slits")
+    assert t["offset_arcsec"].info.description == _display.column_spec("offset_arcsec", "slits")[2]
+
+
+def test_to_pandas_units(observed):
+    pytest.importorskip("pandas")
+    _, res = observed
+    df, sl = res.to_pandas()
+    assert df.attrs["units"]["omega_p"] == "km / (kpc s)" and df.attrs["units"]["xc"] == "kpc"
+    assert "method" not in df.attrs["units"] and "n_slits" not in df.attrs["units"]
+    assert sl.attrs["units"]["offset_arcsec"] == "arcsec" and sl.attrs["units"]["v_mean"] == "km / s"
+    # Every unit given is the to_table() column's, as astropy reads it.
+    u = pytest.importorskip("astropy.units")
+    t = res.to_table()
+    for name, unit in df.attrs["units"].items():
+        assert t[name].unit == u.Unit(unit), name
 
 
 def test_plots(observed, tmp_path):

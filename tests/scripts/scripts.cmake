@@ -22,3 +22,8 @@ if(TWMOCK_SYSTEM_PYTHON)
   set_tests_properties(test_report_browser PROPERTIES ENVIRONMENT "TWMOCK=$<TARGET_FILE:twmock>"
                        LABELS browser SKIP_RETURN_CODE 77 TIMEOUT 300)
 endif()
+if(TWMOCK_SYSTEM_PYTHON)
+  # output.table_format: ecsv: astropy reads the units; threads, resume, merge, report, measure (~30 s).
+  add_test(NAME test_ecsv_tables COMMAND ${TWMOCK_SYSTEM_PYTHON} ${CMAKE_CURRENT_LIST_DIR}/test_ecsv_tables.py)
+  set_tests_properties(test_ecsv_tables PROPERTIES ENVIRONMENT "TWMOCK=$<TARGET_FILE:twmock>" TIMEOUT 300)
+endif()

@@ -90,7 +90,8 @@ void print_summary(const std::filesystem::path& dir) {
   // results.csv, or results.ecsv (output.table_format: ecsv) below its '#' header.
   std::error_code ec;
   const bool ecsv = !std::filesystem::exists(dir / "results.csv", ec);
-  std::ifstream in(dir / (ecsv ? "results.ecsv" : "results.csv"));
+  const std::filesystem::path results = dir / (ecsv ? "results.ecsv" : "results.csv");
+  std::ifstream in(results);
   std::string line;
   while (std::getline(in, line) && ecsv && line.rfind('#', 0) == 0) {
   }

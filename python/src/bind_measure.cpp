@@ -8,6 +8,7 @@
 #include <pybind11/numpy.h>
 #include <pybind11/stl.h>
 
+#include <algorithm>
 #include <cmath>
 #include <cstdint>
 #include <limits>
@@ -88,6 +89,29 @@ twcore::CsvTable profiles_table(const twcore::TwResult& r) {
   return t;
 }
 
+// A campaign task's results rows (maps made by observe()): the cells
+// results.csv leaves empty are empty here too (run_group_rows,
+// campaign_outputs.cpp): Xc and Vsys when their fit is undefined (the TW
+// sums then use Xc = Vsys = 0, as the reason says), an error bar and how it
+// was obtained for an undefined Omega_p, the method without an error bar.
+twcore::CsvTable campaign_results(const twcore::CsvTable& t, bool centre_defined) {
+  const auto& cols = t.columns();
+  auto index = [&](const char* name) {
+    return static_cast<std::size_t>(std::find(cols.begin(), cols.end(), name) - cols.begin());
+  };
+  const std::size_t omega = index("omega_p"), err = index("omega_err"), method = index("omega_err_method"),
+                    noise = index("omega_err_noise"), xc = index("xc"), vsys = index("vsys");
+  twcore::CsvTable out(cols);
+  for (std::vector<twcore::CsvValue> row : t.cells()) {
+    auto empty = [&](std::size_t k) { return std::holds_alternative<std::monostate>(row[k].value()); };
+    if (!centre_defined) row[xc] = row[vsys] = std::nullopt;
+    if (empty(omega)) row[err] = row[noise] = std::nullopt;
+    if (empty(omega) || empty(err)) row[method] = std::string();
+    out.add_row(std::move(row));
+  }
+  return out;
+}
+
 }  // namespace
 
 void bind_measure(py::module_& m) {
@@ -141,7 +165,10 @@ void bind_measure(py::module_& m) {
           given.sets = planning;
           o.uncertainty.seed = pipelines::load_campaign_config(std::nullopt, given).base.tw.uncertainty.seed;
         }
-        if (!methods_given) o.methods = twcore::default_methods(ms);
+        // Methods not given: a campaign's (tw.methods' default) for maps made
+        // by observe(), as `twmock run` measures them; `twmock measure`'s
+        // (MK added with an LOSVD cube) for maps read from a file or arrays.
+        if (!methods_given && !maps.observed) o.methods = twcore::default_methods(ms);
         if (!width_given) o.slit_width_arcsec = twcore::default_slit_width_arcsec(ms.geometry.spaxel_arcsec);
         if (!footprint_given)
           o.footprint = twcore::default_footprint(ms, o.slit_width_arcsec, c.pa_scan.enabled);
@@ -174,9 +201,21 @@ void bind_measure(py::module_& m) {
           if (c.pa_scan.enabled)
             pa = twcore::pa_scan_table(twcore::pa_diagnostic(ms, measured.options, c.pa_scan.range));
         }
-        const twcore::TwResult& r = *measured.tw;
+        twcore::TwResult r = *measured.tw;
+        if (maps.observed) {
+          // A campaign task's rows: one per tw.methods entry (the executor's
+          // fill), without the tw_fit_odr row twcore adds to tw_fit, which
+          // `twmock measure` writes for maps read from a file.
+          std::erase_if(r.methods, [&](const twcore::MethodResult& m) {
+            return std::none_of(o.methods.begin(), o.methods.end(),
+                                [&](twcore::TwMethod t) { return m.name == twcore::to_string(t); });
+          });
+        }
         py::dict d;
-        const twcore::CsvTable results = twcore::results_table(r), slits = twcore::slits_table(r);
+        const twcore::CsvTable results =
+            maps.observed ? campaign_results(twcore::results_table(r), r.xc_vsys.status != twcore::TwStatus::undefined)
+                          : twcore::results_table(r);
+        const twcore::CsvTable slits = twcore::slits_table(r);
         d["results"] = typed_columns(results);
         d["slits"] = typed_columns(slits);
         d["pa_scan"] = pa ? py::object(typed_columns(*pa)) : py::object(py::none());

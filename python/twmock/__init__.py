@@ -708,9 +708,12 @@ def measure(maps, *, threads=0, **tw):
         The `tw:` keys (methods, slits, slit_width_arcsec [arcsec],
         footprint, half_length_kpc [kpc], xc_vsys={...}, uncertainty={...},
         pa_scan={...}, ...); quantities are converted to the keys' units. Not
-        given: methods tw_average and tw_fit (and mk with an LOSVD cube), the
-        slit width the whole number of spaxels nearest 1.2", the footprint
-        aligned where spaxel rows tile the slits, else exact.
+        given: methods tw_average and tw_fit (and mk with an LOSVD cube,
+        for maps not made by observe(): those are measured as a campaign
+        task, with tw.methods' default and one row per method, as in
+        `twmock run`'s results.csv), the slit width the whole number of
+        spaxels nearest 1.2", the footprint aligned where spaxel rows tile
+        the slits, else exact.
 
     Returns
     -------

@@ -33,8 +33,8 @@ def cell(value):
     return repr(float(value))
 
 
-def run_cli(twmock_bin, tmp_path, sets):
-    out = tmp_path / "run"
+def run_cli(twmock_bin, tmp_path, sets, name="run"):
+    out = tmp_path / name
     # No config file: every key by --set, as the Python call gives them.
     args = ["run", str(tmp_path / "empty.yaml"), "--out", str(out), "--quiet"]
     (tmp_path / "empty.yaml").write_text("{}\n")
@@ -121,7 +121,8 @@ def test_measure_equals_twmock_measure(twmock_bin, tmp_path, galaxy):
 
 
 def test_measure_default_methods_equal_twmock_measure(twmock_bin, tmp_path, galaxy):
-    # Methods not given: TW averaging and fitting, and MK only for maps with an LOSVD cube, alike.
+    # Methods not given, maps read from a file: TW averaging and fitting, and MK only for maps with
+    # an LOSVD cube, as `twmock measure`.
     for cube in (False, True):
         maps = twmock.observe(galaxy, phi_bar=30, incl=60, cube={"enabled": cube})
         assert (maps.losvd is not None) == cube
@@ -133,7 +134,9 @@ def test_measure_default_methods_equal_twmock_measure(twmock_bin, tmp_path, gala
         cli_methods = [row["method"] for row in read_csv(out / "results.csv")]
         assert cli_methods == list(m.methods)
         assert cli_methods == ["tw_average", "tw_fit", "tw_fit_odr"] + (["mk"] if cube else [])
-        assert twmock.measure(maps).methods == m.methods
+        # The observed maps themselves: a campaign's rows (`twmock run`'s
+        # default tw.methods, no tw_fit_odr row: test_default_methods_...).
+        assert twmock.measure(maps).methods == ["tw_average", "tw_fit"]
 
 
 def test_run_equals_twmock_run(twmock_bin, tmp_path):
@@ -273,33 +276,39 @@ def test_intrinsic_key_on_maps_without_particles_refused(galaxy):
         twmock.measure(maps, bar_half_length_kpc="intrinsic")
 
 
+def compare_results(rows, m):
+    """Every column results.csv and m.results share, cell by cell (NaN = empty)."""
+    assert m.methods == [r["method"] for r in rows] == ["tw_average", "tw_fit"]
+    shared = [c for c in m.results.dtype.names if c in rows[0]]
+    assert len(shared) >= 15, shared
+    for row, mine in zip(rows, m.results):
+        for col in shared:
+            assert cell(mine[col]) == row[col], (row["method"], col, mine[col], row[col])
+        for col in ("xc", "vsys", "omega_p", "omega_err"):
+            assert (row[col] == "") == bool(np.isnan(mine[col])), (col, row[col], mine[col])
+
+
 def test_default_methods_and_undefined_rows_equal_twmock_run(twmock_bin, tmp_path, galaxy):
     # No methods given: the campaign's default tw.methods, and no row the
     # campaign does not write (tw_fit_odr is `twmock measure`'s: maps read from
-    # a file keep it). i = 0: undefined rows, whose numbers results.csv leaves
-    # empty; every column the two tables share is compared cell by cell, an
-    # empty cell being NaN in Python.
-    sets = [
+    # a file keep it). i = 0: undefined rows, whose Omega_p and error bar
+    # results.csv leaves empty; slits far out (tw.slits = [24, -24]): no inner
+    # pair for Xc/Vsys, which results.csv leaves empty. Every column the two
+    # tables share is compared cell by cell, an empty cell being NaN in Python.
+    base = [
         f"model.n_particles={N_PARTICLES}",
         "view.phi_bar=30",
-        "view.incl=[0, 50]",
         "observation.psf.fwhm_arcsec=1.5",
         "observation.noise.enabled=false",
         "tw.uncertainty.particle_groups=0",
     ]
-    results, _ = run_cli(twmock_bin, tmp_path, sets)
-    undefined = 0
+    view = dict(phi_bar=30, psf={"fwhm_arcsec": 1.5}, noise={"enabled": False})
+    results, _ = run_cli(twmock_bin, tmp_path, base + ["view.incl=[0, 50]"], "incl")
     for task, incl in enumerate([0, 50]):
-        maps = twmock.observe(galaxy, phi_bar=30, incl=incl, psf={"fwhm_arcsec": 1.5}, noise={"enabled": False})
-        m = twmock.measure(maps, uncertainty={"particle_groups": 0})
-        rows = [r for r in results if r["task"] == str(task)]
-        assert m.methods == [r["method"] for r in rows] == ["tw_average", "tw_fit"]
-        shared = [c for c in m.results.dtype.names if c in rows[0]]
-        assert len(shared) >= 15, shared
-        for row, mine in zip(rows, m.results):
-            undefined += row["status"] == "undefined"
-            for col in shared:
-                assert cell(mine[col]) == row[col], (incl, row["method"], col, mine[col], row[col])
-            for col in ("xc", "vsys", "omega_p", "omega_err"):
-                assert (row[col] == "") == bool(np.isnan(mine[col])), (col, row[col], mine[col])
-    assert undefined >= 2  # the i = 0 rows
+        m = twmock.measure(twmock.observe(galaxy, incl=incl, **view), uncertainty={"particle_groups": 0})
+        compare_results([r for r in results if r["task"] == str(task)], m)
+    assert sum(r["status"] == "undefined" and r["omega_p"] == "" for r in results) == 2  # i = 0
+    results, _ = run_cli(twmock_bin, tmp_path, base + ["view.incl=50", "tw.slits=[24, -24]"], "far")
+    m = twmock.measure(twmock.observe(galaxy, incl=50, **view), uncertainty={"particle_groups": 0}, slits=[24, -24])
+    assert m.xc_vsys["status"] == "undefined" and all(r["xc"] == "" for r in results)
+    compare_results(results, m)

@@ -58,8 +58,8 @@ def test_to_table_units(observed):
 # column list (pipelines/output_columns.cpp): "task" is every table's task
 # columns, documented with results.csv; `twmock measure`'s results.csv
 # columns are results.csv's and its own section's.
+TASK_COLUMNS = {"task", "snapshot", "phi_bar", "incl", "pa_disk", "dpa", "seeing_fwhm", "slit_width", "target_sn"}
 SECTIONS = {
-    "task": ["### results.csv"],
     "results": ["### results.csv", "## `twmock measure` outputs"],
     "slits": ["### slits.csv"],
     "profiles": ["### profiles.csv"],
@@ -86,7 +86,8 @@ def documented_columns():
                 units = [x.strip() for x in cells[1].split(",")] if cells[1] else [""]
                 units = units if len(units) == len(names) else [cells[1]] * len(names)
                 for name, unit in zip(names, units):
-                    out[(table, name)] = (unit, cells[2].replace("`", ""))
+                    group = "task" if table == "results" and name in TASK_COLUMNS else table
+                    out[(group, name)] = (unit, cells[2].replace("`", ""))
     return out
 
 

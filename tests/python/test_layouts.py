@@ -20,7 +20,7 @@ METHODS = ["tw_average", "tw_fit"]
 @pytest.fixture(scope="module")
 def noisy_maps(galaxy):
     # Noise: the survey layouts store inverse variances, which need error maps.
-    return twmock.observe(galaxy, phi_bar=30, incl=INCL, pa_disk=PA_DISK, psf={"fwhm_arcsec": 1.5}, noise={"enabled": True})
+    return twmock.observe(galaxy, phi_bar=30, incl=INCL, pa_disk=PA_DISK, psf={"fwhm_arcsec": 1.5}, noise={"enabled": True, "velocity_noise_kms": 5.0})
 
 
 def omega(measurement):
@@ -57,8 +57,9 @@ def test_dap_through_python_measures_as_the_twmock_layout(noisy_maps, tmp_path, 
 def test_gist_through_python(noisy_maps, tmp_path):
     files = noisy_maps.to_fits(tmp_path / "run", layout="gist", centre_sky=CENTRE_SKY)
     assert sorted(files) == sorted([str(tmp_path / "run_table.fits"), str(tmp_path / "run_KIN_maps.fits")])
-    ref = twmock.measure(noisy_maps, methods=METHODS)
-    back = twmock.read_maps(tmp_path / "run_table.fits", incl=INCL, sky_pa=PA_DISK)
+    noisy_maps.to_fits(tmp_path / "run.fits")
+    ref = twmock.measure(twmock.read_maps(tmp_path / "run.fits"), methods=METHODS)
+    back = twmock.read_maps(tmp_path / "run_table.fits", incl=INCL, sky_pa=PA_DISK, distance_mpc=noisy_maps.distance_mpc)
     assert back.survey["layout"] == "gist"
     got = twmock.measure(back, methods=METHODS)
     for m in METHODS:

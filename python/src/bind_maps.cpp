@@ -322,8 +322,8 @@ void bind_maps(py::module_& m) {
           "what read_maps resolved (layout, centre, PA, Vsys, distance and their sources)")
       .def(
           "to_fits",
-          [](const Maps& s, const std::filesystem::path& path, std::optional<std::pair<double, double>> centre_sky,
-             const std::string& layout) {
+          [](const Maps& s, const std::filesystem::path& path,
+             std::optional<std::pair<double, double>> centre_sky, const std::string& layout) {
             const auto l = twcore::parse_enum<twcore::WriteLayout>(layout, "Maps.to_fits: layout");
             twcore::FitsWriteOptions o;
             if (centre_sky) o.centre_sky = twcore::SkyCoord{centre_sky->first, centre_sky->second};
@@ -338,7 +338,8 @@ void bind_maps(py::module_& m) {
                 // any of the layout's own names gives it back.
                 std::string stem = path.string();
                 for (const char* end : {".fits", "-MAPS", "_table", "_KIN_maps"})
-                  if (stem.size() > std::strlen(end) && stem.compare(stem.size() - std::strlen(end), std::string::npos, end) == 0)
+                  if (stem.size() > std::strlen(end) &&
+                      stem.compare(stem.size() - std::strlen(end), std::string::npos, end) == 0)
                     stem.resize(stem.size() - std::strlen(end));
                 written = twcore::write_layout(*s.maps, stem, l, o);
               }

@@ -213,8 +213,9 @@ void bind_measure(py::module_& m) {
         }
         py::dict d;
         const twcore::CsvTable results =
-            maps.observed ? campaign_results(twcore::results_table(r), r.xc_vsys.status != twcore::TwStatus::undefined)
-                          : twcore::results_table(r);
+            maps.observed
+                ? campaign_results(twcore::results_table(r), r.xc_vsys.status != twcore::TwStatus::undefined)
+                : twcore::results_table(r);
         const twcore::CsvTable slits = twcore::slits_table(r);
         d["results"] = typed_columns(results);
         d["slits"] = typed_columns(slits);

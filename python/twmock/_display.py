@@ -64,7 +64,9 @@ def _unit_label(name):
 
 def _html_table(table, columns):
     cols = [c for c in columns if c in table.dtype.names]
-    head = "".join(f"<th>{html.escape(c)}" + (f" [{_unit_label(c)}]" if column_unit(c) else "") + "</th>" for c in cols)
+    head = "".join(
+        f"<th>{html.escape(c)}" + (f" [{_unit_label(c)}]" if column_unit(c) else "") + "</th>" for c in cols
+    )
     body = "".join("<tr>" + "".join(f"<td>{html.escape(_fmt(r[c]))}</td>" for c in cols) + "</tr>" for r in table)
     return f"<table><tr>{head}</tr>{body}</table>"
 

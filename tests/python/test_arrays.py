@@ -81,7 +81,9 @@ def test_maps_from_arrays_equal_the_observed_maps(view):
     direct = twmock.measure(view, methods=METHODS, uncertainty=NO_PARTICLES)
     # The same arrays (centre: the middle of the odd grid, as a mock's).
     assert from_view(view).centre_pix == view.centre_pix
-    assert twmock.measure(from_view(view), methods=METHODS).results_csv == direct.results_csv
+    # Observed maps give a campaign task's rows; maps from arrays `twmock measure`'s, which add tw_fit_odr.
+    text = twmock.measure(from_view(view), methods=METHODS).results_csv
+    assert "".join(x for x in text.splitlines(True) if not x.startswith("tw_fit_odr,")) == direct.results_csv
     # float32 values: the same as their exact float64 widening.
     f32, v32 = view.flux.astype(np.float32), view.vel.astype(np.float32)
     a = twmock.measure(from_view(view, flux=f32, vel=v32), methods=METHODS)

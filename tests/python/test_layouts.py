@@ -20,7 +20,8 @@ METHODS = ["tw_average", "tw_fit"]
 @pytest.fixture(scope="module")
 def noisy_maps(galaxy):
     # Noise: the survey layouts store inverse variances, which need error maps.
-    return twmock.observe(galaxy, phi_bar=30, incl=INCL, pa_disk=PA_DISK, psf={"fwhm_arcsec": 1.5}, noise={"enabled": True, "velocity_noise_kms": 5.0})
+    noise = {"enabled": True, "velocity_noise_kms": 5.0}
+    return twmock.observe(galaxy, phi_bar=30, incl=INCL, pa_disk=PA_DISK, psf={"fwhm_arcsec": 1.5}, noise=noise)
 
 
 def omega(measurement):
@@ -59,6 +60,7 @@ def test_gist_through_python(noisy_maps, tmp_path):
     assert sorted(files) == sorted([str(tmp_path / "run_table.fits"), str(tmp_path / "run_KIN_maps.fits")])
     noisy_maps.to_fits(tmp_path / "run.fits")
     ref = twmock.measure(twmock.read_maps(tmp_path / "run.fits"), methods=METHODS)
+    # nGIST's files carry no distance: the mock's.
     back = twmock.read_maps(tmp_path / "run_table.fits", incl=INCL, sky_pa=PA_DISK, distance_mpc=noisy_maps.distance_mpc)
     assert back.survey["layout"] == "gist"
     got = twmock.measure(back, methods=METHODS)

@@ -5,8 +5,8 @@ table a campaign writes (results, slits, profiles, pa_scan, radial_tw) and
 astropy.table.Table.read(path) gives each column the unit docs/OUTPUTS.md
 gives it, a description, and the values of the CSV a csv run writes (an
 empty cell masked); the lines below the header are that CSV's bytes. The
-bytes are the same with 1 or 2 threads, after a --resume, and from shards
-merged; twmock report reads the directory, and a later run in the other
+bytes are the same with 1 or 2 threads, 2 MPI ranks, after a --resume, and
+from shards merged; twmock report reads the directory, and a later run in the other
 format leaves no stale table beside the new ones.
 Usage: test_ecsv_tables.py (TWMOCK = the twmock executable). ~30 s on 2 cores."""
 import csv
@@ -165,6 +165,18 @@ class EcsvTables(unittest.TestCase):
     def test_same_bytes_with_two_threads(self):
         d = os.path.join(self.tmp.name, "threads2")
         run("run", self.cfg["ecsv"], "--out", d, "--quiet", "--threads", "2")
+        self.assertEqual(tables(d, ".ecsv"), self.ecsv)
+
+    def test_same_bytes_with_two_mpi_ranks(self):
+        mpirun = shutil.which("mpirun")
+        if not mpirun:
+            self.skipTest("no mpirun")
+        d = os.path.join(self.tmp.name, "mpi2")
+        env = dict(os.environ, OMPI_ALLOW_RUN_AS_ROOT="1", OMPI_ALLOW_RUN_AS_ROOT_CONFIRM="1", OMP_NUM_THREADS="1")
+        cmd = [mpirun, "-np", "2", "--oversubscribe", TWMOCK, "run", self.cfg["ecsv"], "--out", d, "--quiet"]
+        r = subprocess.run(cmd, capture_output=True, text=True, env=env)
+        self.assertEqual(r.returncode, 0, r.stderr)
+        self.assertIn('"mpi_ranks": 2', read(os.path.join(d, "manifest.json")))
         self.assertEqual(tables(d, ".ecsv"), self.ecsv)
 
     def test_resume_writes_the_same_bytes(self):

@@ -122,3 +122,37 @@ TEST_CASE("CsvWriter streams the bytes CsvTable writes; nothing is left until co
   CHECK(entries() == 1);
   CHECK_THROWS_AS(twcore::CsvWriter(dir / "no_such_dir" / "t.csv", {"x"}), twcore::InputError);
 }
+
+TEST_CASE("ECSV: the APE 6 header, YAML-quoted, then the CSV bytes", "[csv]") {
+  // ECSV 1.0 (astropy APE 6): "# %ECSV 1.0", "# ---", the YAML header in
+  // "# " lines, then the delimited lines; text needing it is a YAML
+  // double-quoted scalar (quote and backslash escaped, control characters \xNN).
+  const std::string header =
+      twcore::ecsv_header({{"omega_p", "float64", "km / (kpc s)", "a \"quoted\" C:\\path, |X| <= L"},
+                           {"n", "int64", "", "tab\there"},
+                           {"s", "string", "", ""}});
+  CHECK(header ==
+        "# %ECSV 1.0\n# ---\n# delimiter: ','\n# datatype:\n"
+        "# - {name: \"omega_p\", unit: \"km / (kpc s)\", datatype: float64, description: \"a \\\"quoted\\\" "
+        "C:\\\\path, |X| <= L\"}\n"
+        "# - {name: \"n\", datatype: int64, description: \"tab\\x09here\"}\n"
+        "# - {name: \"s\", datatype: string}\n");
+  CHECK_THROWS_AS(twcore::ecsv_header({}), twcore::Error);
+  CHECK_THROWS_AS(twcore::ecsv_header({{"x", "", "", ""}}), twcore::Error);
+  CsvTable t({"omega_p", "n", "s"});
+  t.add_row({1.5, 2, "a,b"});
+  t.add_row({std::nullopt, 3, ""});
+  CHECK(t.to_string(header) == header + t.to_string());
+  twmock_test::ScratchDir dir("ecsv_writer");
+  {
+    twcore::CsvWriter w(dir / "t.ecsv", t.columns(), header);
+    for (const auto& row : t.rows()) w.add_row(row);
+    w.commit();
+  }
+  std::ifstream in(dir / "t.ecsv");
+  std::stringstream ss;
+  ss << in.rdbuf();
+  CHECK(ss.str() == header + t.to_string());
+  CHECK(twcore::table_file_name("results", twcore::TableFormat::ecsv) == "results.ecsv");
+  CHECK(twcore::table_file_name("results", twcore::TableFormat::csv) == "results.csv");
+}

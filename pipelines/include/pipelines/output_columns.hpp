@@ -13,11 +13,15 @@
 
 namespace pipelines {
 
+// table: "results", "slits", "profiles", "pa_scan", "radial_tw", or "task"
+// (every table's task columns); datatype: int64, float64 or string; unit:
+// astropy.units text ("km / (kpc s)"), "" without one (counts, text, the
+// map's flux unit).
 struct OutputColumn {
-  const char* table;     // "results", "slits", "profiles", "pa_scan", "radial_tw", or "task": every table's task columns
-  const char* name;      // the column's header
-  const char* datatype;  // ECSV datatype: int64, float64, string
-  const char* unit;      // astropy.units text ("km / (kpc s)"); "" without a unit (counts, text, the map's flux unit)
+  const char* table;
+  const char* name;
+  const char* datatype;
+  const char* unit;
   const char* description;
 };
 
@@ -36,6 +40,7 @@ std::string ecsv_header(const std::string& table, const std::vector<std::string>
 struct TableFile {
   std::string name, preamble;
 };
-TableFile table_file(const std::string& stem, const std::vector<std::string>& columns, twcore::TableFormat format);
+TableFile table_file(const std::string& stem, const std::vector<std::string>& columns,
+                     twcore::TableFormat format);
 
 }  // namespace pipelines

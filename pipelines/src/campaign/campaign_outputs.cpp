@@ -319,14 +319,17 @@ std::vector<OutputTable> output_tables(const CampaignPlan& plan, const std::vect
   };
   const twcore::TableFormat format = plan.config.base.output.table_format;
   std::vector<OutputTable> tables;
-  auto add = [&](const char* stem, std::vector<std::string> columns, std::vector<std::vector<std::string>> GroupRows::*rows) {
+  auto add = [&](const char* stem, std::vector<std::string> columns,
+                 std::vector<std::vector<std::string>> GroupRows::*rows) {
     tables.push_back({twcore::table_file_name(stem, format), stem, std::move(columns), rows});
   };
   add("results", result_columns(plan), &GroupRows::results);
   add("slits", with_parameters(slit_columns), &GroupRows::slits);
-  if (plan.config.base.output.profiles) add("profiles", with_parameters(profile_columns), &GroupRows::profiles);
+  if (plan.config.base.output.profiles)
+    add("profiles", with_parameters(profile_columns), &GroupRows::profiles);
   if (writes_pa_scan(plan)) add("pa_scan", with_parameters(pa_scan_columns()), &GroupRows::pa_scan);
-  if (writes_radial_tw(plan)) add("radial_tw", with_parameters(twcore::radial_tw_columns()), &GroupRows::radial_tw);
+  if (writes_radial_tw(plan))
+    add("radial_tw", with_parameters(twcore::radial_tw_columns()), &GroupRows::radial_tw);
   return tables;
 }
 
@@ -351,7 +354,8 @@ std::vector<std::string> write_outputs(const CampaignPlan& plan, const Completed
   for (OutputTable& t : output_tables(plan, context.slit_columns, context.profile_columns)) {
     const TableFile file = table_file(t.stem, t.columns, format);
     tables.push_back(
-        {std::make_unique<twcore::CsvWriter>(dir / file.name, std::move(t.columns), file.preamble), t.rows, file.name});
+        {std::make_unique<twcore::CsvWriter>(dir / file.name, std::move(t.columns), file.preamble), t.rows,
+         file.name});
   }
   summary.stage_seconds.clear();
   for (std::size_t g = 0; g < done.size(); ++g) {

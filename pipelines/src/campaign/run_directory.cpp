@@ -54,10 +54,10 @@ std::string errno_text() { return std::strerror(errno); }
 
 const std::vector<std::string>& RunDirectory::output_names() {
   static const std::vector<std::string> names = {
-      "results.csv",   "slits.csv", "profiles.csv",    "pa_scan.csv",      "radial_tw.csv",
-      "results.ecsv",  "slits.ecsv", "profiles.ecsv", "pa_scan.ecsv",     "radial_tw.ecsv", "resolved_config.yaml",
-      "manifest.json", "maps",      ".twmock-journal", ".twmock-complete", ".twmock-fft-wisdom",
-      ".twmock-shard"};
+      "results.csv",          "slits.csv",     "profiles.csv",  "pa_scan.csv",     "radial_tw.csv",
+      "results.ecsv",         "slits.ecsv",    "profiles.ecsv", "pa_scan.ecsv",    "radial_tw.ecsv",
+      "resolved_config.yaml", "manifest.json", "maps",          ".twmock-journal", ".twmock-complete",
+      ".twmock-fft-wisdom",   ".twmock-shard"};
   return names;
 }
 

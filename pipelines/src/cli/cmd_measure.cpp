@@ -472,7 +472,8 @@ void run_measure(const MeasureArgs& a) {
   // Every table is complete before anything is written; each file goes
   // through a temporary name.
   const twcore::CsvTable results = results_with_geometry(result, survey);
-  const twcore::TableFormat format = twcore::parse_enum<twcore::TableFormat>(a.table_format, "--table-format");
+  const twcore::TableFormat format =
+      twcore::parse_enum<twcore::TableFormat>(a.table_format, "--table-format");
   // The tables in write order, results last (manifest.json before it).
   std::vector<std::pair<std::string, twcore::CsvTable>> tables = {{"slits", twcore::slits_table(result)}};
   if (pa) tables.emplace_back("pa_scan", twcore::pa_scan_table(*pa));

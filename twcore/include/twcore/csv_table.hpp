@@ -1,8 +1,8 @@
 #pragma once
 // A small CSV table writer shared by twcore and pipelines (results.csv,
-// slits.csv), optionally as ECSV (a CSV body under a YAML header). Numbers are printed with the shortest representation that
-// round-trips (std::to_chars); a missing value is an empty field, never "nan"
-// (say why in a reason column). Strings are quoted when they need it (RFC 4180).
+// slits.csv), optionally as ECSV (a CSV body under a YAML header). Numbers are printed with the shortest
+// representation that round-trips (std::to_chars); a missing value is an empty field, never "nan" (say why in
+// a reason column). Strings are quoted when they need it (RFC 4180).
 #include <filesystem>
 #include <initializer_list>
 #include <optional>
@@ -142,7 +142,8 @@ class AtomicFile {
 class CsvWriter {
  public:
   // `preamble` (an ECSV header, or nothing) goes before the header line.
-  CsvWriter(const std::filesystem::path& path, std::vector<std::string> columns, std::string_view preamble = {});
+  CsvWriter(const std::filesystem::path& path, std::vector<std::string> columns,
+            std::string_view preamble = {});
   // One row of unquoted text cells; throws Error if it has not one per column.
   void add_row(const std::vector<std::string>& cells);
   void commit() { file_.commit(); }

@@ -78,7 +78,8 @@ std::string ecsv_header(const std::vector<ColumnSpec>& columns) {
   // column list in the order of the CSV header line that follows it.
   std::string out = "# %ECSV 1.0\n# ---\n# delimiter: ','\n# datatype:\n";
   for (const ColumnSpec& c : columns) {
-    require<Error>(!c.name.empty() && !c.datatype.empty(), "ecsv_header: a column without a name or datatype");
+    require<Error>(!c.name.empty() && !c.datatype.empty(),
+                   "ecsv_header: a column without a name or datatype");
     out += "# - {name: " + yaml_quote(c.name);
     if (!c.unit.empty()) out += ", unit: " + yaml_quote(c.unit);
     out += ", datatype: " + c.datatype;
@@ -207,7 +208,8 @@ void AtomicFile::commit() {
   }
 }
 
-CsvWriter::CsvWriter(const std::filesystem::path& path, std::vector<std::string> columns, std::string_view preamble)
+CsvWriter::CsvWriter(const std::filesystem::path& path, std::vector<std::string> columns,
+                     std::string_view preamble)
     : file_(path), n_columns_(columns.size()) {
   require_columns(columns.size());
   std::string line(preamble);

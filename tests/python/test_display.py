@@ -162,6 +162,16 @@ def test_plots(observed, tmp_path):
     res.plot(axes=(axes[2], fig.add_subplot(2, 3, 6)))
     assert len(axes[2].lines) >= 2
     fig.savefig(tmp_path / "p.png")
+    # Without axes: a third panel, the used slits' convergence profiles
+    # (Omega_p against half-length, from res.profiles), one line per slit.
+    pairs = {(int(r["pair"]), int(r["side"])) for r in res.slits if r["selected"] == 1}
+    assert len(res.profiles) > len(pairs)
+    assert set(res.profiles.dtype.names) >= {"profile_half_length_kpc", "profile_omega_p"}
+    three = res.plot()
+    profiles = [ln for ln in three[2].lines if ln.get_linestyle() == "-" and len(ln.get_xdata()) > 2]
+    assert len(three) == 3 and len(profiles) == len(pairs)
+    assert three[2].get_xlabel() == "slit half-length L [kpc]"
+    plt.close(three[0].figure)
     with pytest.raises(ValueError, match=r"quantity = 'losvd'"):
         maps.plot(quantity="losvd")
     plt.close(fig)

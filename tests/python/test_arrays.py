@@ -94,7 +94,7 @@ def test_maps_from_arrays_equal_the_observed_maps(view):
     wide = np.zeros((ny, 2 * nx))
     wide[:, ::2] = view.flux
     c = twmock.measure(from_view(view, flux=wide[:, ::2], vel=np.asfortranarray(view.vel)), methods=METHODS)
-    assert c.results_csv == direct.results_csv
+    assert c.results_csv == text  # the contiguous arrays' table
 
 
 def test_maps_with_nans_are_masked(view):

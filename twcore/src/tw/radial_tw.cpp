@@ -57,7 +57,8 @@ const std::vector<std::string>& radial_tw_columns() {
                                                 "effective_dof",
                                                 "rms_residual_kms",
                                                 "rank",
-                                                "n_equations"};
+                                                "n_equations",
+                                                "noise_bias"};
   return cols;
 }
 
@@ -91,7 +92,8 @@ CsvTable radial_tw_table(const RadialTwResult& r) {
             r.effective_dof,
             r.rms_residual_kms,
             r.rank,
-            r.n_slits};
+            r.n_slits,
+            opt(&RadialBin::noise_bias)};
   };
   if (r.bins.empty()) t.add_row(whole(nullptr));
   for (const RadialBin& b : r.bins) t.add_row(whole(&b));
@@ -159,6 +161,74 @@ Solve solve_at(const Mat& m, const Vec& d, const Mat& l, double lambda) {
 }
 
 }  // namespace
+
+// The first-order bias of the least squares from the noise of the flux map
+// (errors in variables; docs/TW_METHOD.md, "Radial TW", "Flux noise"). A
+// cell's flux error dF enters both sides of its slit's equation: d_r by
+// w dF (V - Vsys - d_r) / S_r and M_rj by w dF (sin i dX [cell in j] - M_rj) / S_r,
+// so its noise moves each bin toward the light's own angular speed V / (X sin i),
+// mostly circular rotation, which differs from the pattern speed wherever the
+// pattern is weak. With G = (M^T M + lambda^2 L^T L)^-1,
+//   E[Omega^] - Omega = G (E[dM^T dd] - E[dM^T dM] Omega)      (to first order),
+// the cells' variances: FLUX_ERR^2 when given, plus the shot noise of a mock
+// (provenance.n_particles: each cell's flux over particles of equal light,
+// var = F sum(F) / N). Cells are taken as independent: on a PSF-convolved
+// mock this overestimates a slit's shot noise by about the inverse of the
+// share of a particle's light that stays in its slit. Unset without either.
+static std::optional<Vec> noise_bias(const MapSet& maps, std::span<const Slit> slits,
+                                     std::span<const SlitSums> sums, const std::vector<std::size_t>& rows,
+                                     const std::vector<int>& cols, Eigen::Index n_all,
+                                     const std::vector<double>& e2, int n_given, double xc_kpc,
+                                     double vsys_kms, double inv_cos, double sin_i, const Mat& mm,
+                                     const Vec& d, const Solve& sol, const Mat& l, double lambda) {
+  const bool has_err = maps.flux_err && maps.flux_err->same_shape(maps.flux);
+  double per_particle = 0.0;
+  if (maps.provenance.n_particles && *maps.provenance.n_particles > 0) {
+    double total = 0.0;
+    for (const double v : maps.flux.values()) total += std::max(0.0, v);
+    per_particle = total / static_cast<double>(*maps.provenance.n_particles);
+  }
+  if (!has_err && !(per_particle > 0.0)) return std::nullopt;
+  const Eigen::Index n = mm.cols();
+  // Column of the system for each of the cell pass's columns (-1: none).
+  std::vector<int> to_bin(static_cast<std::size_t>(n_all), -1);
+  for (std::size_t j = 0; j < cols.size(); ++j)
+    to_bin[static_cast<std::size_t>(cols[j])] = static_cast<int>(j);
+  Mat cmm = Mat::Zero(n, n);
+  Vec cmd = Vec::Zero(n);
+  Vec g(n);
+  const double* f = maps.flux.data();
+  const double* fe = has_err ? maps.flux_err->data() : nullptr;
+  const double* vel = maps.velocity.data();
+  for (std::size_t r = 0; r < rows.size(); ++r) {
+    const SlitSums& s = sums[rows[r]];
+    const auto ri = static_cast<Eigen::Index>(r);
+    for (const SlitCell& c : slits[rows[r]].cells) {
+      const double fc = f[c.index];
+      double var = per_particle * std::max(0.0, fc);
+      if (fe && std::isfinite(fe[c.index])) var += fe[c.index] * fe[c.index];
+      if (!(var > 0.0) || !std::isfinite(vel[c.index]) || (!maps.mask.empty() && !maps.mask[c.index]))
+        continue;
+      const double dx = c.x_kpc - xc_kpc, dy = c.y_kpc * inv_cos;
+      const double r2 = dx * dx + dy * dy;
+      int col = 0;
+      for (std::size_t j = 0; j < e2.size(); ++j) col += r2 >= e2[j];
+      if (col == n_given + 1 && r2 == e2.back()) col = n_given;
+      const int bin = to_bin[static_cast<std::size_t>(col)];
+      const double w = c.weight / s.sigma;
+      for (Eigen::Index j = 0; j < n; ++j) g(j) = -mm(ri, j);
+      if (bin >= 0) g(bin) += sin_i * dx;
+      const double h = vel[c.index] - vsys_kms - d(ri);
+      const double wv = w * w * var;
+      cmd += (wv * h) * g;
+      cmm.noalias() += wv * g * g.transpose();
+    }
+  }
+  Mat normal = mm.transpose() * mm;
+  if (l.rows() > 0) normal += lambda * lambda * (l.transpose() * l);
+  const Mat ginv = normal.completeOrthogonalDecomposition().pseudoInverse();
+  return Vec(ginv * (cmd - cmm * sol.omega));
+}
 
 RadialTwResult radial_tw(const MapSet& maps, std::span<const Slit> slits, std::span<const SlitSums> sums,
                          std::span<const char> usable, double xc_kpc, double vsys_kms, double incl_deg,
@@ -423,9 +493,14 @@ RadialTwResult radial_tw(const MapSet& maps, std::span<const Slit> slits, std::s
   std::optional<Vec> ls_err;
   if (dof > 0.5) ls_err = ((sol.p * sol.p.transpose()).diagonal() * (sol.rss / dof)).cwiseSqrt();
 
+  const std::optional<Vec> bias =
+      noise_bias(maps, slits, sums, rows, cols, kx.cols(), e2, n_given, xc_kpc, vsys_kms, inv_cos, sin_i, mm,
+                 d, sol, l, res.lambda.value_or(0.0));
+
   int n_defined = 0;
   for (int j = 0; j < n; ++j) {
     RadialBin& b = res.bins[static_cast<std::size_t>(j)];
+    if (bias && std::isfinite((*bias)(j))) b.noise_bias = (*bias)(j);
     const bool extra = !b.reason.empty();
     if (extra)
       b.status = TwStatus::flagged;
@@ -594,6 +669,14 @@ void radial_tw_adopt_errors(RadialTwResult& res) {
       b.omega_err_method.clear();
       degrade(b.status, b.reason, TwStatus::flagged, "no omega_err");
     }
+    // A bin that the flux noise moves by more than half its error bar is not
+    // covered by it (docs/VALIDATION.md, "Radial TW": the built-in galaxy's
+    // 4.8-7.3 kpc spiral bin, +2.9 predicted and measured at 1e6 particles).
+    if (b.omega_err && b.noise_bias && std::fabs(*b.noise_bias) > 0.5 * *b.omega_err)
+      degrade(b.status, b.reason, TwStatus::flagged,
+              "flux noise biases this bin toward the light's own rotation by about " + fmt4(*b.noise_bias) +
+                  " km/s/kpc (first order; errors in variables: the same flux enters both sides of each "
+                  "slit's equation)");
   }
 }
 

@@ -162,6 +162,8 @@ Solve solve_at(const Mat& m, const Vec& d, const Mat& l, double lambda) {
 
 }  // namespace
 
+namespace {
+
 // The first-order bias of the least squares from the noise of the flux map
 // (errors in variables; docs/TW_METHOD.md, "Radial TW", "Flux noise"). A
 // cell's flux error dF enters both sides of its slit's equation: d_r by
@@ -174,54 +176,51 @@ Solve solve_at(const Mat& m, const Vec& d, const Mat& l, double lambda) {
 // (provenance.n_particles: each cell's flux over particles of equal light,
 // var = F sum(F) / N). Cells are taken as independent: on a PSF-convolved
 // mock this overestimates a slit's shot noise by about the inverse of the
-// share of a particle's light that stays in its slit. Unset without either.
-static std::optional<Vec> noise_bias(const MapSet& maps, std::span<const Slit> slits,
-                                     std::span<const SlitSums> sums, const std::vector<std::size_t>& rows,
-                                     const std::vector<int>& cols, Eigen::Index n_all,
-                                     const std::vector<double>& e2, int n_given, double xc_kpc,
-                                     double vsys_kms, double inv_cos, double sin_i, const Mat& mm,
-                                     const Vec& d, const Solve& sol, const Mat& l, double lambda) {
-  const bool has_err = maps.flux_err && maps.flux_err->same_shape(maps.flux);
-  double per_particle = 0.0;
+// share of a particle's light that stays in its slit. The cell pass of
+// radial_tw adds, per row r (k = w^2 var / S_r^2, h = V - Vsys - d_r) and
+// column j, u = sum k dX^2, t = sum k dX, p = sum k dX h, and per row
+// q = sum k, s = sum k h; then, with every dX term times sin i,
+//   E[dM^T dM]_jl = sum_r (delta_jl u_rj - M_rl t_rj - M_rj t_rl + M_rj M_rl q_r),
+//   E[dM^T dd]_j  = sum_r (p_rj - M_rj s_r).
+struct NoiseSums {
+  double per_particle = 0.0;    // a mock's light per particle (0: no shot noise)
+  const double* err = nullptr;  // FLUX_ERR
+  Mat u, t, p;                  // rows x the cell pass's columns
+  Vec q, s;                     // rows
+  bool active() const { return per_particle > 0.0 || err != nullptr; }
+};
+
+NoiseSums noise_sums(const MapSet& maps, Eigen::Index rows, Eigen::Index cols) {
+  NoiseSums n;
+  if (maps.flux_err && maps.flux_err->same_shape(maps.flux)) n.err = maps.flux_err->data();
   if (maps.provenance.n_particles && *maps.provenance.n_particles > 0) {
     double total = 0.0;
     for (const double v : maps.flux.values()) total += std::max(0.0, v);
-    per_particle = total / static_cast<double>(*maps.provenance.n_particles);
+    n.per_particle = total / static_cast<double>(*maps.provenance.n_particles);
   }
-  if (!has_err && !(per_particle > 0.0)) return std::nullopt;
+  if (n.active()) {
+    n.u = n.t = n.p = Mat::Zero(rows, cols);
+    n.q = n.s = Vec::Zero(rows);
+  }
+  return n;
+}
+
+std::optional<Vec> noise_bias(const NoiseSums& ns, const std::vector<int>& cols, double sin_i, const Mat& mm,
+                              const Solve& sol, const Mat& l, double lambda) {
+  if (!ns.active()) return std::nullopt;
   const Eigen::Index n = mm.cols();
-  // Column of the system for each of the cell pass's columns (-1: none).
-  std::vector<int> to_bin(static_cast<std::size_t>(n_all), -1);
-  for (std::size_t j = 0; j < cols.size(); ++j)
-    to_bin[static_cast<std::size_t>(cols[j])] = static_cast<int>(j);
   Mat cmm = Mat::Zero(n, n);
   Vec cmd = Vec::Zero(n);
-  Vec g(n);
-  const double* f = maps.flux.data();
-  const double* fe = has_err ? maps.flux_err->data() : nullptr;
-  const double* vel = maps.velocity.data();
-  for (std::size_t r = 0; r < rows.size(); ++r) {
-    const SlitSums& s = sums[rows[r]];
-    const auto ri = static_cast<Eigen::Index>(r);
-    for (const SlitCell& c : slits[rows[r]].cells) {
-      const double fc = f[c.index];
-      double var = per_particle * std::max(0.0, fc);
-      if (fe && std::isfinite(fe[c.index])) var += fe[c.index] * fe[c.index];
-      if (!(var > 0.0) || !std::isfinite(vel[c.index]) || (!maps.mask.empty() && !maps.mask[c.index]))
-        continue;
-      const double dx = c.x_kpc - xc_kpc, dy = c.y_kpc * inv_cos;
-      const double r2 = dx * dx + dy * dy;
-      int col = 0;
-      for (std::size_t j = 0; j < e2.size(); ++j) col += r2 >= e2[j];
-      if (col == n_given + 1 && r2 == e2.back()) col = n_given;
-      const int bin = to_bin[static_cast<std::size_t>(col)];
-      const double w = c.weight / s.sigma;
-      for (Eigen::Index j = 0; j < n; ++j) g(j) = -mm(ri, j);
-      if (bin >= 0) g(bin) += sin_i * dx;
-      const double h = vel[c.index] - vsys_kms - d(ri);
-      const double wv = w * w * var;
-      cmd += (wv * h) * g;
-      cmm.noalias() += wv * g * g.transpose();
+  for (Eigen::Index r = 0; r < mm.rows(); ++r) {
+    for (Eigen::Index j = 0; j < n; ++j) {
+      const Eigen::Index cj = cols[static_cast<std::size_t>(j)];
+      cmd(j) += sin_i * ns.p(r, cj) - mm(r, j) * ns.s(r);
+      cmm(j, j) += sin_i * sin_i * ns.u(r, cj);
+      for (Eigen::Index k = 0; k < n; ++k) {
+        const Eigen::Index ck = cols[static_cast<std::size_t>(k)];
+        cmm(j, k) +=
+            -mm(r, k) * sin_i * ns.t(r, cj) - mm(r, j) * sin_i * ns.t(r, ck) + mm(r, j) * mm(r, k) * ns.q(r);
+      }
     }
   }
   Mat normal = mm.transpose() * mm;
@@ -229,6 +228,8 @@ static std::optional<Vec> noise_bias(const MapSet& maps, std::span<const Slit> s
   const Mat ginv = normal.completeOrthogonalDecomposition().pseudoInverse();
   return Vec(ginv * (cmd - cmm * sol.omega));
 }
+
+}  // namespace
 
 RadialTwResult radial_tw(const MapSet& maps, std::span<const Slit> slits, std::span<const SlitSums> sums,
                          std::span<const char> usable, double xc_kpc, double vsys_kms, double incl_deg,
@@ -285,7 +286,12 @@ RadialTwResult radial_tw(const MapSet& maps, std::span<const Slit> slits, std::s
   bool any_inside = false, any_beyond = false;
   double r2_reach = 0.0;
   const double* f = maps.flux.data();
+  const double* vel = maps.velocity.data();
+  NoiseSums noise = noise_sums(maps, m, n_cols);
   for (int r = 0; r < m; ++r) {
+    const SlitSums& row_sums = sums[rows[static_cast<std::size_t>(r)]];
+    const double d_r = (row_sums.v_sigma - vsys_kms * row_sums.sigma) / row_sums.sigma;
+    const double inv_s2 = 1.0 / (row_sums.sigma * row_sums.sigma);
     std::fill(acc.begin(), acc.end(), 0.0);
     std::fill(seen.begin(), seen.end(), 0);
     // A slit's cells run along X, so their column changes a few times per
@@ -321,6 +327,18 @@ RadialTwResult radial_tw(const MapSet& maps, std::span<const Slit> slits, std::s
         any_beyond = any_beyond || col == n_given + 1;
       }
       const double wf = c.weight * f[c.index];
+      if (noise.active() && (maps.mask.empty() || maps.mask[c.index])) {
+        double var = noise.per_particle * std::max(0.0, f[c.index]);
+        if (noise.err && std::isfinite(noise.err[c.index])) var += noise.err[c.index] * noise.err[c.index];
+        if (var > 0.0 && std::isfinite(vel[c.index])) {
+          const double k = c.weight * c.weight * var * inv_s2, h = vel[c.index] - vsys_kms - d_r;
+          noise.u(r, col) += k * dx * dx;
+          noise.t(r, col) += k * dx;
+          noise.p(r, col) += k * dx * h;
+          noise.q(r) += k;
+          noise.s(r) += k * h;
+        }
+      }
       run_acc += wf * dx;
       run_light += wf;
       run_seen = run_seen || wf != 0.0;
@@ -493,9 +511,7 @@ RadialTwResult radial_tw(const MapSet& maps, std::span<const Slit> slits, std::s
   std::optional<Vec> ls_err;
   if (dof > 0.5) ls_err = ((sol.p * sol.p.transpose()).diagonal() * (sol.rss / dof)).cwiseSqrt();
 
-  const std::optional<Vec> bias =
-      noise_bias(maps, slits, sums, rows, cols, kx.cols(), e2, n_given, xc_kpc, vsys_kms, inv_cos, sin_i, mm,
-                 d, sol, l, res.lambda.value_or(0.0));
+  const std::optional<Vec> bias = noise_bias(noise, cols, sin_i, mm, sol, l, res.lambda.value_or(0.0));
 
   int n_defined = 0;
   for (int j = 0; j < n; ++j) {

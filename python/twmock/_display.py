@@ -30,6 +30,7 @@ COLUMN_UNITS = {
     "omega_err_particle_jackknife": "km/s/kpc",
     "omega_err_particle_bootstrap": "km/s/kpc",
     "omega_err_least_squares": "km/s/kpc",
+    "noise_bias": "km/s/kpc",
     "omega_p_bar_end": "km/s/kpc",
     "profile_omega_p": "km/s/kpc",
     "xc": "kpc",

@@ -116,8 +116,7 @@ struct Coverage {
 TEST_CASE("TWR coverage: each bin's error bar covers its pattern's speed as often as it claims",
           "[.][science][twr][coverage]") {
   std::vector<Coverage> cov(model_edges().size() - 1);
-  std::vector<std::vector<double>> dev_over_err(cov.size()), devs(cov.size()), predicted(cov.size());
-  std::vector<int> noise_flagged(cov.size(), 0);
+  std::vector<std::vector<double>> dev_over_err(cov.size());
   int undefined = 0;
   for (const unsigned long long seed : {1ull, 2ull, 3ull, 4ull, 5ull, 6ull}) {
     SampleKey k;
@@ -144,9 +143,6 @@ TEST_CASE("TWR coverage: each bin's error bar covers its pattern's speed as ofte
           const double truth = model_truth(b), dev = *b.omega_p - truth;
           cov[bin].add(dev, *b.omega_err);
           dev_over_err[bin].push_back(dev / *b.omega_err);
-          devs[bin].push_back(dev);
-          if (b.noise_bias) predicted[bin].push_back(*b.noise_bias);
-          noise_flagged[bin] += b.reason.find("flux noise biases") != std::string::npos;
           report(
               "twr coverage seed %llu phi %.0f i %.0f bin %.1f-%.1f: %.2f +- %.2f (%s; jackknife %.2f, "
               "monte carlo %.2f) truth %.1f, dev/err %+.2f, %d slits, %s",
@@ -164,14 +160,8 @@ TEST_CASE("TWR coverage: each bin's error bar covers its pattern's speed as ofte
         "median dev/err %+.2f, sd of dev/err %.2f",
         rin, rout, rout <= 4.8 ? omega_b : omega_s, cov[j].n, cov[j].f1(), cov[j].f2(),
         median(dev_over_err[j]), stddev(dev_over_err[j]));
-    report(
-        "twr coverage bin %.1f-%.1f: mean deviation %+.2f, mean first-order flux-noise bias (noise_bias) "
-        "%+.2f over %zu; flagged for it in %d of %d",
-        rin, rout, mean(devs[j]), mean(predicted[j]), predicted[j].size(), noise_flagged[j], cov[j].n);
     INFO("bin " << rin << "-" << rout);
     CHECK(cov[j].n >= 100);  // at most 8 of 108 undefined
-    // Every bin of a mock carries the estimate (the shot noise is known).
-    CHECK(predicted[j].size() == static_cast<std::size_t>(cov[j].n));
     // The error bar's size holds in every bin (the spread of dev/err).
     CHECK(stddev(dev_over_err[j]) >= 0.75);
     CHECK(stddev(dev_over_err[j]) <= 1.25);
@@ -182,17 +172,8 @@ TEST_CASE("TWR coverage: each bin's error bar covers its pattern's speed as ofte
       // the right size, covers less than it claims. Pinned here so that a
       // fix shows: then this bin joins the checks below.
       CHECK(median(dev_over_err[j]) > 0.5);
-      // Its mechanism (docs/VALIDATION.md): errors in variables, the flux
-      // noise pulling the weak spiral bin toward the light's rotation, plus
-      // the PSF's leak of the bar's light across 4.8 kpc. The output says
-      // so: the first-order bias points up, and the bin is flagged for it
-      // in at least half the cases (not labelled ok), where the bar bins,
-      // whose signal is strong, are flagged for it in at most 10%.
-      CHECK(mean(predicted[j]) > 0.0);
-      CHECK(noise_flagged[j] >= cov[j].n / 2);
       continue;
     }
-    if (rout <= 4.8) CHECK(noise_flagged[j] <= cov[j].n / 10);
     CHECK(cov[j].f2() >= 0.887);
     CHECK(cov[j].f1() >= 0.545);
     CHECK(cov[j].f1() <= 0.815);
@@ -246,7 +227,6 @@ TEST_CASE("TWR spiral bins: the scatter is the particles' and the map's noise, n
     const Variant& var = variants[v];
     std::map<double, std::vector<double>> per_bin;  // by r_in
     std::map<double, int> slits_in_bin;
-    std::map<double, std::vector<double>> bias_in_bin;  // noise_bias, by r_in
     for (unsigned long long seed = 1; seed <= 8; ++seed) {
       SampleKey k;
       k.spiral = true;
@@ -280,14 +260,11 @@ TEST_CASE("TWR spiral bins: the scatter is the particles' and the map's noise, n
         if (!b.omega_p || b.r_in_kpc >= var.edges.back()) continue;
         per_bin[b.r_in_kpc].push_back(*b.omega_p);
         slits_in_bin[b.r_in_kpc] = b.n_slits;
-        if (b.noise_bias) bias_in_bin[b.r_in_kpc].push_back(*b.noise_bias);
       }
     }
     for (const auto& [rin, vals] : per_bin) {
-      report(
-          "twr spiral %s: bin from %.1f kpc (%d slits with light): mean %.2f, seed sd %.2f over %zu seeds; "
-          "mean noise_bias %+.2f",
-          var.name, rin, slits_in_bin[rin], mean(vals), stddev(vals), vals.size(), mean(bias_in_bin[rin]));
+      report("twr spiral %s: bin from %.1f kpc (%d slits with light): mean %.2f, seed sd %.2f over %zu seeds",
+             var.name, rin, slits_in_bin[rin], mean(vals), stddev(vals), vals.size());
     }
     if (var.edges == fine) {
       REQUIRE(per_bin.count(7.3) == 1);
@@ -321,50 +298,6 @@ TEST_CASE("TWR spiral bins: the scatter is the particles' and the map's noise, n
         // Without noise the spiral bin is within the issue's 10% (measured: 20.700, as every bin).
         CHECK(std::fabs(*b.omega_p - omega_s) < 0.10 * omega_s);
       }
-  }
-  // The same analytic model seen through the PSF (Sigma and V Sigma drawn on
-  // the fine grid, convolved and rebinned as mock::observe does): no noise,
-  // so what moves a bin is the PSF alone, spreading the bar's
-  // non-axisymmetric light across the 4.8 kpc edge into the weak spiral
-  // bin, which then leans toward the bar's speed (docs/VALIDATION.md;
-  // measured: 20.761 at 1", 22.09 at 2", 26.8 at 3" in a first exploration).
-  {
-    SampleKey k;
-    k.spiral = true;
-    const mock::GalaxyModel model(model_params(k));
-    std::map<double, double> with_psf;
-    for (const double fwhm : {0.0, 2.0}) {
-      mock::ObservationOptions o = paper_observation();
-      o.psf.fwhm_arcsec = fwhm;
-      const mock::FineGrid fg = mock::make_fine_grid(o);
-      mock::AnalyticGrid ag;
-      ag.nx = ag.ny = fg.ratio * (fg.n_spaxels + 2 * fg.margin_spaxels);
-      ag.spaxel_arcsec = fg.spaxel_arcsec / fg.ratio;
-      ag.supersample = 1;
-      const twcore::MapSet a = model.analytic_maps(view(phi, incl), ag);
-      mock::FineMaps fine;
-      fine.grid = fg;
-      fine.sigma = a.flux;
-      fine.vsigma = a.flux;
-      for (std::size_t i = 0; i < a.flux.size(); ++i) fine.vsigma.values()[i] *= a.velocity.values()[i];
-      const mock::SpaxelSums sums = mock::convolve_and_rebin(fine, o.psf, convolver());
-      const twcore::MapSet maps = mock::assemble_maps(sums, fg, view(phi, incl), o.psf, 0);
-      const twcore::TwResult r = twcore::measure_tw_core(maps, twr_options(phi, model_edges()));
-      REQUIRE(r.radial_tw);
-      for (const twcore::RadialBin& b : r.radial_tw->bins)
-        if (b.omega_p) {
-          report("twr spiral analytic maps through a %.0f\" PSF: bin %.1f-%.1f: %.3f", fwhm, b.r_in_kpc,
-                 b.r_out_kpc, *b.omega_p);
-          if (fwhm > 0.0 && b.r_in_kpc == 4.8) with_psf[fwhm] = *b.omega_p;
-          if (fwhm == 0.0 && b.r_in_kpc == 4.8) with_psf[0.0] = *b.omega_p;
-        }
-    }
-    REQUIRE(with_psf.count(0.0) == 1);
-    REQUIRE(with_psf.count(2.0) == 1);
-    // Without the PSF the fine-grid maps are exact to the sampling (< 1%);
-    // the 2" PSF moves the spiral bin up by more than 3% (measured +6.7%).
-    CHECK(std::fabs(with_psf[0.0] - omega_s) < 0.01 * omega_s);
-    CHECK(with_psf[2.0] > 1.03 * omega_s);
   }
   // The attribution checked: narrow bins over the weak spiral signal are
   // what scatters (neighbours anticorrelated): the finer bins' 7.3-8.5 kpc

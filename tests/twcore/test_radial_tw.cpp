@@ -2,13 +2,11 @@
 // Omega(R) (analytic_radial_maps.hpp: a bar at one speed inside a spiral at
 // another, each continuity-exact), on the single-pattern bar maps, and on
 // bad input.
-#include <algorithm>
 #include <catch2/catch.hpp>
 #include <cmath>
 
 #include "analytic_bar_maps.hpp"
 #include "analytic_radial_maps.hpp"
-#include "twcore/block_rng.hpp"
 #include "twcore/error.hpp"
 #include "twcore/tw_method.hpp"
 
@@ -256,75 +254,4 @@ TEST_CASE("two patterns found by TWR flag the single-speed rows; one pattern doe
     REQUIRE(r.radial_tw);
     for (const auto& m : r.methods) CHECK_FALSE(m.reason.has(Reason::two_patterns));
   }
-}
-
-// The first-order flux-noise bias (RadialBin::noise_bias, radial_tw.cpp's
-// noise_bias; docs/TW_METHOD.md, "Flux noise") against the mean shift of
-// the bins over realisations of that noise: the same flux enters both sides
-// of each slit's equation, so the noise pulls the weak spiral bins toward
-// the light's rotation (faster here).
-TEST_CASE("TWR's noise_bias predicts the bins' shift under flux noise", "[tw][twr][analytic][noise]") {
-  const MapSet clean = tw_test::two_pattern_maps(45.0, 45.0);
-  TwOptions o = twr_options({0.0, 1.5, 3.0, 4.5, 7.0, 9.0});
-  o.xc_vsys.mode = XcVsysMode::fixed;
-  // Without error maps or particles there is no estimate.
-  {
-    const TwResult r = measure_tw_core(clean, o);
-    REQUIRE(r.radial_tw);
-    for (const RadialBin& b : r.radial_tw->bins) CHECK_FALSE(b.noise_bias);
-  }
-  // Noise of 3% of the peak spaxel's flux times sqrt(F / F_peak) (shot-noise
-  // shaped): small enough that the shift is first order in the variance.
-  double peak = 0.0;
-  for (const double f : clean.flux.values()) peak = std::max(peak, f);
-  MapSet with_err = clean;
-  with_err.flux_err = Image(clean.nx(), clean.ny());
-  for (std::size_t i = 0; i < clean.flux.size(); ++i)
-    with_err.flux_err->values()[i] = 0.03 * std::sqrt(peak * std::max(0.0, clean.flux.values()[i]));
-  const TwResult nominal = measure_tw_core(with_err, o);
-  REQUIRE(nominal.radial_tw);
-  const auto& bins = nominal.radial_tw->bins;
-  constexpr int n_draws = 400;
-  std::vector<double> shift(bins.size(), 0.0), shift2(bins.size(), 0.0);
-  for (int k = 0; k < n_draws; ++k) {
-    BlockRng rng(7, 0, static_cast<std::uint64_t>(k));
-    MapSet m = clean;
-    for (std::size_t i = 0; i < m.flux.size(); ++i)
-      m.flux.values()[i] += with_err.flux_err->values()[i] * rng.normal();
-    const TwResult r = measure_tw_core(m, o);
-    REQUIRE(r.radial_tw);
-    REQUIRE(r.radial_tw->bins.size() == bins.size());
-    for (std::size_t j = 0; j < bins.size(); ++j) {
-      if (!bins[j].omega_p) continue;
-      REQUIRE(r.radial_tw->bins[j].omega_p);
-      const double d = *r.radial_tw->bins[j].omega_p - *bins[j].omega_p;
-      shift[j] += d / n_draws;
-      shift2[j] += d * d / n_draws;
-    }
-  }
-  int spiral_checked = 0;
-  for (std::size_t j = 0; j < bins.size(); ++j) {
-    const RadialBin& b = bins[j];
-    if (!b.omega_p || b.r_out_kpc > 9.0 + 1e-9) continue;
-    REQUIRE(b.noise_bias);
-    const double se = std::sqrt(std::max(0.0, shift2[j] - shift[j] * shift[j]) / n_draws);
-    INFO("bin " << b.r_in_kpc << "-" << b.r_out_kpc << ": predicted " << *b.noise_bias << ", mean shift "
-                << shift[j] << " +- " << se);
-    if (b.r_in_kpc >= 4.5) {
-      // The spiral bins: a shift upward of many standard errors, predicted
-      // within 25% + 3 standard errors (the second-order terms left out).
-      CHECK(shift[j] > 5.0 * se);
-      CHECK(std::fabs(*b.noise_bias - shift[j]) < 0.25 * std::fabs(shift[j]) + 3.0 * se);
-      ++spiral_checked;
-    } else {
-      // The bar bins (the innermost ones rest on few slits) shift too, and
-      // there the first order overestimates the shift (measured: 1.6-2.0x,
-      // +1.2 to +1.5 and -0.3 km/s/kpc against +2.0, +3.0, -0.5): the second
-      // order matters. Checked: the same sign and at least the shift, so a
-      // flag raised from it is on the safe side.
-      CHECK(*b.noise_bias * shift[j] > 0.0);
-      CHECK(std::fabs(*b.noise_bias) > std::fabs(shift[j]) - 3.0 * se);
-    }
-  }
-  CHECK(spiral_checked == 2);
 }

@@ -173,13 +173,11 @@ constexpr OutputColumn columns[] = {
     {"radial_tw", "status", "string", "",
      "ok, flagged or undefined, and why: beyond the light / the slits' reach, under-determined (the slits' "
      "light there does not separate the bin's speed from the others'), regularisation-dominated, outside the "
-     "bins, negative Omega_p, no omega_err, fewer usable slits than bins, biased by the flux noise by more "
-     "than half its error bar (noise_bias)"},
+     "bins, negative Omega_p, no omega_err, fewer usable slits than bins"},
     {"radial_tw", "reason", "string", "",
      "ok, flagged or undefined, and why: beyond the light / the slits' reach, under-determined (the slits' "
      "light there does not separate the bin's speed from the others'), regularisation-dominated, outside the "
-     "bins, negative Omega_p, no omega_err, fewer usable slits than bins, biased by the flux noise by more "
-     "than half its error bar (noise_bias)"},
+     "bins, negative Omega_p, no omega_err, fewer usable slits than bins"},
     {"radial_tw", "regularisation", "string", "", "tw.twr.regularisation"},
     {"radial_tw", "lambda", "float64", "", "the regularisation strength used (empty for none)"},
     {"radial_tw", "lambda_rule", "string", "",
@@ -198,11 +196,6 @@ constexpr OutputColumn columns[] = {
      "rms of the slits' <V> - Vsys about the fitted model"},
     {"radial_tw", "rank", "int64", "", "numerical rank of the unregularised slit-by-bin system"},
     {"radial_tw", "n_equations", "int64", "", "usable slits (equations)"},
-    {"radial_tw", "noise_bias", "float64", "km / (kpc s)",
-     "first-order bias of the bin from the flux map's noise (FLUX_ERR, and a mock's particle shot noise): the "
-     "same flux enters both sides of a slit's equation, so its noise pulls a weakly constrained bin toward the "
-     "light's own angular speed (docs/TW_METHOD.md, \"Flux noise\"); the bin is flagged when it exceeds half of "
-     "omega_err; empty without error maps or particles"},
     {"results", "omega_sin_i", "float64", "km / (kpc s)", "Omega_p sin i, before the deprojection (Eq. 1a)"},
     {"results", "intercept_kms", "float64", "km / s",
      "the fitted line's intercept: <V> at <X> = 0 (TW fitting)"},

@@ -75,11 +75,8 @@ struct RadialBin {
   std::optional<double> omega_err_particle_bootstrap;
   std::optional<double> omega_err_monte_carlo;  // map noise (FLUX_ERR / VEL_ERR) and geometry sigmas
   std::optional<double> resolution;             // diagonal of the resolution matrix (1 = the data alone)
-  // First-order bias from the flux map's noise (errors in variables, radial_tw.cpp's
-  // noise_bias): FLUX_ERR and a mock's shot noise; unset without either.
-  std::optional<double> noise_bias;
-  int n_slits = 0;     // slits with light in the bin
-  double light = 0.0;  // sum over slits of the flux in the bin (w F)
+  int n_slits = 0;                              // slits with light in the bin
+  double light = 0.0;                           // sum over slits of the flux in the bin (w F)
   TwStatus status = TwStatus::undefined;
   std::string reason;
 };

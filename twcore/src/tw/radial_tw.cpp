@@ -57,8 +57,7 @@ const std::vector<std::string>& radial_tw_columns() {
                                                 "effective_dof",
                                                 "rms_residual_kms",
                                                 "rank",
-                                                "n_equations",
-                                                "noise_bias"};
+                                                "n_equations"};
   return cols;
 }
 
@@ -92,8 +91,7 @@ CsvTable radial_tw_table(const RadialTwResult& r) {
             r.effective_dof,
             r.rms_residual_kms,
             r.rank,
-            r.n_slits,
-            opt(&RadialBin::noise_bias)};
+            r.n_slits};
   };
   if (r.bins.empty()) t.add_row(whole(nullptr));
   for (const RadialBin& b : r.bins) t.add_row(whole(&b));
@@ -162,75 +160,6 @@ Solve solve_at(const Mat& m, const Vec& d, const Mat& l, double lambda) {
 
 }  // namespace
 
-namespace {
-
-// The first-order bias of the least squares from the noise of the flux map
-// (errors in variables; docs/TW_METHOD.md, "Radial TW", "Flux noise"). A
-// cell's flux error dF enters both sides of its slit's equation: d_r by
-// w dF (V - Vsys - d_r) / S_r and M_rj by w dF (sin i dX [cell in j] - M_rj) / S_r,
-// so its noise moves each bin toward the light's own angular speed V / (X sin i),
-// mostly circular rotation, which differs from the pattern speed wherever the
-// pattern is weak. With G = (M^T M + lambda^2 L^T L)^-1,
-//   E[Omega^] - Omega = G (E[dM^T dd] - E[dM^T dM] Omega)      (to first order),
-// the cells' variances: FLUX_ERR^2 when given, plus the shot noise of a mock
-// (provenance.n_particles: each cell's flux over particles of equal light,
-// var = F sum(F) / N). Cells are taken as independent: on a PSF-convolved
-// mock this overestimates a slit's shot noise by about the inverse of the
-// share of a particle's light that stays in its slit. The cell pass of
-// radial_tw adds, per row r (k = w^2 var / S_r^2, h = V - Vsys - d_r) and
-// column j, u = sum k dX^2, t = sum k dX, p = sum k dX h, and per row
-// q = sum k, s = sum k h; then, with every dX term times sin i,
-//   E[dM^T dM]_jl = sum_r (delta_jl u_rj - M_rl t_rj - M_rj t_rl + M_rj M_rl q_r),
-//   E[dM^T dd]_j  = sum_r (p_rj - M_rj s_r).
-struct NoiseSums {
-  double per_particle = 0.0;    // a mock's light per particle (0: no shot noise)
-  const double* err = nullptr;  // FLUX_ERR
-  Mat u, t, p;                  // rows x the cell pass's columns
-  Vec q, s;                     // rows
-  bool active() const { return per_particle > 0.0 || err != nullptr; }
-};
-
-NoiseSums noise_sums(const MapSet& maps, Eigen::Index rows, Eigen::Index cols) {
-  NoiseSums n;
-  if (maps.flux_err && maps.flux_err->same_shape(maps.flux)) n.err = maps.flux_err->data();
-  if (maps.provenance.n_particles && *maps.provenance.n_particles > 0) {
-    double total = 0.0;
-    for (const double v : maps.flux.values()) total += std::max(0.0, v);
-    n.per_particle = total / static_cast<double>(*maps.provenance.n_particles);
-  }
-  if (n.active()) {
-    n.u = n.t = n.p = Mat::Zero(rows, cols);
-    n.q = n.s = Vec::Zero(rows);
-  }
-  return n;
-}
-
-std::optional<Vec> noise_bias(const NoiseSums& ns, const std::vector<int>& cols, double sin_i, const Mat& mm,
-                              const Solve& sol, const Mat& l, double lambda) {
-  if (!ns.active()) return std::nullopt;
-  const Eigen::Index n = mm.cols();
-  Mat cmm = Mat::Zero(n, n);
-  Vec cmd = Vec::Zero(n);
-  for (Eigen::Index r = 0; r < mm.rows(); ++r) {
-    for (Eigen::Index j = 0; j < n; ++j) {
-      const Eigen::Index cj = cols[static_cast<std::size_t>(j)];
-      cmd(j) += sin_i * ns.p(r, cj) - mm(r, j) * ns.s(r);
-      cmm(j, j) += sin_i * sin_i * ns.u(r, cj);
-      for (Eigen::Index k = 0; k < n; ++k) {
-        const Eigen::Index ck = cols[static_cast<std::size_t>(k)];
-        cmm(j, k) +=
-            -mm(r, k) * sin_i * ns.t(r, cj) - mm(r, j) * sin_i * ns.t(r, ck) + mm(r, j) * mm(r, k) * ns.q(r);
-      }
-    }
-  }
-  Mat normal = mm.transpose() * mm;
-  if (l.rows() > 0) normal += lambda * lambda * (l.transpose() * l);
-  const Mat ginv = normal.completeOrthogonalDecomposition().pseudoInverse();
-  return Vec(ginv * (cmd - cmm * sol.omega));
-}
-
-}  // namespace
-
 RadialTwResult radial_tw(const MapSet& maps, std::span<const Slit> slits, std::span<const SlitSums> sums,
                          std::span<const char> usable, double xc_kpc, double vsys_kms, double incl_deg,
                          const RadialTwOptions& options) {
@@ -286,12 +215,7 @@ RadialTwResult radial_tw(const MapSet& maps, std::span<const Slit> slits, std::s
   bool any_inside = false, any_beyond = false;
   double r2_reach = 0.0;
   const double* f = maps.flux.data();
-  const double* vel = maps.velocity.data();
-  NoiseSums noise = noise_sums(maps, m, n_cols);
   for (int r = 0; r < m; ++r) {
-    const SlitSums& row_sums = sums[rows[static_cast<std::size_t>(r)]];
-    const double d_r = (row_sums.v_sigma - vsys_kms * row_sums.sigma) / row_sums.sigma;
-    const double inv_s2 = 1.0 / (row_sums.sigma * row_sums.sigma);
     std::fill(acc.begin(), acc.end(), 0.0);
     std::fill(seen.begin(), seen.end(), 0);
     // A slit's cells run along X, so their column changes a few times per
@@ -327,18 +251,6 @@ RadialTwResult radial_tw(const MapSet& maps, std::span<const Slit> slits, std::s
         any_beyond = any_beyond || col == n_given + 1;
       }
       const double wf = c.weight * f[c.index];
-      if (noise.active() && (maps.mask.empty() || maps.mask[c.index])) {
-        double var = noise.per_particle * std::max(0.0, f[c.index]);
-        if (noise.err && std::isfinite(noise.err[c.index])) var += noise.err[c.index] * noise.err[c.index];
-        if (var > 0.0 && std::isfinite(vel[c.index])) {
-          const double k = c.weight * c.weight * var * inv_s2, h = vel[c.index] - vsys_kms - d_r;
-          noise.u(r, col) += k * dx * dx;
-          noise.t(r, col) += k * dx;
-          noise.p(r, col) += k * dx * h;
-          noise.q(r) += k;
-          noise.s(r) += k * h;
-        }
-      }
       run_acc += wf * dx;
       run_light += wf;
       run_seen = run_seen || wf != 0.0;
@@ -511,12 +423,9 @@ RadialTwResult radial_tw(const MapSet& maps, std::span<const Slit> slits, std::s
   std::optional<Vec> ls_err;
   if (dof > 0.5) ls_err = ((sol.p * sol.p.transpose()).diagonal() * (sol.rss / dof)).cwiseSqrt();
 
-  const std::optional<Vec> bias = noise_bias(noise, cols, sin_i, mm, sol, l, res.lambda.value_or(0.0));
-
   int n_defined = 0;
   for (int j = 0; j < n; ++j) {
     RadialBin& b = res.bins[static_cast<std::size_t>(j)];
-    if (bias && std::isfinite((*bias)(j))) b.noise_bias = (*bias)(j);
     const bool extra = !b.reason.empty();
     if (extra)
       b.status = TwStatus::flagged;
@@ -685,14 +594,6 @@ void radial_tw_adopt_errors(RadialTwResult& res) {
       b.omega_err_method.clear();
       degrade(b.status, b.reason, TwStatus::flagged, "no omega_err");
     }
-    // A bin that the flux noise moves by more than half its error bar is not
-    // covered by it (docs/VALIDATION.md, "Radial TW": the built-in galaxy's
-    // 4.8-7.3 kpc spiral bin, +2.9 predicted and measured at 1e6 particles).
-    if (b.omega_err && b.noise_bias && std::fabs(*b.noise_bias) > 0.5 * *b.omega_err)
-      degrade(b.status, b.reason, TwStatus::flagged,
-              "flux noise biases this bin toward the light's own rotation by about " + fmt4(*b.noise_bias) +
-                  " km/s/kpc (first order; errors in variables: the same flux enters both sides of each "
-                  "slit's equation)");
   }
 }
 

@@ -26,4 +26,10 @@ if(TWMOCK_SYSTEM_PYTHON)
   # output.table_format: ecsv: astropy reads the units; threads, resume, merge, report, measure (~30 s).
   add_test(NAME test_ecsv_tables COMMAND ${TWMOCK_SYSTEM_PYTHON} ${CMAKE_CURRENT_LIST_DIR}/test_ecsv_tables.py)
   set_tests_properties(test_ecsv_tables PROPERTIES ENVIRONMENT "TWMOCK=$<TARGET_FILE:twmock>" TIMEOUT 300)
+  if("address" IN_LIST TWMOCK_SANITIZE)
+    # It runs twmock under mpirun: OpenMPI's one-off allocations are not
+    # leaks of ours, as for the C++ tests (tests/CMakeLists.txt).
+    set_property(TEST test_ecsv_tables APPEND PROPERTY ENVIRONMENT
+      "LSAN_OPTIONS=suppressions=${CMAKE_CURRENT_LIST_DIR}/../support/lsan.supp:print_suppressions=0:fast_unwind_on_malloc=0")
+  endif()
 endif()

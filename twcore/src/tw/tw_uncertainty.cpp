@@ -380,6 +380,17 @@ void adopt_errors(const TwOptions& options, TwResult& res) {
       m.omega_err = std::hypot(*m.omega_err, by);
       m.omega_err_method += std::string("+") + what;
     };
+    // A measured systematic shift of Omega_p (the drift, the slits' scatter,
+    // the thin-disk shift): flagged beyond the tolerance, a note within it;
+    // the error bar takes it in either way.
+    auto systematic = [&](double shift, Reason code, const std::string& flag_text, const std::string& note_text,
+                          const char* what) {
+      if (shift > tolerance * std::fabs(*m.omega_p))
+        degrade(m.status, m.reason, TwStatus::flagged, code, flag_text);
+      else
+        note(m, code, note_text);
+      widen(shift, what);
+    };
     const bool drift_tested = m.omega_p && m.omega_p_bar_end && m.drift_err && *m.drift_err > 0.0;
     if (drift_tested) {
       const double drift = *m.omega_p - *m.omega_p_bar_end;
@@ -389,12 +400,9 @@ void adopt_errors(const TwOptions& options, TwResult& res) {
                                  fmt_g(100.0 * drift / std::fabs(*m.omega_p)) + "%, " +
                                  fmt_g(std::fabs(drift) / *m.drift_err) +
                                  " sigma) between the full slits and slits cut at 1.2 a_bar";
-        if (std::fabs(drift) > tolerance * std::fabs(*m.omega_p))
-          degrade(m.status, m.reason, TwStatus::flagged, Reason::profile_drift,
-                  what + ", as structure beyond the bar with another pattern speed does (paper Sect. 4.1-4.2)");
-        else
-          note(m, Reason::profile_drift, what + ", within tw.uncertainty.flag_tolerance");
-        widen(std::fabs(drift), "profile_drift");
+        systematic(std::fabs(drift), Reason::profile_drift,
+                   what + ", as structure beyond the bar with another pattern speed does (paper Sect. 4.1-4.2)",
+                   what + ", within tw.uncertainty.flag_tolerance", "profile_drift");
       }
     }
     if (m.chi2_slits && m.chi2_dof >= 2 && *m.chi2_slits > kChi2PerDof * m.chi2_dof) {
@@ -411,18 +419,13 @@ void adopt_errors(const TwOptions& options, TwResult& res) {
                          fmt_g(*m.chi2_slits) + " for " + std::to_string(m.chi2_dof) + " dof";
       if (m.scatter_shift) what += ", a shift of up to " + fmt_g(*m.scatter_shift) + " km/s/kpc";
       what += ")";
-      const char* name = fit ? "fit_scatter" : "slit_scatter";
-      if (!m.scatter_shift) {  // nothing to size the scatter by (no opposite pair)
+      if (!m.scatter_shift)  // nothing to size the scatter by (no opposite pair)
         degrade(m.status, m.reason, TwStatus::flagged, code, what + ": not one rigid pattern");
-      } else if (m.omega_err_noise && *m.scatter_shift <= *m.omega_err_noise) {
+      else if (m.omega_err_noise && *m.scatter_shift <= *m.omega_err_noise)
         note(m, code, what + ", within omega_err");
-      } else {
-        if (*m.scatter_shift > tolerance * std::fabs(*m.omega_p))
-          degrade(m.status, m.reason, TwStatus::flagged, code, what + ": not one rigid pattern");
-        else
-          note(m, code, what + ", within tw.uncertainty.flag_tolerance");
-        widen(*m.scatter_shift, name);
-      }
+      else
+        systematic(*m.scatter_shift, code, what + ": not one rigid pattern",
+                   what + ", within tw.uncertainty.flag_tolerance", fit ? "fit_scatter" : "slit_scatter");
     }
     // The thin-disk check: TW on the same view of a razor-thin copy of the
     // source is free of the line-of-sight mixing of z and v_z; a difference
@@ -435,14 +438,11 @@ void adopt_errors(const TwOptions& options, TwResult& res) {
         if (std::fabs(bias) <= *m.omega_err_noise) {
           note(m, Reason::thin_disk, shift + ", within omega_err");
         } else {
-          if (std::fabs(bias) > tolerance * std::fabs(*m.omega_p))
-            degrade(m.status, m.reason, TwStatus::flagged, Reason::thin_disk,
-                    shift +
-                        " against a razor-thin copy of the particles seen the same way, beyond omega_err (TW "
-                        "assumes a thin disk, whose line of sight sees in-plane motion only)");
-          else
-            note(m, Reason::thin_disk, shift + ", beyond the noise but within tw.uncertainty.flag_tolerance");
-          widen(std::fabs(bias), "thin_disk");
+          systematic(std::fabs(bias), Reason::thin_disk,
+                     shift +
+                         " against a razor-thin copy of the particles seen the same way, beyond omega_err (TW "
+                         "assumes a thin disk, whose line of sight sees in-plane motion only)",
+                     shift + ", beyond the noise but within tw.uncertainty.flag_tolerance", "thin_disk");
         }
       }
     }
